@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.18)
+project(tidalfrag VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TIDALFRAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TIDALFRAG_MPI "Build the MPI sweep driver (needs OpenMPI)" OFF)
+option(TIDALFRAG_BUILD_TESTS "Build the test suite" ON)
+option(TIDALFRAG_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+add_compile_options(-Wall -Wextra)
+if(TIDALFRAG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+include(cmake/FindSundialsCvode.cmake)
+if(TIDALFRAG_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+# Version and git commit baked into artifacts for provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE TIDALFRAG_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_QUIET)
+if(NOT TIDALFRAG_GIT_COMMIT)
+  set(TIDALFRAG_GIT_COMMIT "unknown")
+endif()
+configure_file(core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/core/version.hpp @ONLY)
+
+# Modules to build; a subset (e.g. -DTIDALFRAG_MODULES=thermal) speeds up work on one
+# stage. The pipeline and the tidalfrag executable need all of them.
+set(TIDALFRAG_MODULES "dem;thermal;dynamics;pipeline" CACHE STRING "Stage modules to build")
+add_subdirectory(core)
+foreach(_module ${TIDALFRAG_MODULES})
+  add_subdirectory(${_module})
+endforeach()
+
+if(TIDALFRAG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(TIDALFRAG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

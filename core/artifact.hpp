@@ -1,0 +1,115 @@
+#pragma once
+// HDF5 artifacts: one file per stage, written atomically (temporary name, renamed
+// on commit), every dataset with a `units` attribute, provenance on the root.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tidalfrag {
+
+class ArtifactError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Provenance attributes every artifact root carries (DESIGN.md "Artifacts").
+struct Provenance {
+  std::string schema_name;
+  int schema_version = 1;
+  std::string resolved_scene_yaml;
+  std::string config_hash;                          // hash of the stage's resolved config
+  std::map<std::string, std::string> input_hashes;  // artifact name -> its artifact_hash
+  std::string artifact_hash;                        // hash(config, inputs, code version)
+};
+
+// Row-major 2-D array of doubles.
+struct Matrix {
+  std::vector<double> data;
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+  double operator()(std::size_t r, std::size_t c) const { return data[r * cols + c]; }
+};
+
+class ArtifactWriter {
+ public:
+  // Opens `<final_path>.tmp-<pid>` for writing; nothing appears at final_path until
+  // commit(). Writes software name, version, git commit, creation date and the
+  // provenance attributes on the root.
+  ArtifactWriter(const std::filesystem::path& final_path, const Provenance& provenance);
+  ~ArtifactWriter();  // without commit(): removes the temporary file
+  ArtifactWriter(const ArtifactWriter&) = delete;
+  ArtifactWriter& operator=(const ArtifactWriter&) = delete;
+
+  // Dataset names may contain '/', intermediate groups are created.
+  void write(const std::string& name, const std::vector<double>& values, const std::string& units,
+             const std::string& description = "");
+  void write(const std::string& name, const std::vector<std::int64_t>& values,
+             const std::string& units = "1", const std::string& description = "");
+  void write_matrix(const std::string& name, const Matrix& m, const std::string& units,
+                    const std::string& description = "");
+  void write_int_matrix(const std::string& name, const std::vector<std::int64_t>& data,
+                        std::size_t rows, std::size_t cols, const std::string& units = "1",
+                        const std::string& description = "");
+  void write_strings(const std::string& name, const std::vector<std::string>& values,
+                     const std::string& description = "");
+  void write_scalar(const std::string& name, double value, const std::string& units,
+                    const std::string& description = "");
+
+  // Attributes on the root ("" or "/"), a group or a dataset.
+  void set_attribute(const std::string& object, const std::string& name, const std::string& value);
+  void set_attribute(const std::string& object, const std::string& name, double value);
+  void set_attribute(const std::string& object, const std::string& name, std::int64_t value);
+
+  const std::filesystem::path& final_path() const { return final_path_; }
+  const std::filesystem::path& temporary_path() const { return temp_path_; }
+
+  // Flushes, closes and renames into place.
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::filesystem::path final_path_;
+  std::filesystem::path temp_path_;
+  bool committed_ = false;
+};
+
+class ArtifactReader {
+ public:
+  // Opens and checks the schema; an empty expected name skips the check.
+  ArtifactReader(const std::filesystem::path& path, const std::string& expected_schema = "",
+                 int expected_version = 0);
+  ~ArtifactReader();
+  ArtifactReader(const ArtifactReader&) = delete;
+  ArtifactReader& operator=(const ArtifactReader&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  bool has(const std::string& name) const;             // dataset or group
+  std::vector<std::string> list(const std::string& group = "/") const;
+
+  std::vector<double> read_doubles(const std::string& name) const;
+  std::vector<std::int64_t> read_ints(const std::string& name) const;
+  Matrix read_matrix(const std::string& name) const;
+  std::vector<std::string> read_strings(const std::string& name) const;
+  double read_scalar(const std::string& name) const;
+  std::string units(const std::string& name) const;
+  std::vector<std::size_t> shape(const std::string& name) const;
+
+  bool has_attribute(const std::string& object, const std::string& name) const;
+  std::string attribute(const std::string& object, const std::string& name) const;
+  double attribute_double(const std::string& object, const std::string& name) const;
+
+  std::string schema_name() const { return attribute("/", "schema_name"); }
+  std::string artifact_hash() const { return attribute("/", "artifact_hash"); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::filesystem::path path_;
+};
+
+}  // namespace tidalfrag

@@ -1,0 +1,404 @@
+#include "core/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace tidalfrag {
+
+namespace {
+
+std::string format_location(const std::string& file, int line, int column) {
+  std::ostringstream out;
+  out << file;
+  if (line > 0) {
+    out << ':' << line;
+    if (column > 0) out << ':' << column;
+  }
+  return out.str();
+}
+
+std::string format_number(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file, int line, int column,
+                         const std::string& key_path, const std::string& message)
+    : std::runtime_error(format_location(file, line, column) +
+                         (key_path.empty() ? "" : ": key '" + key_path + "'") + ": " + message),
+      file_(file),
+      line_(line),
+      column_(column),
+      key_path_(key_path) {}
+
+bool Range::contains(double v) const {
+  if (std::isnan(v)) return false;
+  bool lo_ok = lo_inclusive ? v >= lo : v > lo;
+  bool hi_ok = hi_inclusive ? v <= hi : v < hi;
+  return lo_ok && hi_ok;
+}
+
+std::string Range::to_string() const {
+  bool no_lo = lo <= -1e307, no_hi = hi >= 1e307;
+  if (no_lo && no_hi) return "any value";
+  if (no_hi) return std::string(lo_inclusive ? ">= " : "> ") + format_number(lo);
+  if (no_lo) return std::string(hi_inclusive ? "<= " : "< ") + format_number(hi);
+  return std::string(lo_inclusive ? "[" : "(") + format_number(lo) + ", " + format_number(hi) +
+         (hi_inclusive ? "]" : ")");
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    std::size_t d = edit_distance(word, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+// Bookkeeping shared by all nodes of one file: which keys of which map were asked for.
+struct ConfigNode::State {
+  std::string file;
+  struct Entry {
+    YAML::Node node;
+    std::set<std::string> asked;
+  };
+  std::map<std::string, Entry> maps;  // key path of the map -> entry
+};
+
+ConfigNode::ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved,
+                       std::string path)
+    : state_(std::move(state)), node_(std::move(node)), resolved_(std::move(resolved)),
+      path_(std::move(path)) {
+  if (node_.IsDefined() && node_.IsMap()) {
+    auto& entry = state_->maps[path_];
+    entry.node = node_;
+  }
+}
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 0, 0, "", "cannot open scene file (does it exist?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return load_string(buffer.str(), path);
+}
+
+ConfigNode ConfigNode::load_string(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap())
+    throw ConfigError(name, root.Mark().line + 1, root.Mark().column + 1, "",
+                      "a scene must be a YAML map of keys to values");
+  auto state = std::make_shared<State>();
+  state->file = name;
+  return ConfigNode(state, root, YAML::Node(YAML::NodeType::Map), "");
+}
+
+const std::string& ConfigNode::file() const { return state_->file; }
+
+bool ConfigNode::defined() const { return node_.IsDefined() && !node_.IsNull(); }
+
+bool ConfigNode::has(const std::string& key) const {
+  if (!node_.IsDefined() || !node_.IsMap()) return false;
+  YAML::Node v = node_[key];
+  return v.IsDefined();
+}
+
+std::string ConfigNode::key_path(const std::string& key) const {
+  if (key.empty()) return path_;
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+YAML::Node ConfigNode::lookup(const std::string& key) const {
+  if (!node_.IsDefined() || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  auto it = state_->maps.find(path_);
+  if (it != state_->maps.end()) it->second.asked.insert(key);
+  // operator[] on a const node does not insert.
+  const YAML::Node& const_node = node_;
+  return const_node[key];
+}
+
+void ConfigNode::record(const std::string& key, const YAML::Node& value) {
+  resolved_[key] = value;
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& message) const {
+  int line = 0, column = 0;
+  if (node_.IsDefined()) {
+    const YAML::Node& const_node = node_;
+    const YAML::Node value = (!key.empty() && node_.IsMap()) ? const_node[key] : YAML::Node();
+    YAML::Mark mark = (value.IsDefined() && !key.empty()) ? value.Mark() : node_.Mark();
+    if (!mark.is_null()) {
+      line = mark.line + 1;
+      column = mark.column + 1;
+    }
+  }
+  throw ConfigError(state_->file, line, column, key_path(key), message);
+}
+
+void ConfigNode::mark_used(const std::string& key) {
+  auto it = state_->maps.find(path_);
+  if (it != state_->maps.end()) it->second.asked.insert(key);
+  YAML::Node v = lookup(key);
+  if (v.IsDefined()) record(key, v);
+}
+
+namespace {
+std::string scalar_text(const YAML::Node& v) {
+  return v.IsScalar() ? v.Scalar() : std::string();
+}
+}  // namespace
+
+double ConfigNode::quantity(const std::string& key, const Dimension& dimension,
+                            std::optional<double> fallback, Range range) {
+  YAML::Node v = lookup(key);
+  double value;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (a quantity in " + dimension.si_unit() + ")");
+    value = *fallback;
+  } else {
+    if (!v.IsScalar())
+      fail(key, "expected a quantity in " + dimension.si_unit() + ", found a " +
+                    (v.IsMap() ? "map" : "list"));
+    try {
+      value = parse_quantity_as(scalar_text(v), dimension);
+    } catch (const UnitError& e) {
+      fail(key, e.what());
+    }
+  }
+  if (!range.contains(value))
+    fail(key, "value " + format_number(value) + " " + dimension.si_unit() + " is out of range; allowed: " +
+                  range.to_string() + " " + dimension.si_unit() +
+                  (dimension == dim::angle ? " (write angles with a unit, e.g. '35 deg')" : ""));
+  record(key, YAML::Node(value));
+  return value;
+}
+
+std::vector<double> ConfigNode::quantity_list(const std::string& key, const Dimension& dimension,
+                                              std::optional<std::vector<double>> fallback,
+                                              Range range) {
+  YAML::Node v = lookup(key);
+  std::vector<double> values;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (a list of quantities in " + dimension.si_unit() + ")");
+    values = *fallback;
+  } else if (v.IsScalar()) {
+    try {
+      values.push_back(parse_quantity_as(v.Scalar(), dimension));
+    } catch (const UnitError& e) {
+      fail(key, e.what());
+    }
+  } else if (v.IsSequence()) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].IsScalar()) fail(key, "element " + std::to_string(i) + " is not a quantity");
+      try {
+        values.push_back(parse_quantity_as(v[i].Scalar(), dimension));
+      } catch (const UnitError& e) {
+        fail(key, "element " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  } else {
+    fail(key, "expected a list of quantities in " + dimension.si_unit());
+  }
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!range.contains(values[i]))
+      fail(key, "element " + std::to_string(i) + " = " + format_number(values[i]) + " " +
+                    dimension.si_unit() + " is out of range; allowed: " + range.to_string());
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (double x : values) out.push_back(x);
+  record(key, out);
+  return values;
+}
+
+long long ConfigNode::integer(const std::string& key, std::optional<long long> fallback,
+                              long long min, long long max) {
+  YAML::Node v = lookup(key);
+  long long value;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (an integer)");
+    value = *fallback;
+  } else {
+    if (!v.IsScalar()) fail(key, "expected an integer");
+    const std::string text = v.Scalar();
+    char* end = nullptr;
+    double d = std::strtod(text.c_str(), &end);
+    bool trailing = false;
+    for (const char* c = end; c && *c; ++c)
+      if (!std::isspace(static_cast<unsigned char>(*c))) trailing = true;
+    if (end == text.c_str() || trailing || d != std::floor(d) || std::abs(d) > 9e18)
+      fail(key, "expected an integer, found \"" + text + "\"");
+    value = static_cast<long long>(d);
+  }
+  if (value < min || value > max)
+    fail(key, "value " + std::to_string(value) + " is out of range; allowed: [" +
+                  std::to_string(min) + ", " + std::to_string(max) + "]");
+  record(key, YAML::Node(value));
+  return value;
+}
+
+bool ConfigNode::boolean(const std::string& key, std::optional<bool> fallback) {
+  YAML::Node v = lookup(key);
+  bool value;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (true or false)");
+    value = *fallback;
+  } else {
+    try {
+      value = v.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "expected true or false, found \"" + scalar_text(v) + "\"");
+    }
+  }
+  record(key, YAML::Node(value));
+  return value;
+}
+
+std::string ConfigNode::string(const std::string& key, std::optional<std::string> fallback,
+                               const std::vector<std::string>& allowed) {
+  YAML::Node v = lookup(key);
+  std::string value;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (a string" + (allowed.empty() ? std::string() : ": one of " + join(allowed)) + ")");
+    value = *fallback;
+  } else {
+    if (!v.IsScalar()) fail(key, "expected a string");
+    value = v.Scalar();
+  }
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    std::string hint = did_you_mean(value, allowed);
+    fail(key, "\"" + value + "\" is not allowed; allowed: " + join(allowed) +
+                  (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+  record(key, YAML::Node(value));
+  return value;
+}
+
+std::vector<std::string> ConfigNode::string_list(const std::string& key,
+                                                 std::optional<std::vector<std::string>> fallback,
+                                                 const std::vector<std::string>& allowed) {
+  YAML::Node v = lookup(key);
+  std::vector<std::string> values;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!fallback) fail(key, "is required (a list of names)");
+    values = *fallback;
+  } else if (v.IsScalar()) {
+    values.push_back(v.Scalar());
+  } else if (v.IsSequence()) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].IsScalar()) fail(key, "element " + std::to_string(i) + " is not a name");
+      values.push_back(v[i].Scalar());
+    }
+  } else {
+    fail(key, "expected a list of names");
+  }
+  for (const auto& value : values) {
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+      std::string hint = did_you_mean(value, allowed);
+      fail(key, "\"" + value + "\" is not known here; allowed: " + join(allowed) +
+                    (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+  }
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (const auto& s : values) out.push_back(s);
+  record(key, out);
+  return values;
+}
+
+ConfigNode ConfigNode::child(const std::string& key) {
+  YAML::Node v = lookup(key);
+  if (v.IsDefined() && !v.IsNull() && !v.IsMap())
+    fail(key, "expected a map of keys (a section), found a " +
+                  std::string(v.IsSequence() ? "list" : "value"));
+  YAML::Node resolved_child = resolved_[key];
+  if (!resolved_child.IsMap()) {
+    resolved_child = YAML::Node(YAML::NodeType::Map);
+    resolved_[key] = resolved_child;
+  }
+  YAML::Node section = (v.IsDefined() && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
+  return ConfigNode(state_, section, resolved_child, key_path(key));
+}
+
+std::vector<ConfigNode> ConfigNode::child_list(const std::string& key) {
+  YAML::Node v = lookup(key);
+  std::vector<ConfigNode> out;
+  if (!v.IsDefined() || v.IsNull()) return out;
+  if (!v.IsSequence()) fail(key, "expected a list of sections");
+  YAML::Node resolved_list(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].IsMap())
+      fail(key, "element " + std::to_string(i) + " must be a map of keys");
+    YAML::Node r(YAML::NodeType::Map);
+    resolved_list.push_back(r);
+  }
+  resolved_[key] = resolved_list;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.push_back(ConfigNode(state_, v[i], resolved_[key][i], key_path(key) + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+void ConfigNode::check_all_used() const {
+  for (const auto& [path, entry] : state_->maps) {
+    if (!entry.node.IsMap()) continue;
+    std::vector<std::string> known(entry.asked.begin(), entry.asked.end());
+    for (auto it = entry.node.begin(); it != entry.node.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (entry.asked.count(key)) continue;
+      std::string hint = did_you_mean(key, known);
+      YAML::Mark mark = it->first.Mark();
+      std::string message = "unknown key";
+      if (!hint.empty()) message += " (did you mean '" + hint + "'?)";
+      else if (!known.empty()) message += "; keys known here: " + join(known);
+      throw ConfigError(state_->file, mark.line + 1, mark.column + 1,
+                        path.empty() ? key : path + "." + key, message);
+    }
+  }
+}
+
+YAML::Node ConfigNode::resolved() const { return resolved_; }
+
+std::string ConfigNode::resolved_yaml() const {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << resolved_;
+  return out.c_str();
+}
+
+}  // namespace tidalfrag

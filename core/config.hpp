@@ -1,0 +1,114 @@
+#pragma once
+// Validated reading of YAML scene files. Every value is read through a ConfigNode
+// that knows its file, line, column and key path, converts units, checks ranges,
+// records the resolved (SI, defaults filled in) value for provenance, and reports
+// unknown keys with a did-you-mean.
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+
+namespace tidalfrag {
+
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string& file, int line, int column, const std::string& key_path,
+              const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }      // 1-based; 0 when unknown
+  int column() const { return column_; }  // 1-based; 0 when unknown
+  const std::string& key_path() const { return key_path_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string key_path_;
+};
+
+// Allowed interval for a numeric value.
+struct Range {
+  double lo = -1e308;
+  double hi = 1e308;
+  bool lo_inclusive = true;
+  bool hi_inclusive = true;
+
+  static Range any() { return {}; }
+  static Range positive() { return {0.0, 1e308, false, true}; }
+  static Range nonnegative() { return {0.0, 1e308, true, true}; }
+  static Range closed(double a, double b) { return {a, b, true, true}; }
+  static Range half_open(double a, double b) { return {a, b, true, false}; }  // [a, b)
+  static Range open(double a, double b) { return {a, b, false, false}; }
+  static Range at_least(double a) { return {a, 1e308, true, true}; }
+  static Range above(double a) { return {a, 1e308, false, true}; }
+  bool contains(double v) const;
+  std::string to_string() const;
+};
+
+class ConfigNode {
+ public:
+  // Loads a YAML file; parse errors become ConfigError with the position.
+  static ConfigNode load_file(const std::string& path);
+  static ConfigNode load_string(const std::string& text, const std::string& name = "<string>");
+
+  const std::string& file() const;
+  const std::string& path() const { return path_; }  // e.g. "thermal.grid"
+  bool defined() const;                              // false for an absent section
+  bool has(const std::string& key) const;
+
+  // Typed getters. A missing key takes `fallback`; with no fallback it is an error.
+  double quantity(const std::string& key, const Dimension& dimension,
+                  std::optional<double> fallback = std::nullopt, Range range = Range::any());
+  std::vector<double> quantity_list(const std::string& key, const Dimension& dimension,
+                                    std::optional<std::vector<double>> fallback = std::nullopt,
+                                    Range range = Range::any());
+  long long integer(const std::string& key, std::optional<long long> fallback = std::nullopt,
+                    long long min = -(1LL << 62), long long max = (1LL << 62));
+  bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt);
+  std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt,
+                     const std::vector<std::string>& allowed = {});
+  std::vector<std::string> string_list(const std::string& key,
+                                       std::optional<std::vector<std::string>> fallback = std::nullopt,
+                                       const std::vector<std::string>& allowed = {});
+
+  // A nested map. An absent key gives an undefined node whose getters all take
+  // their fallbacks (so a missing optional section means "all defaults").
+  ConfigNode child(const std::string& key);
+  // Elements of a sequence of maps (e.g. ISM phases).
+  std::vector<ConfigNode> child_list(const std::string& key);
+
+  // Marks a key as read without reading it (for keys handled elsewhere).
+  void mark_used(const std::string& key);
+
+  // Throws for any key of this node or its children that no getter read.
+  void check_all_used() const;
+
+  // Error at `key` of this node (or the node itself for an empty key).
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+  // The resolved values read so far (SI numbers, defaults filled in).
+  YAML::Node resolved() const;
+  std::string resolved_yaml() const;
+
+ private:
+  struct State;
+  ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved, std::string path);
+  YAML::Node lookup(const std::string& key) const;
+  void record(const std::string& key, const YAML::Node& value);
+  std::string key_path(const std::string& key) const;
+
+  std::shared_ptr<State> state_;  // file name, used-key bookkeeping
+  YAML::Node node_;
+  YAML::Node resolved_;
+  std::string path_;
+};
+
+// Closest candidate by edit distance, empty when none is close.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace tidalfrag

@@ -1,0 +1,42 @@
+#pragma once
+// Minimal leveled logging to stderr, and a one-line progress report.
+#include <chrono>
+#include <string>
+
+namespace tidalfrag::log {
+
+enum class Level { debug = 0, info = 1, warn = 2, error = 3, quiet = 4 };
+void set_level(Level level);
+Level level();
+void debug(const std::string& message);
+void info(const std::string& message);
+void warn(const std::string& message);
+void error(const std::string& message);
+
+}  // namespace tidalfrag::log
+
+namespace tidalfrag {
+
+// On a terminal: one line rewritten in place (\r). Otherwise: a plain log line at
+// most every `interval` seconds. update() is cheap to call every step.
+class ProgressReporter {
+ public:
+  explicit ProgressReporter(std::string label, double interval_seconds = 10.0);
+  ~ProgressReporter();
+  // fraction in [0,1]; detail e.g. "t=-2.1 d  r=4.1e8 m  contacts=5321".
+  void update(double fraction, const std::string& detail);
+  void finish(const std::string& detail = "");
+
+ private:
+  std::string label_;
+  double interval_;
+  bool terminal_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// Formats seconds as "1h23m", "45.2 s".
+std::string format_duration(double seconds);
+
+}  // namespace tidalfrag

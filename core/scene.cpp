@@ -1,0 +1,81 @@
+#include "core/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/constants.hpp"
+
+namespace tidalfrag {
+
+double HostStar::luminosity() const {
+  return 4.0 * constants::pi * constants::AU * constants::AU * flux_1AU;
+}
+
+KeplerOrbit SceneHeader::kepler() const {
+  return KeplerOrbit(constants::G * star.mass, orbit.periastron_distance, orbit.eccentricity);
+}
+
+HostStar read_host_star(ConfigNode node) {
+  if (!node.defined()) node.fail("", "section is required (the host star: mass, radius, ...)");
+  HostStar star;
+  star.kind = node.string("kind", std::string("main_sequence"), {"main_sequence", "white_dwarf"});
+  star.mass = node.quantity("mass", dim::mass, std::nullopt, Range::positive());
+  const bool white_dwarf = star.kind == "white_dwarf";
+  if (white_dwarf) {
+    // A white dwarf's radius and luminosity do not follow the main-sequence laws.
+    star.radius = node.quantity("radius", dim::length, std::nullopt, Range::positive());
+  } else {
+    // R_s ∝ M_s on the lower main sequence (paper, "Tidal disruption limiting distance").
+    star.radius = node.quantity("radius", dim::length, constants::R_sun * star.mass / constants::M_sun,
+                                Range::positive());
+  }
+  const bool has_luminosity = node.has("luminosity");
+  const bool has_flux = node.has("flux_1AU");
+  if (has_luminosity && has_flux) node.fail("flux_1AU", "give either luminosity or flux_1AU, not both");
+  if (has_luminosity) {
+    double L = node.quantity("luminosity", dim::power, std::nullopt, Range::positive());
+    star.flux_1AU = L / (4.0 * constants::pi * constants::AU * constants::AU);
+  } else if (has_flux) {
+    star.flux_1AU = node.quantity("flux_1AU", dim::flux, std::nullopt, Range::positive());
+  } else {
+    if (white_dwarf) node.fail("luminosity", "is required for a white dwarf (e.g. '1e-3 L_sun')");
+    star.flux_1AU = constants::main_sequence_flux_1AU(star.mass);
+  }
+  return star;
+}
+
+OrbitSpec read_orbit(ConfigNode node, const HostStar& star) {
+  if (!node.defined()) node.fail("", "section is required (periastron_distance, eccentricity)");
+  OrbitSpec orbit;
+  orbit.periastron_distance = node.quantity("periastron_distance", dim::length, std::nullopt, Range::positive());
+  orbit.eccentricity = node.quantity("eccentricity", dim::dimensionless, 1.0, Range::at_least(0.0));
+  orbit.impact_allowed = node.boolean("impact_allowed", false);
+  if (!orbit.impact_allowed && orbit.periastron_distance <= star.radius) {
+    node.fail("periastron_distance",
+              "periastron " + std::to_string(orbit.periastron_distance) +
+                  " m is inside the star (radius " + std::to_string(star.radius) +
+                  " m); set 'impact_allowed: true' if the body is meant to hit it");
+  }
+  return orbit;
+}
+
+SceneHeader read_scene_header(ConfigNode& root, const std::vector<std::string>& known_stages) {
+  SceneHeader header;
+  header.file = root.file();
+  std::string stem = header.file;
+  auto slash = stem.find_last_of('/');
+  if (slash != std::string::npos) stem = stem.substr(slash + 1);
+  auto dot = stem.find_last_of('.');
+  if (dot != std::string::npos) stem = stem.substr(0, dot);
+  header.name = root.string("name", stem);
+  header.stages = root.string_list("stages", std::nullopt, known_stages);
+  if (header.stages.empty()) root.fail("stages", "names no stage; allowed: at least one of the known stages");
+  header.output_dir = root.string("output_dir", "out/" + header.name);
+  header.seed = root.integer("seed", 1, 0, (1LL << 62));
+  header.threads = static_cast<int>(root.integer("threads", 0, 0, 1024));
+  header.star = read_host_star(root.child("star"));
+  header.orbit = read_orbit(root.child("orbit"), header.star);
+  return header;
+}
+
+}  // namespace tidalfrag

@@ -1,0 +1,49 @@
+#pragma once
+// A scene: one YAML file naming the stages to run and the physics of a scenario.
+// core parses only the sections every stage shares (star, orbit, body, solar_system);
+// each stage parses its own section through the same ConfigNode.
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/kepler.hpp"
+
+namespace tidalfrag {
+
+struct HostStar {
+  std::string kind = "main_sequence";  // main_sequence | white_dwarf
+  double mass = 0.0;                   // kg
+  double radius = 0.0;                 // m
+  double flux_1AU = 0.0;               // W/m^2 (from luminosity or the M^3.5 law)
+  double luminosity() const;           // W
+  double flux_at(double distance) const { return flux_1AU * (1.495978707e11 / distance) * (1.495978707e11 / distance); }
+};
+
+struct OrbitSpec {
+  double periastron_distance = 0.0;  // m
+  double eccentricity = 1.0;
+  bool impact_allowed = false;       // periastron inside the star is an error unless set
+};
+
+// The shared, validated top-level sections.
+struct SceneHeader {
+  std::string file;
+  std::string name;
+  std::vector<std::string> stages;
+  std::string output_dir;
+  long long seed = 1;
+  int threads = 0;  // 0: all cores
+  HostStar star;
+  OrbitSpec orbit;
+  KeplerOrbit kepler() const;
+};
+
+// Reads `star:` (mass, radius, kind, luminosity or flux_1AU) from a node.
+HostStar read_host_star(ConfigNode node);
+// Reads `orbit:` and checks it against the star it goes around.
+OrbitSpec read_orbit(ConfigNode node, const HostStar& star);
+// Reads name, stages, output_dir, seed, threads, star, orbit from the scene root.
+// `known_stages` validates the stage names.
+SceneHeader read_scene_header(ConfigNode& root, const std::vector<std::string>& known_stages);
+
+}  // namespace tidalfrag

@@ -1,0 +1,49 @@
+#pragma once
+// The stage contract (DESIGN.md "Stage contract"): a stage has a name, the
+// artifacts it reads, the scene sections it reads, and run(inputs, config) ->
+// artifact. Stages never call each other; they talk only through artifacts.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/artifact.hpp"
+#include "core/config.hpp"
+#include "core/scene.hpp"
+
+namespace tidalfrag {
+
+struct StageContext {
+  const SceneHeader* scene = nullptr;
+  std::filesystem::path output_dir;
+  // Input artifact name ("dem", "thermal", ...) -> path of the committed file.
+  // Optional inputs that do not exist are absent from the map.
+  std::map<std::string, std::filesystem::path> inputs;
+  int threads = 1;
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual std::string name() const = 0;            // "thermal"
+  virtual std::string description() const = 0;     // one line for `tidalfrag stages`
+  virtual std::string artifact() const = 0;        // output artifact name, file <name>.h5
+  virtual std::vector<std::string> inputs() const { return {}; }           // required
+  virtual std::vector<std::string> optional_inputs() const { return {}; }  // used if present
+  virtual std::vector<std::string> sections() const = 0;  // scene keys read, e.g. {"thermal"}
+  virtual std::vector<std::string> effects() const { return {}; }          // known effect names
+  // Schema stamped on the artifact; readers check it.
+  virtual std::string schema_name() const { return "tidalfrag." + artifact(); }
+  virtual int schema_version() const { return 1; }
+
+  // Parses and validates the stage's sections (throws ConfigError). Called for every
+  // stage whose section is present, whether it runs or not, so typos are caught.
+  virtual void configure(ConfigNode& root, const SceneHeader& scene) = 0;
+
+  // Runs the stage; writes datasets into `out` (provenance is set by the caller,
+  // which commits the file on success).
+  virtual void run(const StageContext& context, ArtifactWriter& out) = 0;
+};
+
+}  // namespace tidalfrag

@@ -1,0 +1,2 @@
+add_library(tidalfrag_dem INTERFACE)
+target_link_libraries(tidalfrag_dem INTERFACE tidalfrag_core)

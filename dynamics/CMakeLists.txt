@@ -1,0 +1,2 @@
+add_library(tidalfrag_dynamics INTERFACE)
+target_link_libraries(tidalfrag_dynamics INTERFACE tidalfrag_core)

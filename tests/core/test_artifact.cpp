@@ -1,0 +1,117 @@
+// HDF5 artifact layer: round trip, provenance, atomic commit, clear errors, external readers.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/artifact.hpp"
+
+using namespace tidalfrag;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("tidalfrag_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+Provenance prov() {
+  Provenance p;
+  p.schema_name = "tidalfrag.test";
+  p.schema_version = 2;
+  p.resolved_scene_yaml = "name: t\n";
+  p.config_hash = "abc";
+  p.input_hashes = {{"dem", "123"}};
+  p.artifact_hash = "fff";
+  return p;
+}
+}  // namespace
+
+TEST(Artifact, RoundTripAndProvenance) {
+  fs::path path = scratch("a.h5");
+  {
+    ArtifactWriter w(path, prov());
+    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg", "fragment mass");
+    w.write("fragments/count", std::vector<std::int64_t>{3, 4});
+    w.write_matrix("state/position", Matrix{{1, 2, 3, 4, 5, 6}, 2, 3}, "m");
+    w.write_strings("species", {"H2O", "CO2"});
+    w.write_scalar("peak", 1700.0, "K");
+    w.set_attribute("fragments", "note", "sorted by mass");
+    w.set_attribute("/", "star_mass", 1e30);
+    EXPECT_FALSE(fs::exists(path));  // nothing at the final name before commit
+    w.commit();
+  }
+  ASSERT_TRUE(fs::exists(path));
+  ArtifactReader r(path, "tidalfrag.test", 2);
+  EXPECT_EQ(r.read_doubles("fragments/mass"), (std::vector<double>{1.0, 2.5}));
+  EXPECT_EQ(r.read_ints("fragments/count"), (std::vector<std::int64_t>{3, 4}));
+  Matrix m = r.read_matrix("state/position");
+  EXPECT_EQ(m.rows, 2u);
+  EXPECT_EQ(m(1, 2), 6.0);
+  EXPECT_EQ(r.read_strings("species"), (std::vector<std::string>{"H2O", "CO2"}));
+  EXPECT_EQ(r.read_scalar("peak"), 1700.0);
+  EXPECT_EQ(r.units("fragments/mass"), "kg");
+  EXPECT_EQ(r.units("fragments/count"), "1");
+  EXPECT_EQ(r.attribute("fragments", "note"), "sorted by mass");
+  EXPECT_EQ(r.attribute_double("/", "star_mass"), 1e30);
+  EXPECT_EQ(r.attribute("/", "software_name"), "tidalfrag");
+  EXPECT_EQ(r.attribute("/", "input_hashes"), "dem:123");
+  EXPECT_EQ(r.artifact_hash(), "fff");
+  EXPECT_FALSE(r.attribute("/", "git_commit").empty());
+  EXPECT_FALSE(r.attribute("/", "created").empty());
+  EXPECT_TRUE(r.has("fragments/mass"));
+  EXPECT_FALSE(r.has("fragments/spin"));
+}
+
+TEST(Artifact, UncommittedWriterLeavesNothing) {
+  fs::path path = scratch("b.h5");
+  fs::path temp;
+  {
+    ArtifactWriter w(path, prov());
+    w.write("x", std::vector<double>{1}, "m");
+    temp = w.temporary_path();
+    EXPECT_TRUE(fs::exists(temp));
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(temp));
+}
+
+TEST(Artifact, ClearErrors) {
+  fs::path path = scratch("c.h5");
+  {
+    ArtifactWriter w(path, prov());
+    w.write("x", std::vector<double>{1}, "m");
+    w.commit();
+  }
+  try {
+    ArtifactReader r(path, "tidalfrag.dem", 1);
+    FAIL();
+  } catch (const ArtifactError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("tidalfrag.dem"), std::string::npos);
+    EXPECT_NE(m.find("tidalfrag.test"), std::string::npos);
+  }
+  ArtifactReader r(path);
+  try {
+    r.read_doubles("fragments/mass");
+    FAIL();
+  } catch (const ArtifactError& e) {
+    EXPECT_NE(std::string(e.what()).find("fragments/mass"), std::string::npos);
+  }
+  EXPECT_THROW(ArtifactReader(scratch("missing.h5")), ArtifactError);
+}
+
+TEST(Artifact, ReadableByH5dumpAndH5py) {
+  fs::path path = scratch("d.h5");
+  {
+    ArtifactWriter w(path, prov());
+    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg");
+    w.commit();
+  }
+  std::string dump = "h5dump -H " + path.string() + " > /dev/null";
+  EXPECT_EQ(std::system(dump.c_str()), 0);
+  std::string py = "/usr/bin/python3 -c \"import h5py; f = h5py.File('" + path.string() +
+                   "', 'r'); assert f['fragments/mass'].attrs['units'] == 'kg'; "
+                   "assert list(f['fragments/mass'][:]) == [1.0, 2.5]; assert f.attrs['schema_name'] == 'tidalfrag.test'\"";
+  EXPECT_EQ(std::system(py.c_str()), 0);
+}

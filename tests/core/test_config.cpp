@@ -1,0 +1,148 @@
+// Scene loader: errors must name file, line, key and what is allowed.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/config.hpp"
+#include "core/constants.hpp"
+#include "core/scene.hpp"
+
+using namespace tidalfrag;
+
+namespace {
+std::string error_of(const std::string& yaml, const std::function<void(ConfigNode&)>& read) {
+  try {
+    ConfigNode root = ConfigNode::load_string(yaml, "scene.yaml");
+    read(root);
+    root.check_all_used();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+const std::vector<std::string> kStages = {"aggregate", "flyby", "thermal", "drift", "outgassing"};
+const char* kGood =
+    "name: demo\n"
+    "stages: [thermal]\n"
+    "star:\n"
+    "  mass: 0.5 M_sun\n"
+    "orbit:\n"
+    "  periastron_distance: 3.5e8 m\n"
+    "  eccentricity: 1\n";
+}  // namespace
+
+TEST(Config, ReadsAValidHeader) {
+  ConfigNode root = ConfigNode::load_string(kGood, "scene.yaml");
+  SceneHeader h = read_scene_header(root, kStages);
+  root.check_all_used();
+  EXPECT_EQ(h.name, "demo");
+  EXPECT_EQ(h.stages, std::vector<std::string>{"thermal"});
+  EXPECT_DOUBLE_EQ(h.star.mass, 0.5 * constants::M_sun);
+  EXPECT_NEAR(h.star.flux_1AU, 120.8, 0.1);  // 1367 * 0.5^3.5
+  EXPECT_NEAR(h.star.radius, 0.5 * constants::R_sun, 1.0);
+  EXPECT_EQ(h.output_dir, "out/demo");
+  // Resolved YAML holds SI numbers and defaults.
+  std::string resolved = root.resolved_yaml();
+  EXPECT_NE(resolved.find("impact_allowed: false"), std::string::npos);
+  EXPECT_NE(resolved.find("350000000"), std::string::npos);
+}
+
+TEST(Config, TypoIsReportedWithLineAndSuggestion) {
+  std::string yaml = std::string(kGood) + "  eccentricty: 1\n";
+  std::string msg = error_of(yaml, [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("scene.yaml:8:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("orbit.eccentricty"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'eccentricity'"), std::string::npos) << msg;
+}
+
+TEST(Config, WrongUnitIsReportedWithLine) {
+  std::string yaml = "stages: [thermal]\nstar:\n  mass: 0.5 M_sun\norbit:\n  periastron_distance: 3.5e8 kg\n";
+  std::string msg = error_of(yaml, [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("scene.yaml:5:24"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("orbit.periastron_distance"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("m"), std::string::npos) << msg;
+}
+
+TEST(Config, OutOfRangeIsReportedWithAllowedRange) {
+  std::string yaml = "stages: [thermal]\nstar:\n  mass: 0.5 M_sun\norbit:\n  periastron_distance: 3.5e8 m\n  eccentricity: -0.5\n";
+  std::string msg = error_of(yaml, [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("scene.yaml:6"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("orbit.eccentricity"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(">= 0"), std::string::npos) << msg;
+}
+
+TEST(Config, PeriastronInsideTheStarNeedsImpactAllowed) {
+  std::string yaml = "stages: [thermal]\nstar:\n  mass: 0.5 M_sun\norbit:\n  periastron_distance: 1e8 m\n";
+  std::string msg = error_of(yaml, [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("inside the star"), std::string::npos) << msg;
+  std::string ok = yaml + "  impact_allowed: true\n";
+  EXPECT_EQ(error_of(ok, [](ConfigNode& r) { read_scene_header(r, kStages); }), "");
+}
+
+TEST(Config, UnknownStageAndMissingKeys) {
+  std::string msg = error_of("stages: [thermall]\n", [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("did you mean 'thermal'"), std::string::npos) << msg;
+  msg = error_of("stages: [thermal]\n", [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("star"), std::string::npos) << msg;
+}
+
+TEST(Config, RangesAndTypes) {
+  auto get = [](const std::string& yaml, const std::function<void(ConfigNode&)>& f) { return error_of(yaml, f); };
+  EXPECT_NE(get("albedo: 1.0\n", [](ConfigNode& r) { r.quantity("albedo", dim::dimensionless, 0.0, Range::half_open(0, 1)); })
+                .find("[0, 1)"),
+            std::string::npos);
+  EXPECT_NE(get("n: 2.5\n", [](ConfigNode& r) { r.integer("n", 1); }).find("integer"), std::string::npos);
+  EXPECT_EQ(get("n: 2e4\n", [](ConfigNode& r) { EXPECT_EQ(r.integer("n", 1), 20000); }), "");
+  EXPECT_NE(get("flag: maybe\n", [](ConfigNode& r) { r.boolean("flag", false); }).find("true or false"),
+            std::string::npos);
+  EXPECT_NE(get("mode: fastt\n", [](ConfigNode& r) { r.string("mode", "fast", {"fast", "slow"}); })
+                .find("did you mean 'fast'"),
+            std::string::npos);
+  EXPECT_NE(get("a: [1, 2]\n", [](ConfigNode& r) { r.quantity("a", dim::length, 1.0); }).find("list"),
+            std::string::npos);
+  EXPECT_NE(get("angle: 35\n", [](ConfigNode& r) { r.quantity("angle", dim::angle, 0.5, Range::open(0, 1.5708)); })
+                .find("deg"),
+            std::string::npos);
+}
+
+TEST(Config, NestedSectionsListsAndDefaults) {
+  ConfigNode root = ConfigNode::load_string(
+      "drift:\n  phases:\n    - {density: 1e6 m^-3, fraction: 0.9}\n    - {density: 1e10 m^-3, fraction: 0.1}\n"
+      "  depths: [0.1 m, 20 cm]\n",
+      "s.yaml");
+  ConfigNode drift = root.child("drift");
+  auto phases = drift.child_list("phases");
+  ASSERT_EQ(phases.size(), 2u);
+  EXPECT_DOUBLE_EQ(phases[1].quantity("density", dim::number_density), 1e10);
+  EXPECT_DOUBLE_EQ(phases[0].quantity("fraction", dim::dimensionless), 0.9);
+  // phases[1].fraction never read -> unknown
+  auto depths = drift.quantity_list("depths", dim::length);
+  EXPECT_DOUBLE_EQ(depths[1], 0.2);
+  EXPECT_THROW(root.check_all_used(), ConfigError);
+  phases[1].quantity("fraction", dim::dimensionless);
+  EXPECT_THROW(root.check_all_used(), ConfigError);  // phases[0].density still unread
+  phases[0].quantity("density", dim::number_density);
+  EXPECT_NO_THROW(root.check_all_used());
+  // Absent section: getters take fallbacks.
+  ConfigNode absent = root.child("thermal");
+  EXPECT_FALSE(absent.defined());
+  EXPECT_DOUBLE_EQ(absent.quantity("x", dim::length, 3.0), 3.0);
+}
+
+TEST(Config, YamlSyntaxErrorHasPosition) {
+  try {
+    ConfigNode::load_string("a: [1, 2\nb: 3\n", "bad.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_GT(e.line(), 0);
+  }
+  EXPECT_THROW(ConfigNode::load_file("/nonexistent/scene.yaml"), ConfigError);
+}
+
+TEST(Config, WhiteDwarfNeedsLuminosity) {
+  std::string msg = error_of("stages: [thermal]\nstar: {kind: white_dwarf, mass: 0.6 M_sun, radius: 0.01 R_sun}\n"
+                             "orbit: {periastron_distance: 1e8 m}\n",
+                             [](ConfigNode& r) { read_scene_header(r, kStages); });
+  EXPECT_NE(msg.find("luminosity"), std::string::npos) << msg;
+}

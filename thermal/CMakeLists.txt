@@ -1,0 +1,2 @@
+add_library(tidalfrag_thermal INTERFACE)
+target_link_libraries(tidalfrag_thermal INTERFACE tidalfrag_core)
