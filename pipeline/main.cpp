@@ -1,1 +1,200 @@
-int main() { return 0; }
+// tidalfrag: run scenes, validate them, inspect artifacts, report, sweep.
+// Exit codes: 0 ok, 2 bad input (scene, units, missing/stale artifact, usage), 1 failure.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+#include "core/artifact.hpp"
+#include "core/config.hpp"
+#include "core/log.hpp"
+#include "core/units.hpp"
+#include "core/version.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/registry.hpp"
+#include "pipeline/report.hpp"
+#include "pipeline/runner.hpp"
+#include "pipeline/summary.hpp"
+#include "pipeline/sweep.hpp"
+
+#if TIDALFRAG_WITH_MPI
+#include <mpi.h>
+#endif
+
+using namespace tidalfrag;
+using namespace tidalfrag::pipeline;
+namespace fs = std::filesystem;
+
+namespace {
+
+int rank = 0, world = 1;
+
+void print_outcomes(const Plan& plan, const std::vector<StageOutcome>& outcomes) {
+  std::cout << "\n== " << plan.header.name << " (" << plan.scene_file << ") ==\n";
+  for (const auto& o : outcomes) {
+    std::cout << "  " << o.stage << ": " << o.status;
+    if (o.status == "ran") std::cout << " in " << format_duration(o.seconds);
+    std::cout << "  -> " << o.artifact_path << "\n";
+  }
+  for (const auto& o : outcomes) {
+    if (o.status == "skipped" || o.status == "would run" || !fs::exists(o.artifact_path)) continue;
+    std::string s = physics_summary(o.artifact_path);
+    if (s.empty()) continue;
+    std::cout << "\n  [" << o.stage << "]\n";
+    std::istringstream lines(s);
+    for (std::string line; std::getline(lines, line);) std::cout << "    " << line << "\n";
+  }
+}
+
+int run_scene(const std::string& scene, const std::string& out, const RunOptions& options, bool report) {
+  Plan plan = load_plan(scene, out);
+  auto outcomes = run_plan(plan, options);
+  print_outcomes(plan, outcomes);
+  if (report && !options.dry_run) {
+    auto result = write_report(plan.output_dir);
+    std::cout << "\n  report: " << result.markdown.string() << " (" << result.plots.size() << " plots in "
+              << (plan.output_dir / "plots").string() << ")\n";
+    for (const auto& w : result.warnings) std::cout << "  warning: " << w << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#if TIDALFRAG_WITH_MPI
+  MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &world);
+#endif
+  CLI::App app{"tidalfrag: tidal fragmentation of rubble piles into 'Oumuamua-like interstellar objects.\n"
+               "Stages: aggregate -> flyby (DEM) -> thermal -> drift, outgassing. A scene (YAML) names the stages."};
+  app.set_version_flag("--version", std::string(kSoftwareName) + " " + kSoftwareVersion + " (" + kGitCommit + ")");
+  app.require_subcommand(1);
+  bool quiet = false, verbose = false;
+  app.add_flag("-q,--quiet", quiet, "Only warnings and errors");
+  app.add_flag("-v,--verbose", verbose, "Debug output");
+
+  std::string scene, out, only, from, artifact, sweep_file, report_dir;
+  bool force = false, dry_run = false, no_report = false, no_plots = false;
+
+  auto* run = app.add_subcommand("run", "Run the stages a scene names (reusing up-to-date artifacts)");
+  run->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out, "Output directory (default: the scene's output_dir)");
+  run->add_option("--only", only, "Rerun just this stage from the artifacts on disk");
+  run->add_option("--from", from, "Rerun this stage and every stage after it");
+  run->add_flag("--force", force, "Ignore the cache and recompute every stage in scope");
+  run->add_flag("--dry-run", dry_run, "Say what would run, run nothing");
+  run->add_flag("--no-report", no_report, "Skip the Markdown report and plots at the end");
+
+  auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
+  validate->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  bool print_resolved = false;
+  validate->add_flag("--resolved", print_resolved, "Print the resolved scene (SI, defaults filled in)");
+
+  auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
+  info->add_option("artifact", artifact, "Artifact file")->required()->check(CLI::ExistingFile);
+
+  auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
+
+  auto* report = app.add_subcommand("report", "Write OUTDIR/report.md and the plots of every stage that ran");
+  report->add_option("outdir", report_dir, "A scene's output directory")->required()->check(CLI::ExistingDirectory);
+  report->add_flag("--no-plots", no_plots, "Markdown only");
+
+  auto* sweep = app.add_subcommand("sweep", "Expand a parameter grid into scenes and run them (MPI: across ranks)");
+  sweep->add_option("sweep", sweep_file, "Sweep file (YAML: base, output_dir, grid)")->required()->check(CLI::ExistingFile);
+  sweep->add_flag("--force", force, "Ignore the cache");
+  sweep->add_flag("--dry-run", dry_run, "Write the scenes and say what would run");
+
+  int code = 0;
+  try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      code = app.exit(e);
+      if (code != 0) code = 2;
+      throw 0;
+    }
+    log::set_level(quiet ? log::Level::warn : verbose ? log::Level::debug : log::Level::info);
+    RunOptions options;
+    options.only = only;
+    options.from = from;
+    options.force = force;
+    options.dry_run = dry_run;
+
+    if (*run) {
+      code = run_scene(scene, out, options, !no_report);
+    } else if (*validate) {
+      Plan plan = load_plan(scene);
+      std::cout << scene << ": ok — scene '" << plan.header.name << "', stages:";
+      for (const auto& s : plan.header.stages) std::cout << " " << s;
+      std::cout << "; artifacts in " << plan.output_dir.string() << "\n";
+      if (print_resolved) std::cout << plan.resolved_scene_yaml << "\n";
+    } else if (*info) {
+      std::cout << describe_artifact(artifact);
+    } else if (*stages) {
+      for (const auto& s : make_available_stages()) {
+        std::cout << s->name() << "  -> " << s->artifact() << ".h5\n    " << s->description() << "\n";
+        auto ins = s->inputs();
+        auto opt = s->optional_inputs();
+        if (!ins.empty() || !opt.empty()) {
+          std::cout << "    reads:";
+          for (const auto& i : ins) std::cout << " " << i << ".h5";
+          for (const auto& i : opt) std::cout << " [" << i << ".h5]";
+          std::cout << "\n";
+        }
+        auto eff = s->effects();
+        if (!eff.empty()) {
+          std::cout << "    effects:";
+          for (const auto& e : eff) std::cout << " " << e;
+          std::cout << "\n";
+        }
+      }
+    } else if (*report) {
+      auto result = write_report(report_dir, !no_plots);
+      std::cout << "wrote " << result.markdown.string() << " with " << result.plots.size() << " plots\n";
+      for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
+    } else if (*sweep) {
+      std::vector<SweepPoint> points = expand_sweep(sweep_file);
+      if (rank == 0) std::cout << sweep_file << ": " << points.size() << " scenes, " << world << " rank(s)\n";
+      int failures = 0;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (static_cast<int>(i % static_cast<std::size_t>(world)) != rank) continue;
+        try {
+          Plan plan = load_plan(points[i].scene_file);
+          auto outcomes = run_plan(plan, options);
+          print_outcomes(plan, outcomes);
+        } catch (const std::exception& e) {
+          std::cerr << "error: " << points[i].scene_file << ": " << e.what() << "\n";
+          ++failures;
+        }
+      }
+#if TIDALFRAG_WITH_MPI
+      int total = 0;
+      MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+      failures = total;
+#endif
+      code = failures ? 1 : 0;
+    }
+  } catch (int) {
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    code = 2;
+  } catch (const UnitError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    code = 2;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    code = 2;
+  } catch (const ArtifactError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    code = 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    code = 1;
+  }
+#if TIDALFRAG_WITH_MPI
+  MPI_Finalize();
+#endif
+  return code;
+}

@@ -1,0 +1,108 @@
+#include "pipeline/plan.hpp"
+
+#include <algorithm>
+
+#include "core/hash.hpp"
+#include "core/version.hpp"
+#include "pipeline/registry.hpp"
+
+namespace tidalfrag::pipeline {
+
+PlannedStage* Plan::find(const std::string& name) {
+  for (auto& s : stages)
+    if (s.stage->name() == name) return &s;
+  return nullptr;
+}
+
+const PlannedStage* Plan::find(const std::string& name) const {
+  for (const auto& s : stages)
+    if (s.stage->name() == name) return &s;
+  return nullptr;
+}
+
+std::filesystem::path Plan::artifact_path(const std::string& artifact) const {
+  return output_dir / (artifact + ".h5");
+}
+
+namespace {
+// The resolved sections one stage reads, as YAML text (stable: yaml-cpp keeps
+// insertion order, which is the order the stage reads its keys).
+std::string sections_yaml(const YAML::Node& resolved, const std::vector<std::string>& sections) {
+  YAML::Node subset(YAML::NodeType::Map);
+  for (const auto& key : sections) {
+    YAML::Node v = resolved[key];
+    if (v.IsDefined()) subset[key] = v;
+  }
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << subset;
+  return out.c_str();
+}
+}  // namespace
+
+Plan load_plan(const std::string& scene_file, const std::string& output_override) {
+  return load_plan(scene_file, output_override, make_available_stages());
+}
+
+Plan load_plan(const std::string& scene_file, const std::string& output_override,
+               std::vector<std::unique_ptr<Stage>> available) {
+  Plan plan;
+  plan.scene_file = scene_file;
+  ConfigNode root = ConfigNode::load_file(scene_file);
+  plan.header = read_scene_header(root, all_stage_names());
+  if (!output_override.empty()) plan.header.output_dir = output_override;
+  plan.output_dir = plan.header.output_dir;
+
+  for (const auto& name : plan.header.stages) {
+    bool built = std::any_of(available.begin(), available.end(),
+                             [&](const auto& s) { return s->name() == name; });
+    if (!built) root.fail("stages", "stage '" + name + "' is not available in this build");
+  }
+  for (auto& stage : available) {
+    const std::string name = stage->name();
+    bool selected = std::find(plan.header.stages.begin(), plan.header.stages.end(), name) !=
+                    plan.header.stages.end();
+    bool section_present = false;
+    for (const auto& key : stage->sections())
+      if (key == name && root.has(key)) section_present = true;
+    if (!selected && !section_present) continue;
+    stage->configure(root, plan.header);
+    PlannedStage planned;
+    planned.selected = selected;
+    planned.stage = std::move(stage);
+    plan.stages.push_back(std::move(planned));
+  }
+  root.check_all_used();
+
+  // Every shared section is part of every stage's config (star and orbit set the flux,
+  // the tide and the fragments' orbits); each stage adds its own sections.
+  const YAML::Node resolved = root.resolved();
+  for (auto& planned : plan.stages) {
+    std::vector<std::string> keys = {"star", "orbit", "seed"};
+    for (const auto& s : planned.stage->sections()) keys.push_back(s);
+    planned.config_yaml = sections_yaml(resolved, keys);
+    planned.config_hash = content_hash(planned.config_yaml);
+    for (const auto& input : planned.stage->inputs()) planned.inputs.push_back(input);
+    for (const auto& input : planned.stage->optional_inputs()) {
+      // An optional input is used when the scene runs the stage that writes it.
+      std::string producer = producer_of(input);
+      const PlannedStage* p = plan.find(producer);
+      if (p && p->selected) planned.inputs.push_back(input);
+    }
+  }
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << resolved;
+  plan.resolved_scene_yaml = out.c_str();
+  return plan;
+}
+
+std::string artifact_hash(const PlannedStage& stage, const std::map<std::string, std::string>& input_hashes) {
+  std::string text = "stage=" + stage.stage->name() + "\nschema=" + stage.stage->schema_name() + "/" +
+                     std::to_string(stage.stage->schema_version()) + "\ncode=" + kSoftwareVersion + "+" +
+                     kGitCommit + "\nconfig=" + stage.config_hash + "\n";
+  for (const auto& [name, hash] : input_hashes) text += "input:" + name + "=" + hash + "\n";
+  return content_hash(text);
+}
+
+}  // namespace tidalfrag::pipeline

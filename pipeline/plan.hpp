@@ -1,0 +1,47 @@
+#pragma once
+// A loaded, validated scene: its header, its configured stages in dependency order,
+// and for each stage the hash that decides whether its artifact can be reused.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/scene.hpp"
+#include "core/stage.hpp"
+
+namespace tidalfrag::pipeline {
+
+struct PlannedStage {
+  std::unique_ptr<Stage> stage;
+  bool selected = false;               // named in the scene's `stages:`
+  std::string config_yaml;             // resolved sections the stage reads
+  std::string config_hash;
+  std::vector<std::string> inputs;     // artifacts it reads in this scene (required + optional present)
+};
+
+struct Plan {
+  std::string scene_file;
+  SceneHeader header;
+  std::string resolved_scene_yaml;
+  std::filesystem::path output_dir;
+  std::vector<PlannedStage> stages;    // every configured stage, dependency order
+
+  PlannedStage* find(const std::string& name);
+  const PlannedStage* find(const std::string& name) const;
+  std::filesystem::path artifact_path(const std::string& artifact) const;
+};
+
+// Loads and validates a scene (every stage whose section is present is configured,
+// unknown keys anywhere are errors). `output_override` replaces output_dir.
+Plan load_plan(const std::string& scene_file, const std::string& output_override = "");
+// The same with an explicit set of stages (tests use stand-in stages).
+Plan load_plan(const std::string& scene_file, const std::string& output_override,
+               std::vector<std::unique_ptr<Stage>> available);
+
+// The hash stored in an artifact: stage name, schema, resolved config, the hashes
+// of its inputs and the code version (DESIGN.md "Stage contract").
+std::string artifact_hash(const PlannedStage& stage, const std::map<std::string, std::string>& input_hashes);
+
+}  // namespace tidalfrag::pipeline

@@ -1,0 +1,189 @@
+#include "pipeline/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <sstream>
+
+#include "core/artifact.hpp"
+#include "core/constants.hpp"
+
+namespace tidalfrag::pipeline {
+
+namespace {
+
+std::string fmt(double v, const char* spec = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, v);
+  return buf;
+}
+
+bool is_dataset(const ArtifactReader& r, const std::string& name) {
+  try {
+    r.shape(name);
+    return true;
+  } catch (const ArtifactError&) {
+    return false;
+  }
+}
+
+void walk(const ArtifactReader& r, const std::string& group, std::ostringstream& out) {
+  for (const auto& child : r.list(group)) {
+    std::string name = group == "/" ? child : group + "/" + child;
+    if (!is_dataset(r, name)) {
+      out << "  " << name << "/\n";
+      walk(r, name, out);
+      continue;
+    }
+    auto shape = r.shape(name);
+    std::string dims;
+    for (auto d : shape) dims += (dims.empty() ? "" : " x ") + std::to_string(d);
+    if (dims.empty()) dims = "scalar";
+    std::string units = r.has_attribute(name, "units") ? r.attribute(name, "units") : "?";
+    out << "  " << name << "  [" << dims << "]  " << units;
+    std::size_t count = 1;
+    for (auto d : shape) count *= d;
+    if (count <= 6) {
+      try {
+        auto values = r.read_doubles(name);
+        out << "  =";
+        for (double v : values) out << " " << fmt(v);
+      } catch (const ArtifactError&) {
+        try {
+          auto strings = r.read_strings(name);
+          out << "  =";
+          for (const auto& s : strings) out << " " << s;
+        } catch (const ArtifactError&) {
+        }
+      }
+    }
+    out << "\n";
+  }
+}
+
+std::vector<double> maybe(const ArtifactReader& r, const std::string& name) {
+  return r.has(name) ? r.read_doubles(name) : std::vector<double>{};
+}
+
+std::string dem_summary(const ArtifactReader& r) {
+  std::ostringstream out;
+  auto mass = maybe(r, "fragments/mass");
+  auto ca = maybe(r, "fragments/c_over_a");
+  auto esc = maybe(r, "fragments/escaping");
+  auto period = maybe(r, "fragments/effective_spin_period");
+  double total = 0;
+  for (double m : mass) total += m;
+  std::size_t big = 0, escaping = 0, elongated = 0;
+  double ca_min = 1, ca_max = 0;
+  for (std::size_t i = 0; i < mass.size(); ++i) {
+    if (mass[i] < 1e6) continue;
+    ++big;
+    if (i < esc.size() && esc[i] > 0.5) ++escaping;
+    if (i < ca.size()) {
+      ca_min = std::min(ca_min, ca[i]);
+      ca_max = std::max(ca_max, ca[i]);
+      if (ca[i] < 0.3) ++elongated;
+    }
+  }
+  out << "fragments: " << mass.size() << " in all, " << big << " with mass >= 1e6 kg";
+  if (big) out << " (" << escaping << " escaping, " << elongated << " with c/a < 0.3, c/a " << fmt(ca_min, "%.2f")
+               << " .. " << fmt(ca_max, "%.2f") << ")";
+  out << "\n";
+  if (!mass.empty() && total > 0) out << "largest fragment: " << fmt(100 * mass[0] / total, "%.1f") << "% of the mass";
+  if (!period.empty() && std::isfinite(period[0])) out << ", spin period " << fmt(period[0] / 3600, "%.1f") << " h";
+  out << "\n";
+  return out.str();
+}
+
+std::string thermal_summary(const ArtifactReader& r) {
+  std::ostringstream out;
+  for (const std::string phase : {"formation", "passage"}) {
+    if (!r.has(phase)) continue;
+    for (const auto& run : r.list(phase)) {
+      std::string g = phase + "/" + run;
+      if (!r.has(g + "/species_names")) continue;
+      auto names = r.read_strings(g + "/species_names");
+      auto deepest = maybe(r, g + "/deepest_front_depth");
+      auto obs = maybe(r, g + "/observation_front_depth");
+      out << phase << " " << run;
+      if (r.has(g + "/peak_surface_temperature"))
+        out << ": peak surface " << fmt(r.read_doubles(g + "/peak_surface_temperature")[0], "%.0f") << " K";
+      out << "; deepest fronts:";
+      for (std::size_t i = 0; i < names.size() && i < deepest.size(); ++i)
+        out << " " << names[i] << " " << fmt(deepest[i], "%.3g") << " m";
+      if (!obs.empty()) {
+        out << "; during observation:";
+        for (std::size_t i = 0; i < names.size() && i < obs.size(); ++i)
+          out << " " << names[i] << " " << fmt(obs[i], "%.3g") << " m";
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string drift_summary(const ArtifactReader& r) {
+  std::ostringstream out;
+  for (const std::string name : {"final_speed", "terminal_speed_drag", "terminal_speed_alfven"}) {
+    for (const std::string prefix : {"", "bodies/", "summary/"}) {
+      auto v = maybe(r, prefix + name);
+      if (v.empty()) continue;
+      out << name << ":";
+      for (std::size_t i = 0; i < std::min<std::size_t>(v.size(), 5); ++i) out << " " << fmt(v[i] / 1e3, "%.3g") << " km/s";
+      if (v.size() > 5) out << " ...";
+      out << "\n";
+      break;
+    }
+  }
+  return out.str();
+}
+
+std::string outgassing_summary(const ArtifactReader& r) {
+  std::ostringstream out;
+  for (const std::string name : {"verdict", "summary/verdict"})
+    if (r.has(name)) {
+      for (const auto& s : r.read_strings(name)) out << "outgassing: " << s << "\n";
+      break;
+    }
+  if (r.has_attribute("/", "verdict")) out << "outgassing: " << r.attribute("/", "verdict") << "\n";
+  return out.str();
+}
+
+}  // namespace
+
+std::string describe_artifact(const std::filesystem::path& path) {
+  ArtifactReader r(path);
+  std::ostringstream out;
+  out << path.string() << "\n";
+  for (const std::string key : {"schema_name", "schema_version", "software_name", "software_version", "git_commit",
+                                "created", "config_hash", "input_hashes", "artifact_hash"})
+    if (r.has_attribute("/", key)) out << "  " << key << ": " << r.attribute("/", key) << "\n";
+  std::string phys = physics_summary(path);
+  if (!phys.empty()) {
+    out << "summary:\n";
+    std::istringstream lines(phys);
+    for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
+  }
+  out << "datasets:\n";
+  walk(r, "/", out);
+  return out.str();
+}
+
+std::string physics_summary(const std::filesystem::path& path) {
+  ArtifactReader r(path);
+  std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
+  try {
+    if (schema == "tidalfrag.dem") return dem_summary(r);
+    if (schema == "tidalfrag.thermal") return thermal_summary(r);
+    if (schema == "tidalfrag.drift") return drift_summary(r);
+    if (schema == "tidalfrag.outgassing") return outgassing_summary(r);
+    if (schema == "tidalfrag.aggregate" && r.has("particles/radius"))
+      return "aggregate of " + std::to_string(r.shape("particles/radius")[0]) + " particles\n";
+  } catch (const ArtifactError& e) {
+    return std::string("(summary unavailable: ") + e.what() + ")\n";
+  }
+  return "";
+}
+
+}  // namespace tidalfrag::pipeline

@@ -1,0 +1,229 @@
+// Stage registry, dependency order and the artifact cache, with stand-in stages so
+// the logic is tested apart from the physics.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "core/artifact.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/runner.hpp"
+
+using namespace tidalfrag;
+using namespace tidalfrag::pipeline;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::map<std::string, int>& run_counts() {
+  static std::map<std::string, int> counts;
+  return counts;
+}
+
+// A stage that records its runs and writes one number derived from its config.
+class CountingStage : public Stage {
+ public:
+  CountingStage(std::string name, std::string artifact, std::vector<std::string> inputs,
+                std::vector<std::string> optional = {})
+      : name_(std::move(name)), artifact_(std::move(artifact)), inputs_(std::move(inputs)),
+        optional_(std::move(optional)) {}
+  std::string name() const override { return name_; }
+  std::string description() const override { return "stand-in"; }
+  std::string artifact() const override { return artifact_; }
+  std::vector<std::string> inputs() const override { return inputs_; }
+  std::vector<std::string> optional_inputs() const override { return optional_; }
+  std::vector<std::string> sections() const override { return {name_}; }
+  void configure(ConfigNode& root, const SceneHeader&) override {
+    value_ = root.child(name_).quantity("value", dim::dimensionless, 1.0);
+  }
+  void run(const StageContext& context, ArtifactWriter& out) override {
+    for (const auto& in : inputs_)
+      if (!context.inputs.count(in)) throw std::runtime_error("input missing");
+    ++run_counts()[name_];
+    out.write("value", std::vector<double>{value_}, "1");
+  }
+
+ private:
+  std::string name_, artifact_;
+  std::vector<std::string> inputs_, optional_;
+  double value_ = 0;
+};
+
+std::vector<std::unique_ptr<Stage>> stand_ins() {
+  std::vector<std::unique_ptr<Stage>> s;
+  s.push_back(std::make_unique<CountingStage>("aggregate", "aggregate", std::vector<std::string>{}));
+  s.push_back(std::make_unique<CountingStage>("flyby", "dem", std::vector<std::string>{"aggregate"}));
+  s.push_back(std::make_unique<CountingStage>("thermal", "thermal", std::vector<std::string>{},
+                                              std::vector<std::string>{"dem"}));
+  s.push_back(std::make_unique<CountingStage>("drift", "drift", std::vector<std::string>{},
+                                              std::vector<std::string>{"dem"}));
+  return s;
+}
+
+struct Scene {
+  fs::path dir;
+  fs::path file;
+  explicit Scene(const std::string& tag) {
+    dir = fs::temp_directory_path() / ("tidalfrag_cache_" + tag + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    file = dir / "scene.yaml";
+  }
+  void write(double thermal_value, const std::string& stages = "[aggregate, flyby, thermal, drift]") {
+    std::ofstream out(file);
+    out << "stages: " << stages << "\n"
+        << "output_dir: " << (dir / "out").string() << "\n"
+        << "star: {mass: 0.5 M_sun}\norbit: {periastron_distance: 3.5e8 m}\n"
+        << "aggregate: {value: 1}\nflyby: {value: 2}\nthermal: {value: " << thermal_value << "}\n"
+        << "drift: {value: 4}\n";
+  }
+  std::vector<StageOutcome> run(const RunOptions& options = {}) {
+    Plan plan = load_plan(file.string(), "", stand_ins());
+    return run_plan(plan, options);
+  }
+};
+
+std::map<std::string, std::string> statuses(const std::vector<StageOutcome>& o) {
+  std::map<std::string, std::string> m;
+  for (const auto& x : o) m[x.stage] = x.status;
+  return m;
+}
+
+}  // namespace
+
+TEST(Cache, UnchangedSceneRecomputesNothing) {
+  Scene scene("unchanged");
+  scene.write(3);
+  run_counts().clear();
+  auto first = scene.run();
+  EXPECT_EQ(run_counts()["aggregate"], 1);
+  EXPECT_EQ(run_counts()["drift"], 1);
+  auto mtime = fs::last_write_time(scene.dir / "out" / "dem.h5");
+  auto second = scene.run();
+  for (const auto& [stage, status] : statuses(second)) EXPECT_EQ(status, "reused") << stage;
+  EXPECT_EQ(run_counts()["aggregate"], 1);
+  EXPECT_EQ(fs::last_write_time(scene.dir / "out" / "dem.h5"), mtime);
+}
+
+TEST(Cache, ChangingAThermalParameterRerunsOnlyThermal) {
+  Scene scene("thermal");
+  scene.write(3);
+  run_counts().clear();
+  scene.run();
+  scene.write(3.5);
+  auto s = statuses(scene.run());
+  EXPECT_EQ(s["aggregate"], "reused");
+  EXPECT_EQ(s["flyby"], "reused");
+  EXPECT_EQ(s["thermal"], "ran");
+  EXPECT_EQ(s["drift"], "reused");  // drift reads dem, not thermal
+  EXPECT_EQ(run_counts()["thermal"], 2);
+  EXPECT_EQ(run_counts()["flyby"], 1);
+  ArtifactReader r(scene.dir / "out" / "thermal.h5");
+  EXPECT_EQ(r.read_doubles("value")[0], 3.5);
+}
+
+TEST(Cache, UpstreamChangeRerunsDownstream) {
+  Scene scene("upstream");
+  scene.write(3);
+  scene.run();
+  std::string text;
+  {
+    std::ifstream in(scene.file);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("flyby: {value: 2}"), 17, "flyby: {value: 9}");
+  std::ofstream(scene.file) << text;
+  auto s = statuses(scene.run());
+  EXPECT_EQ(s["aggregate"], "reused");
+  EXPECT_EQ(s["flyby"], "ran");
+  EXPECT_EQ(s["thermal"], "ran");
+  EXPECT_EQ(s["drift"], "ran");
+}
+
+TEST(Cache, OnlyWithMissingInputNamesIt) {
+  Scene scene("missing");
+  scene.write(3);
+  RunOptions only;
+  only.only = "flyby";
+  try {
+    scene.run(only);
+    FAIL() << "expected a UsageError";
+  } catch (const UsageError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("aggregate.h5"), std::string::npos) << m;
+    EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  }
+  only.only = "thermal";
+  EXPECT_THROW(scene.run(only), UsageError);  // needs dem.h5
+}
+
+TEST(Cache, OnlyWithStaleInputSaysSo) {
+  Scene scene("stale");
+  scene.write(3);
+  scene.run();
+  std::string text;
+  {
+    std::ifstream in(scene.file);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("aggregate: {value: 1}"), 21, "aggregate: {value: 5}");
+  std::ofstream(scene.file) << text;
+  RunOptions only;
+  only.only = "flyby";
+  try {
+    scene.run(only);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("stale"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("--from aggregate"), std::string::npos);
+  }
+}
+
+TEST(Cache, OnlyAndFromAndForce) {
+  Scene scene("only");
+  scene.write(3);
+  run_counts().clear();
+  scene.run();
+  RunOptions only;
+  only.only = "thermal";
+  auto s = statuses(scene.run(only));
+  EXPECT_EQ(s["thermal"], "ran");
+  EXPECT_EQ(s["flyby"], "skipped");
+  RunOptions from;
+  from.from = "flyby";
+  s = statuses(scene.run(from));
+  EXPECT_EQ(s["aggregate"], "skipped");
+  EXPECT_EQ(s["flyby"], "ran");
+  EXPECT_EQ(s["thermal"], "ran");
+  RunOptions force;
+  force.force = true;
+  s = statuses(scene.run(force));
+  for (const auto& [stage, status] : s) EXPECT_EQ(status, "ran") << stage;
+  RunOptions bad;
+  bad.only = "outgassing";
+  EXPECT_THROW(scene.run(bad), UsageError);
+}
+
+TEST(Cache, InterruptedWriteLeavesNothingTrusted) {
+  Scene scene("interrupted");
+  scene.write(3);
+  scene.run();
+  // A crashed run leaves only a temporary file; the cache ignores it.
+  fs::path stray = scene.dir / "out" / "thermal.h5.tmp-99999";
+  std::ofstream(stray) << "partial";
+  fs::remove(scene.dir / "out" / "thermal.h5");
+  auto s = statuses(scene.run());
+  EXPECT_EQ(s["thermal"], "ran");
+  EXPECT_TRUE(fs::exists(scene.dir / "out" / "thermal.h5"));
+}
+
+TEST(Cache, ValidationCatchesTyposInEveryStageSection) {
+  Scene scene("typo");
+  scene.write(3, "[aggregate]");
+  {
+    std::ofstream out(scene.file, std::ios::app);
+    out << "drift_extra: 1\n";
+  }
+  EXPECT_THROW(load_plan(scene.file.string(), "", stand_ins()), ConfigError);
+}
