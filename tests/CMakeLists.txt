@@ -11,9 +11,11 @@ function(tidalfrag_test)
   target_compile_definitions(${T_NAME} PRIVATE
     TIDALFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TIDALFRAG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # Several labels must reach the generated test file as one list argument.
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

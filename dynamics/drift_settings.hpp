@@ -1,0 +1,71 @@
+#pragma once
+// The `drift:` scene section, validated and in SI (documented key by key in
+// docs/scene_dynamics.md).
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "dynamics/drift_integrator.hpp"
+#include "dynamics/drift_physics.hpp"
+#include "dynamics/ism_history.hpp"
+
+namespace tidalfrag::dynamics {
+
+// Which fragments of dem.h5 a dynamics stage analyses.
+struct FragmentSelection {
+  bool escaping_only = true;
+  double minimum_mass = 1e6;  // kg (the paper's statistics use fragments >= 1e6 kg)
+};
+
+struct PopulationSettings {
+  long long count = 0;           // 0: no population run
+  double age = 0.0;              // s
+  double minimum_size = 1.0;     // c, m
+  double maximum_size = 1e3;     // c, m
+  double size_index = 3.5;       // dN/dc ~ c^-q
+  double minimum_aspect = 0.1;   // c/a
+  double maximum_aspect = 1.0;
+  double density = 1000.0;       // kg/m^3
+  double initial_speed = 0.0;    // m/s
+  double reference_speed = 1e4;  // 'Oumuamua's speed relative to the LSR, m/s
+  int size_bins = 12;
+};
+
+struct DriftSettings {
+  DriftEffects effects;
+  StellarHeating heating;
+  double drag_coefficient = 1.0;
+  double age = 0.0;
+  double initial_speed = 0.0;
+  double terminal_tolerance = 1e-2;
+  int output_points = 201;
+
+  bool body_from_dem = false;
+  FragmentSelection fragments;
+  bool initial_speed_from_dem = true;  // v_infinity of each fragment
+  double semi_major_axis = 100.0, intermediate_axis = 10.0, semi_minor_axis = 10.0;
+  double density = 1000.0;
+  double spin_period = 8.0 * 3600.0;
+
+  HistoryKind history = HistoryKind::averaged;
+  double cycle_time = 0.0;
+  std::vector<IsmPhase> phases;
+
+  double inclination = 1.5707963267948966;  // theta between spin axis and field
+  double damping_constant = 17.0;           // Harris C_d
+
+  IntegratorSettings integrator;
+  PopulationSettings population;
+};
+
+// Known drift effects, for `effects:`.
+const std::vector<std::string>& drift_effect_names();
+// The paper's three ISM phases (warm, cold neutral, molecular cloud).
+std::vector<IsmPhase> default_ism_phases();
+
+// Reads `drift` from the scene root (errors point at the offending key).
+DriftSettings read_drift_settings(ConfigNode section);
+// Reads a `fragments:` selection node (shared with the outgassing stage).
+FragmentSelection read_fragment_selection(ConfigNode node, bool default_escaping_only);
+
+}  // namespace tidalfrag::dynamics

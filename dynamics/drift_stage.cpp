@@ -1,0 +1,253 @@
+#include "dynamics/drift_stage.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+#include "core/log.hpp"
+#include "dynamics/drift_integrator.hpp"
+#include "dynamics/drift_settings.hpp"
+#include "dynamics/fragment_table.hpp"
+#include "dynamics/gsl_handles.hpp"
+#include "dynamics/population.hpp"
+#include "dynamics/spin_timescales.hpp"
+
+namespace tidalfrag::dynamics {
+
+namespace {
+
+using Ints = std::vector<std::int64_t>;
+
+class DriftStage final : public Stage {
+ public:
+  std::string name() const override { return "drift"; }
+  std::string description() const override {
+    return "ISO drift to terminal speed (heating, gas drag, Alfven wing), spin time scales, population";
+  }
+  std::string artifact() const override { return "drift"; }
+  std::vector<std::string> optional_inputs() const override { return {"dem"}; }
+  std::vector<std::string> sections() const override { return {"drift"}; }
+  std::vector<std::string> effects() const override { return drift_effect_names(); }
+
+  void configure(ConfigNode& root, const SceneHeader& scene) override {
+    settings_ = read_drift_settings(root.child("drift"));
+    seed_ = static_cast<unsigned long>(scene.seed);
+  }
+
+  void run(const StageContext& context, ArtifactWriter& out) override;
+
+ private:
+  DriftSettings settings_;
+  unsigned long seed_ = 1;
+};
+
+std::vector<FragmentRow> bodies_to_run(const DriftSettings& s, const StageContext& ctx) {
+  if (s.body_from_dem) {
+    const auto it = ctx.inputs.find("dem");
+    if (it == ctx.inputs.end())
+      throw std::runtime_error(
+          "drift: body.source is 'dem' but no dem artifact is available; run the flyby stage "
+          "first or set drift.body.source: scene");
+    auto rows = read_fragments(it->second, s.fragments);
+    if (!s.initial_speed_from_dem)
+      for (auto& r : rows) r.v_infinity = s.initial_speed;
+    return rows;
+  }
+  FragmentRow r;
+  r.a = s.semi_major_axis;
+  r.b = s.intermediate_axis;
+  r.c = s.semi_minor_axis;
+  r.density = s.density;
+  r.v_infinity = s.initial_speed;
+  r.spin_period = s.spin_period;
+  return {r};
+}
+
+void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
+  const DriftSettings& s = settings_;
+  GslErrorsAsStatus gsl_guard;
+  const auto bodies = bodies_to_run(s, context);
+  const auto times = uniform_times(s.age, s.output_points);
+  const std::size_t nb = bodies.size(), np = s.phases.size(), nt = times.size();
+  const auto rng = make_rng(seed_, 1u << 20);  // history stream of the body runs
+
+  Ints index;
+  std::vector<double> a, b, c, rho, mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris,
+      spin_down;
+  Matrix speed{std::vector<double>(nb * nt), nb, nt};
+  Matrix vdrag_phase{std::vector<double>(nb * np), nb, np};
+  Matrix valf_phase{std::vector<double>(nb * np), nb, np};
+  Matrix spin_phase{std::vector<double>(nb * np), nb, np};
+  std::vector<PhaseSegment> history_of_first;
+  long long total_steps = 0;
+
+  ProgressReporter progress("drift", 10.0);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const auto& f = bodies[i];
+    DriftProblem pb;
+    // The drift ODE uses a prolate body of semi-axes a, c (the paper's M = pi rho a c^2).
+    pb.body = {f.a, f.c, f.density};
+    pb.heating = s.heating;
+    pb.effects = s.effects;
+    pb.drag_coefficient = s.drag_coefficient;
+    pb.phases = s.phases;
+    pb.initial_speed = f.v_infinity;
+    pb.age = s.age;
+    std::ostringstream where;
+    where << (f.index < 0 ? std::string("drift.body") : "dem fragment " + std::to_string(f.index));
+    try {
+      validate(pb.body, where.str());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(e.what());
+    }
+    pb.history = build_history(s.history, s.phases, s.age, s.cycle_time, rng.get());
+    if (i == 0) history_of_first = pb.history;
+    const auto res = integrate_drift(pb, s.integrator, times, s.terminal_tolerance);
+    total_steps += res.steps;
+
+    index.push_back(f.index);
+    a.push_back(f.a);
+    b.push_back(f.b);
+    c.push_back(f.c);
+    rho.push_back(f.density);
+    mass.push_back(pb.body.mass());
+    v0.push_back(f.v_infinity);
+    vfin.push_back(res.final_speed);
+    vterm.push_back(res.reference_terminal_speed);
+    ttterm.push_back(res.time_to_terminal);
+    for (std::size_t k = 0; k < nt; ++k) speed.data[i * nt + k] = res.speed[k];
+
+    // Closed forms per mechanism, in the residence-averaged medium and per phase,
+    // whether or not the effect is switched on in the integration.
+    const DriftEffects all{true, true, true};
+    const auto mean = averaged_coefficients(pb.body, s.phases, s.drag_coefficient, all);
+    const double g = s.heating.energy_gain_rate();
+    vdrag.push_back(combined_terminal_speed({mean.drag, 0.0}, g));
+    valf.push_back(combined_terminal_speed({0.0, mean.alfven}, g));
+    double spin_rate = 0.0;  // residence-weighted 1/tau_omega
+    for (std::size_t p = 0; p < np; ++p) {
+      const auto& ph = s.phases[p];
+      vdrag_phase.data[i * np + p] =
+          ph.number_density > 0 ? gas_drag_terminal_speed(pb.body, ph.number_density,
+                                                          s.drag_coefficient, s.heating)
+                                : std::numeric_limits<double>::infinity();
+      valf_phase.data[i * np + p] =
+          ph.magnetic_field > 0
+              ? alfven_terminal_speed(pb.body, ph.magnetic_field, ph.alfven_speed, s.heating)
+              : std::numeric_limits<double>::infinity();
+      const double tau = alfven_spin_down_time(pb.body, ph.magnetic_field, ph.alfven_speed,
+                                               s.inclination);
+      spin_phase.data[i * np + p] = tau;
+      if (std::isfinite(tau)) spin_rate += ph.residence_fraction / tau;
+    }
+    spin_down.push_back(spin_rate > 0 ? 1.0 / spin_rate : std::numeric_limits<double>::infinity());
+    period.push_back(f.spin_period);
+    harris.push_back(f.spin_period > 0 && std::isfinite(f.spin_period)
+                         ? harris_damping_time(f.spin_period, f.a, f.b, f.c, s.damping_constant)
+                         : std::numeric_limits<double>::infinity());
+    std::ostringstream detail;
+    detail << i + 1 << "/" << nb << " bodies, v_final = " << res.final_speed / 1e3 << " km/s";
+    progress.update(static_cast<double>(i + 1) / nb, detail.str());
+  }
+  progress.finish();
+
+  std::string effects;
+  for (const auto& [on, n] : {std::pair{s.effects.galactic_heating, "galactic_heating"},
+                              std::pair{s.effects.gas_drag, "gas_drag"},
+                              std::pair{s.effects.alfven_wing, "alfven_wing"}})
+    if (on) effects += (effects.empty() ? "" : ",") + std::string(n);
+  out.set_attribute("/", "effects", effects);
+  out.set_attribute("/", "ism_history", to_string(s.history));
+  out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
+  out.set_attribute("/", "stepper", s.integrator.stepper);
+  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(total_steps));
+  out.write_scalar("age", s.age, "s", "time integrated since ejection");
+  out.write_scalar("stellar_dispersion_speed", s.heating.dispersion_speed, "m/s", "v_d0");
+  out.write_scalar("heating_time", s.heating.heating_time, "s", "tau_d0");
+  out.write_scalar("stellar_dispersion_at_age", s.heating.dispersion_at(s.age), "m/s",
+                   "v_d(age) = v_d0 (age/tau_d0)^(1/2)");
+  out.write_scalar("terminal_tolerance", s.terminal_tolerance, "1",
+                   "band |v/v_term - 1| that defines reaching terminal speed");
+
+  std::vector<std::string> names;
+  std::vector<double> n_ism, B, vA, frac;
+  for (const auto& p : s.phases) {
+    names.push_back(p.name);
+    n_ism.push_back(p.number_density);
+    B.push_back(p.magnetic_field);
+    vA.push_back(p.alfven_speed);
+    frac.push_back(p.residence_fraction);
+  }
+  out.write_strings("phases/name", names, "ISM phase names");
+  out.write("phases/number_density", n_ism, "m^-3");
+  out.write("phases/magnetic_field", B, "T");
+  out.write("phases/alfven_speed", vA, "m/s");
+  out.write("phases/residence_fraction", frac, "1");
+  if (!history_of_first.empty() && np > 0) {
+    std::vector<double> start, end;
+    Ints phase;
+    for (const auto& seg : history_of_first) {
+      start.push_back(seg.start);
+      end.push_back(seg.end);
+      phase.push_back(seg.phase);
+    }
+    out.write("history/start", start, "s", "segments of the first body's ISM history");
+    out.write("history/end", end, "s");
+    out.write("history/phase", phase, "1", "index into phases/, -1: averaged medium");
+    out.write("history/realised_fraction", realised_fractions(history_of_first, np), "1");
+  }
+
+  out.write("time", times, "s", "output times since ejection");
+  out.write_matrix("bodies/speed", speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
+  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
+  out.write("bodies/a", a, "m");
+  out.write("bodies/b", b, "m");
+  out.write("bodies/c", c, "m");
+  out.write("bodies/density", rho, "kg/m^3");
+  out.write("bodies/drift_mass", mass, "kg", "pi rho a c^2 (the paper's normalisation)");
+  out.write("bodies/initial_speed", v0, "m/s");
+  out.write("bodies/final_speed", vfin, "m/s");
+  out.write("bodies/terminal_speed", vterm, "m/s",
+            "combined terminal speed of the residence-averaged medium, active effects");
+  out.write("bodies/time_to_terminal", ttterm, "s",
+            "time after which |v/v_term - 1| stays within terminal_tolerance; NaN if never");
+  out.write("bodies/terminal_speed_gas_drag", vdrag, "m/s", "closed form, averaged medium");
+  out.write("bodies/terminal_speed_alfven", valf, "m/s", "closed form, averaged medium");
+  out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", vdrag_phase, "m/s");
+  out.write_matrix("bodies/terminal_speed_alfven_by_phase", valf_phase, "m/s");
+  out.write("bodies/spin_period", period, "s");
+  out.write("bodies/harris_damping_time", harris, "s", "Harris (1994) tumbling damping");
+  out.write("bodies/alfven_spin_down_time", spin_down, "s",
+            "residence-weighted Alfven-wing spin-down time tau_omega");
+  out.write_matrix("bodies/alfven_spin_down_time_by_phase", spin_phase, "s");
+
+  if (s.population.count > 0) {
+    const auto pop = run_population(s, seed_, context.threads);
+    out.write("population/c", pop.semi_minor_axis, "m");
+    out.write("population/a", pop.semi_major_axis, "m");
+    out.write("population/final_speed", pop.final_speed, "m/s");
+    out.write("population/terminal_speed", pop.terminal_speed, "m/s");
+    out.write("population/bin_edges", pop.bin_edges, "m", "logarithmic bins in c");
+    out.write("population/bin_median_speed", pop.bin_median, "m/s");
+    out.write("population/bin_p16_speed", pop.bin_p16, "m/s");
+    out.write("population/bin_p84_speed", pop.bin_p84, "m/s");
+    out.write("population/bin_count", pop.bin_count, "1");
+    out.write("population/bin_fraction_below_reference", pop.bin_fraction_below_reference, "1");
+    out.write_scalar("population/age", s.population.age, "s");
+    out.write_scalar("population/stellar_dispersion_at_age", pop.stellar_dispersion, "m/s");
+    out.write_scalar("population/reference_speed", s.population.reference_speed, "m/s",
+                     "'Oumuamua's speed relative to the LSR");
+  }
+  std::ostringstream msg;
+  msg << "drift: " << nb << " bodies, final speed of the first " << vfin.front() / 1e3
+      << " km/s (terminal " << vterm.front() / 1e3 << " km/s), " << total_steps << " steps";
+  log::info(msg.str());
+}
+
+}  // namespace
+
+std::unique_ptr<Stage> make_drift_stage() { return std::make_unique<DriftStage>(); }
+
+}  // namespace tidalfrag::dynamics

@@ -1,0 +1,45 @@
+#include "dynamics/fragment_table.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "core/artifact.hpp"
+
+namespace tidalfrag::dynamics {
+
+std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
+                                        const FragmentSelection& selection) {
+  ArtifactReader in(dem, "tidalfrag.dem");
+  const auto mass = in.read_doubles("fragments/mass");
+  const auto a = in.read_doubles("fragments/a");
+  const auto b = in.read_doubles("fragments/b");
+  const auto c = in.read_doubles("fragments/c");
+  const auto rho = in.read_doubles("fragments/bulk_density");
+  const auto vinf = in.read_doubles("fragments/v_infinity");
+  const auto esc = in.read_ints("fragments/escaping");
+  const auto period = in.read_doubles("fragments/effective_spin_period");
+  const std::size_t n = mass.size();
+  for (const auto* col : {&a, &b, &c, &rho, &vinf, &period})
+    if (col->size() != n)
+      throw ArtifactError(dem.string() + ": fragments/ columns differ in length (mass has " +
+                          std::to_string(n) + " rows)");
+  if (esc.size() != n)
+    throw ArtifactError(dem.string() + ": fragments/escaping has the wrong length");
+  std::vector<FragmentRow> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mass[i] < selection.minimum_mass) continue;
+    if (selection.escaping_only && esc[i] == 0) continue;
+    rows.push_back({static_cast<long long>(i), mass[i], a[i], b[i], c[i], rho[i], vinf[i],
+                    esc[i] != 0, period[i]});
+  }
+  if (rows.empty()) {
+    std::ostringstream m;
+    m << dem.string() << ": no fragment of " << n << " has mass >= " << selection.minimum_mass
+      << " kg" << (selection.escaping_only ? " and escapes" : "")
+      << "; lower fragments.minimum_mass or set fragments.selection: all";
+    throw std::runtime_error(m.str());
+  }
+  return rows;
+}
+
+}  // namespace tidalfrag::dynamics

@@ -1,0 +1,267 @@
+#include "dynamics/outgassing_stage.hpp"
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+#include "core/log.hpp"
+#include "dynamics/drift_settings.hpp"
+#include "dynamics/fragment_table.hpp"
+#include "dynamics/gsl_handles.hpp"
+#include "dynamics/outgassing_check.hpp"
+#include "dynamics/thermal_depths.hpp"
+
+namespace tidalfrag::dynamics {
+
+namespace {
+
+namespace c = tidalfrag::constants;
+using Ints = std::vector<std::int64_t>;
+
+struct OutgassingSettings {
+  OutgassingInputs nominal;  // body, physics and span; depths filled at run time
+  bool body_from_dem = false;
+  FragmentSelection fragments;
+  std::string species = "H2O";
+  std::optional<double> dry_depth, reached_depth;  // scene overrides of thermal.h5
+  bool span_given = false;
+  double observed_mass_loss = 1.2e6;  // kg, the paper's estimate for two months
+};
+
+OutgassingSettings read_outgassing_settings(ConfigNode o) {
+  OutgassingSettings s;
+  auto& in = s.nominal;
+  ConfigNode body = o.child("body");
+  s.body_from_dem = body.string("source", "scene", {"scene", "dem"}) == "dem";
+  in.a = body.quantity("semi_major_axis", dim::length, 100.0, Range::positive());
+  in.b = body.quantity("intermediate_axis", dim::length, 10.0, Range::positive());
+  in.c = body.quantity("semi_minor_axis", dim::length, 10.0, Range::positive());
+  if (in.b > in.a) body.fail("intermediate_axis", "exceeds semi_major_axis; allowed: a >= b >= c");
+  if (in.c > in.b) body.fail("semi_minor_axis", "exceeds intermediate_axis; allowed: a >= b >= c");
+  in.density = body.quantity("density", dim::density, 1000.0, Range::positive());
+  s.fragments = read_fragment_selection(o.child("fragments"), false);
+
+  ConfigNode sub = o.child("sublimation");
+  auto& p = in.sublimation;
+  p.albedo = sub.quantity("albedo", dim::dimensionless, 0.0, Range::half_open(0.0, 1.0));
+  p.emissivity = sub.quantity("emissivity", dim::dimensionless, 0.95, Range::closed(0.0, 1.0));
+  p.sublimation_temperature =
+      sub.quantity("sublimation_temperature", dim::temperature, 144.0, Range::positive());
+  p.enthalpy = sub.quantity("enthalpy", dim::molar_energy, 54000.0, Range::positive());
+  p.heat_capacity_ratio = sub.quantity("heat_capacity_ratio", dim::dimensionless, 1.33, Range::positive());
+  p.molar_mass = sub.quantity("molar_mass", dim::mass / Dimension(0, 0, 0, 0, 0, 1), 18.01528e-3,
+                              Range::positive());
+  p.flux_1AU = sub.quantity("flux_1AU", dim::flux, c::solar_constant_1AU, Range::positive());
+
+  ConfigNode thr = o.child("thrust");
+  in.thrust.acceleration_1AU =
+      thr.quantity("acceleration_1AU", dim::acceleration, 5e-6, Range::positive());
+  in.thrust.thermal_speed = thr.quantity("thermal_speed", dim::velocity, 300.0, Range::positive());
+  in.thrust.efficiency = thr.quantity("efficiency", dim::dimensionless, 1.0, Range::positive());
+  in.rate_area = area_choice_from_string(
+      thr.string("area", "projected", {"projected", "orientation_averaged", "surface"}));
+
+  ConfigNode pas = o.child("passage");
+  auto& sp = in.span;
+  sp.gravitational_parameter =
+      c::G * pas.quantity("star_mass", dim::mass, c::M_sun, Range::positive());
+  sp.perihelion_distance =
+      pas.quantity("perihelion_distance", dim::length, 0.2559116 * c::AU, Range::positive());
+  sp.eccentricity = pas.quantity("eccentricity", dim::dimensionless, 1.201134, Range::nonnegative());
+  s.span_given = pas.has("observation_start") || pas.has("observation_end");
+  sp.start = pas.quantity("observation_start", dim::time, 39.5 * c::day, Range::any());
+  sp.end = pas.quantity("observation_end", dim::time, 114.5 * c::day, Range::any());
+  if (sp.end <= sp.start) pas.fail("observation_end", "must be after observation_start");
+  sp.samples = static_cast<int>(pas.integer("samples", 151, 2, 1000000));
+
+  ConfigNode inv = o.child("inventory");
+  s.species = inv.string("species", "H2O");
+  in.ice_mass_fraction =
+      inv.quantity("ice_mass_fraction", dim::dimensionless, 0.5, Range::closed(0.0, 1.0));
+  in.inventory_area = area_choice_from_string(
+      inv.string("area", "surface", {"projected", "orientation_averaged", "surface"}));
+  if (inv.has("dry_depth"))
+    s.dry_depth = inv.quantity("dry_depth", dim::length, std::nullopt, Range::nonnegative());
+  if (inv.has("reached_depth"))
+    s.reached_depth = inv.quantity("reached_depth", dim::length, std::nullopt, Range::nonnegative());
+  s.observed_mass_loss =
+      inv.quantity("observed_mass_loss", dim::mass, 1.2e6, Range::positive());
+  return s;
+}
+
+class OutgassingStage final : public Stage {
+ public:
+  std::string name() const override { return "outgassing"; }
+  std::string description() const override {
+    return "H2O outgassing check: required vs sublimation-limited Q, ice inventory verdict";
+  }
+  std::string artifact() const override { return "outgassing"; }
+  std::vector<std::string> optional_inputs() const override { return {"thermal", "dem"}; }
+  std::vector<std::string> sections() const override { return {"outgassing"}; }
+
+  void configure(ConfigNode& root, const SceneHeader&) override {
+    settings_ = read_outgassing_settings(root.child("outgassing"));
+  }
+  void run(const StageContext& context, ArtifactWriter& out) override;
+
+ private:
+  OutgassingSettings settings_;
+};
+
+void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
+  const auto& s = settings_;
+  GslErrorsAsStatus gsl_guard;
+
+  std::optional<ThermalDepths> thermal;
+  if (const auto it = context.inputs.find("thermal"); it != context.inputs.end())
+    thermal = read_thermal_depths(it->second, s.species);
+
+  std::vector<FragmentRow> bodies;
+  if (s.body_from_dem) {
+    const auto it = context.inputs.find("dem");
+    if (it == context.inputs.end())
+      throw std::runtime_error(
+          "outgassing: body.source is 'dem' but no dem artifact is available; run the flyby "
+          "stage first or set outgassing.body.source: scene");
+    bodies = read_fragments(it->second, s.fragments);
+  } else {
+    FragmentRow r;
+    r.a = s.nominal.a;
+    r.b = s.nominal.b;
+    r.c = s.nominal.c;
+    r.density = s.nominal.density;
+    bodies.push_back(r);
+  }
+
+  OutgassingInputs base = s.nominal;
+  if (thermal && thermal->observation_span && !s.span_given) {
+    base.span.start = thermal->observation_span->first;
+    base.span.end = thermal->observation_span->second;
+  }
+  std::string reached_source = "scene";
+  if (s.reached_depth) {
+    base.reached_depth = *s.reached_depth;
+  } else if (thermal && thermal->observation_depth) {
+    base.reached_depth = *thermal->observation_depth;
+    reached_source = "thermal";
+  } else {
+    throw std::runtime_error(
+        "outgassing: no depth reached during the observation span; give "
+        "outgassing.inventory.reached_depth or run the thermal stage with a passage run "
+        "(thermal.h5 passage/run_000/observation_front_depth)");
+  }
+
+  const std::size_t nb = bodies.size(), nt = static_cast<std::size_t>(base.span.samples);
+  Ints index, rate_ok, inv_ok;
+  std::vector<double> a, b, cc, rho, mass, area_p, area_avg, area_s, q_req, q_max_p, q_max_avg,
+      margin_1AU, margin_span, needed, dry, inventory, inv_margin, break_even, mass_frac;
+  std::vector<std::string> verdicts;
+  Matrix req{std::vector<double>(nb * nt), nb, nt}, qmax{std::vector<double>(nb * nt), nb, nt};
+  std::vector<double> span_time, span_distance;
+  std::string dry_source = "scene";
+
+  for (std::size_t i = 0; i < nb; ++i) {
+    const auto& f = bodies[i];
+    OutgassingInputs in = base;
+    in.a = f.a;
+    in.b = f.b;
+    in.c = f.c;
+    in.density = f.density;
+    if (s.dry_depth) {
+      in.dry_depth = *s.dry_depth;
+    } else if (thermal && thermal->dry_depth_for(f.index)) {
+      in.dry_depth = *thermal->dry_depth_for(f.index);
+      dry_source = "thermal";
+    } else {
+      throw std::runtime_error(
+          "outgassing: no depth left dry at formation; give outgassing.inventory.dry_depth or "
+          "run the thermal stage (thermal.h5 formation/run_*/deepest_front_depth)");
+    }
+    OutgassingResult r;
+    try {
+      r = check_outgassing(in);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string(f.index < 0 ? "outgassing.body" :
+                               "dem fragment " + std::to_string(f.index)) + ": " + e.what());
+    }
+    index.push_back(f.index);
+    a.push_back(in.a);
+    b.push_back(in.b);
+    cc.push_back(in.c);
+    rho.push_back(in.density);
+    mass.push_back(r.mass);
+    area_p.push_back(r.projected_area);
+    area_avg.push_back(r.averaged_area);
+    area_s.push_back(r.surface_area);
+    q_req.push_back(r.required_rate_1AU);
+    q_max_p.push_back(r.maximum_rate_1AU_projected);
+    q_max_avg.push_back(r.maximum_rate_1AU_averaged);
+    margin_1AU.push_back(r.rate_margin_1AU);
+    margin_span.push_back(r.minimum_rate_margin_span);
+    needed.push_back(r.required_mass_span);
+    dry.push_back(in.dry_depth);
+    inventory.push_back(r.inventory);
+    inv_margin.push_back(r.inventory_margin);
+    break_even.push_back(r.break_even_ice_fraction);
+    mass_frac.push_back(r.required_mass_fraction);
+    rate_ok.push_back(r.rate_sufficient ? 1 : 0);
+    inv_ok.push_back(r.inventory_sufficient ? 1 : 0);
+    verdicts.push_back(r.verdict);
+    for (std::size_t k = 0; k < nt; ++k) {
+      req.data[i * nt + k] = r.required_rate[k];
+      qmax.data[i * nt + k] = r.maximum_rate[k];
+    }
+    if (i == 0) {
+      span_time = r.time;
+      span_distance = r.distance;
+      log::info("outgassing: " + r.verdict);
+    }
+  }
+
+  out.set_attribute("/", "species", s.species);
+  out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
+  out.set_attribute("/", "dry_depth_source", dry_source);
+  out.set_attribute("/", "reached_depth_source", reached_source);
+  out.set_attribute("/", "rate_area", to_string(base.rate_area));
+  out.set_attribute("/", "inventory_area", to_string(base.inventory_area));
+  out.write_scalar("ice_mass_fraction", base.ice_mass_fraction, "1");
+  out.write_scalar("reached_depth", base.reached_depth, "m",
+                   "depth at T_sub by the end of the observation span");
+  out.write_scalar("observed_mass_loss", s.observed_mass_loss, "kg",
+                   "the paper's estimate of H2O lost over the span (reference)");
+  out.write("span/time", span_time, "s", "since perihelion");
+  out.write("span/distance", span_distance, "m", "heliocentric distance");
+  out.write_matrix("span/required_rate", req, "kg/s", "Q_req(t), n_bodies x n_time");
+  out.write_matrix("span/maximum_rate", qmax, "kg/s", "Q_max(t) with the rate area");
+  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
+  out.write("bodies/a", a, "m");
+  out.write("bodies/b", b, "m");
+  out.write("bodies/c", cc, "m");
+  out.write("bodies/density", rho, "kg/m^3");
+  out.write("bodies/mass", mass, "kg", "4/3 pi a b c rho");
+  out.write("bodies/projected_area", area_p, "m^2", "pi a b");
+  out.write("bodies/orientation_averaged_area", area_avg, "m^2", "surface area / 4");
+  out.write("bodies/surface_area", area_s, "m^2", "exact ellipsoid surface");
+  out.write("bodies/required_rate_1AU", q_req, "kg/s", "Q_req = m a_ng / (eta v_th)");
+  out.write("bodies/maximum_rate_1AU_projected", q_max_p, "kg/s", "Q_max with A_eff = pi a b");
+  out.write("bodies/maximum_rate_1AU_averaged", q_max_avg, "kg/s", "Q_max with A_eff = S/4");
+  out.write("bodies/rate_margin_1AU", margin_1AU, "1", "Q_max/Q_req at 1 AU, rate area");
+  out.write("bodies/minimum_rate_margin_span", margin_span, "1", "min Q_max/Q_req over the span");
+  out.write("bodies/required_mass_span", needed, "kg", "integral of Q_req over the span");
+  out.write("bodies/required_mass_fraction", mass_frac, "1", "required_mass_span / mass");
+  out.write("bodies/dry_depth", dry, "m", "depth left dry at formation");
+  out.write("bodies/inventory", inventory, "kg", "ice between dry_depth and reached_depth");
+  out.write("bodies/inventory_margin", inv_margin, "1", "inventory / required_mass_span");
+  out.write("bodies/break_even_ice_fraction", break_even, "1", "ice fraction for margin 1");
+  out.write("bodies/rate_sufficient", rate_ok, "1");
+  out.write("bodies/inventory_sufficient", inv_ok, "1");
+  out.write_strings("bodies/verdict", verdicts, "verdict with the numbers that decided it");
+}
+
+}  // namespace
+
+std::unique_ptr<Stage> make_outgassing_stage() { return std::make_unique<OutgassingStage>(); }
+
+}  // namespace tidalfrag::dynamics

@@ -1,0 +1,60 @@
+#include "dynamics/thermal_depths.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/artifact.hpp"
+
+namespace tidalfrag::dynamics {
+
+namespace {
+std::size_t species_column(const ArtifactReader& in, const std::string& run,
+                           const std::string& species) {
+  const auto names = in.read_strings(run + "/species_names");
+  const auto it = std::find(names.begin(), names.end(), species);
+  if (it == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw ArtifactError(in.path().string() + ": run " + run + " has no species '" + species +
+                        "' (it has: " + known + "); set outgassing.inventory.species");
+  }
+  return static_cast<std::size_t>(it - names.begin());
+}
+}  // namespace
+
+ThermalDepths read_thermal_depths(const std::filesystem::path& thermal, const std::string& species) {
+  ArtifactReader in(thermal, "tidalfrag.thermal");
+  ThermalDepths d;
+  if (in.has("formation")) {
+    for (const auto& run : in.list("formation")) {
+      const std::string g = "formation/" + run;
+      const auto col = species_column(in, g, species);
+      d.formation_dry_depth.push_back(in.read_doubles(g + "/deepest_front_depth").at(col));
+      d.formation_fragment.push_back(
+          in.has_attribute(g, "fragment_index")
+              ? static_cast<long long>(std::llround(in.attribute_double(g, "fragment_index")))
+              : -1);
+    }
+  }
+  const std::string p = "passage/run_000";
+  if (in.has(p) && in.has(p + "/observation_front_depth")) {
+    const auto col = species_column(in, p, species);
+    d.observation_depth = in.read_doubles(p + "/observation_front_depth").at(col);
+    if (in.has(p + "/observation_span")) {
+      const auto span = in.read_doubles(p + "/observation_span");
+      if (span.size() == 2) d.observation_span = std::make_pair(span[0], span[1]);
+    }
+  }
+  return d;
+}
+
+std::optional<double> ThermalDepths::dry_depth_for(long long fragment_index) const {
+  if (formation_dry_depth.empty()) return std::nullopt;
+  for (std::size_t i = 0; i < formation_fragment.size(); ++i)
+    if (formation_fragment[i] == fragment_index && fragment_index >= 0) return formation_dry_depth[i];
+  for (std::size_t i = 0; i < formation_fragment.size(); ++i)
+    if (formation_fragment[i] < 0) return formation_dry_depth[i];
+  return *std::max_element(formation_dry_depth.begin(), formation_dry_depth.end());
+}
+
+}  // namespace tidalfrag::dynamics

@@ -1,0 +1,118 @@
+#!/usr/bin/python3
+"""Plots for the dynamics artifacts (drift.h5, outgassing.h5).
+
+Usage: plot_dynamics.py ARTIFACT.h5 OUTPUT_DIR
+drift.h5      -> drift_speed.png (v(t) per body with terminal and stellar v_d(t)),
+                 drift_population.png (final speed vs size, binned median and 16-84 %,
+                 v_d(age) and 'Oumuamua's ~10 km/s) when a population was run.
+outgassing.h5 -> outgassing_rates.png (Q_req and Q_max along the observed span).
+"""
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+GYR = 3.15576e16
+DAY = 86400.0
+AU = 1.495978707e11
+
+
+def plot_drift(f, out):
+    t = f["time"][()] / GYR
+    speed = np.atleast_2d(f["bodies/speed"][()]) / 1e3
+    vterm = f["bodies/terminal_speed"][()] / 1e3
+    v_d0 = float(f["stellar_dispersion_speed"][()])
+    tau = float(f["heating_time"][()]) / GYR
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    shown = min(len(speed), 8)
+    for i in range(shown):
+        line, = ax.plot(t, speed[i], lw=1.5, label=f"body {i}" if shown > 1 else "ISO")
+        if np.isfinite(vterm[i]):
+            ax.axhline(vterm[i], color=line.get_color(), ls=":", lw=1)
+    ax.plot(t, v_d0 / 1e3 * np.sqrt(t / tau), "k--", lw=1, label="stars $v_d(\\tau)$")
+    ax.axhline(10.0, color="tab:red", lw=0.8, alpha=0.6, label="'Oumuamua ~10 km/s")
+    ax.set_xlabel("time since ejection (Gyr)")
+    ax.set_ylabel("speed relative to the LSR (km/s)")
+    ax.set_title(f"drift ({f.attrs.get('effects', '')}; ISM {f.attrs.get('ism_history', '')})")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "drift_speed.png"), dpi=120)
+    plt.close(fig)
+
+    if "population" not in f:
+        return
+    p = f["population"]
+    c = p["c"][()]
+    v = p["final_speed"][()] / 1e3
+    edges = p["bin_edges"][()]
+    mid = np.sqrt(edges[1:] * edges[:-1])
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.scatter(c, v, s=4, alpha=0.35, color="tab:blue", label="ISOs")
+    ok = np.isfinite(p["bin_median_speed"][()])
+    ax.errorbar(mid[ok], p["bin_median_speed"][()][ok] / 1e3,
+                yerr=[(p["bin_median_speed"][()] - p["bin_p16_speed"][()])[ok] / 1e3,
+                      (p["bin_p84_speed"][()] - p["bin_median_speed"][()])[ok] / 1e3],
+                fmt="o-", color="k", ms=4, label="median, 16-84 %")
+    vd = float(p["stellar_dispersion_at_age"][()]) / 1e3
+    age = float(p["age"][()]) / GYR
+    ax.axhline(vd, color="k", ls="--", lw=1, label=f"stars $v_d$({age:.3g} Gyr) = {vd:.1f} km/s")
+    ax.axhline(float(p["reference_speed"][()]) / 1e3, color="tab:red", lw=1,
+               label="'Oumuamua ~10 km/s")
+    ax.set_xscale("log")
+    ax.set_xlabel("semi-minor axis c (m)")
+    ax.set_ylabel(f"speed at {age:.3g} Gyr (km/s)")
+    ax.set_title(f"ISO population ({len(c)} bodies)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "drift_population.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_outgassing(f, out):
+    t = f["span/time"][()] / DAY
+    r = f["span/distance"][()] / AU
+    q_req = np.atleast_2d(f["span/required_rate"][()])
+    q_max = np.atleast_2d(f["span/maximum_rate"][()])
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(t, q_req[0], "tab:red", label="required $Q = m a_{ng}/v_{th}$")
+    ax.plot(t, q_max[0], "tab:blue",
+            label=f"sublimation limit ({f.attrs.get('rate_area', '')} area)")
+    ax.set_yscale("log")
+    ax.set_xlabel("days since perihelion")
+    ax.set_ylabel("H$_2$O production rate (kg/s)")
+    verdict = f["bodies/verdict"][()][0]
+    verdict = verdict.decode() if isinstance(verdict, bytes) else str(verdict)
+    ax.set_title(verdict.split(":")[0] + f" (needed {f['bodies/required_mass_span'][0]:.3g} kg, "
+                 f"ice {f['bodies/inventory'][0]:.3g} kg)", fontsize=10)
+    top = ax.secondary_xaxis("top", functions=(lambda d: np.interp(d, t, r),
+                                               lambda x: np.interp(x, r, t)))
+    top.set_xlabel("heliocentric distance (AU)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "outgassing_rates.png"), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    path, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    with h5py.File(path, "r") as f:
+        schema = f.attrs.get("schema_name", "")
+        schema = schema.decode() if isinstance(schema, bytes) else str(schema)
+        if schema == "tidalfrag.drift":
+            plot_drift(f, out)
+        elif schema == "tidalfrag.outgassing":
+            plot_outgassing(f, out)
+        else:
+            sys.exit(f"{path}: schema '{schema}' is not tidalfrag.drift or tidalfrag.outgassing")
+
+
+if __name__ == "__main__":
+    main()
