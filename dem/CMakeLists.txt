@@ -1,2 +1,19 @@
-add_library(tidalfrag_dem INTERFACE)
-target_link_libraries(tidalfrag_dem INTERFACE tidalfrag_core)
+# DEM engine. gravity/ is a sub-library (Barnes-Hut tree and direct sum); the flyby
+# pieces (tidal field, fragments, flyby stage) list their sources in flyby_sources.cmake.
+add_subdirectory(gravity)
+set(TIDALFRAG_FLYBY_SOURCES "")
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/flyby_sources.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/flyby_sources.cmake)
+endif()
+add_library(tidalfrag_dem
+  particles.cpp
+  material.cpp
+  neighbour_list.cpp
+  contact_engine.cpp
+  simulation.cpp
+  checkpoint.cpp
+  aggregate_builder.cpp
+  aggregate_stage.cpp
+  ${TIDALFRAG_FLYBY_SOURCES}
+)
+target_link_libraries(tidalfrag_dem PUBLIC tidalfrag_core tidalfrag_gravity OpenMP::OpenMP_CXX)

@@ -1,2 +1,15 @@
-add_library(tidalfrag_thermal INTERFACE)
-target_link_libraries(tidalfrag_thermal INTERFACE tidalfrag_core)
+# Owned by the thermal stage. Sources are listed explicitly.
+add_library(tidalfrag_thermal
+  depth_grid.cpp
+  material.cpp
+  sublimation_cooling.cpp
+  flux_history.cpp
+  heat_column.cpp
+  cvode_integrator.cpp
+  front_tracking.cpp
+  thermal_run.cpp
+  thermal_settings.cpp
+  thermal_output.cpp
+  thermal_stage.cpp
+)
+target_link_libraries(tidalfrag_thermal PUBLIC tidalfrag_core tidalfrag_sundials OpenMP::OpenMP_CXX)

@@ -1,0 +1,8 @@
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE tidalfrag_dem)
+
+foreach(_sub gravity)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt)
+    add_subdirectory(${_sub})
+  endif()
+endforeach()

@@ -1,0 +1,65 @@
+#pragma once
+// Rubble-pile builder (SPEC.md section 3, paper Methods): N spheres with radii from a
+// power law dN/dr ~ r^index (index -3, r_max/r_min = radius_ratio), placed at random
+// in a loose sphere, settled under their own gravity with a velocity drag until the
+// kinetic energy and the overlaps settle, then scaled so that the body radius is R_p
+// and the bulk density rho_p, and relaxed again. Reproducible from the seed
+// (GSL mt19937).
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "dem/material.hpp"
+#include "dem/particles.hpp"
+#include "dem/simulation.hpp"
+
+namespace tidalfrag::dem {
+
+struct AggregateSpec {
+  std::size_t count = 20000;
+  double radius_ratio = 3.0;     // r_max / r_min
+  double size_index = -3.0;      // dN/dr ~ r^size_index
+  double body_radius = 100.0;    // R_p (m)
+  double bulk_density = 2000.0;  // rho_p (kg/m^3)
+  std::uint64_t seed = 1;
+  double initial_packing = 0.30;  // volume fraction of the random placement
+  double packing_guess = 0.60;    // to size the particles before settling
+  // Settling: drag time and time limit in units of the free-fall time
+  // sqrt(3 pi / (32 G rho_p)); at rest when the kinetic energy is below
+  // rest_tolerance |U| and the largest overlap has changed by < 1% over a check.
+  double drag_time = 0.25;
+  double time_limit = 30.0;
+  double rest_tolerance = 1e-10;
+  // Settling stiffness (when material.k_N = 0): the weight at the centre of a uniform
+  // sphere, pressure (2 pi/3) G rho_p^2 R_p^2 on a cross-section pi r_max^2, compresses
+  // a contact by static_overlap_fraction of the smallest radius.
+  double static_overlap_fraction = 0.002;
+  double steps_per_contact = 20.0;
+};
+
+struct AggregateResult {
+  ParticleArrays particles;      // centre of mass at the origin, at rest
+  double particle_density = 0;   // kg/m^3
+  double body_radius = 0;        // m, uniform-sphere radius from the second moment
+  double bulk_density = 0;       // kg/m^3, M / (4/3 pi body_radius^3)
+  double max_overlap_fraction = 0;
+  double kinetic_to_potential = 0;  // at the end of settling (before zeroing velocities)
+  double settle_time = 0;           // s of simulated settling
+  std::uint64_t steps = 0;
+  bool settled = false;
+};
+
+// Radii only (for tests of the distribution): count draws, sorted descending, with
+// r_min = 1.
+std::vector<double> draw_power_law_radii(std::size_t count, double radius_ratio, double index,
+                                         std::uint64_t seed);
+
+// Equivalent uniform-sphere radius: sum m (|x - c|^2 + 3/5 r^2) = 3/5 M R^2.
+double second_moment_radius(const ParticleArrays& p);
+
+// Builds and settles the aggregate. `material` and `options` supply the contact model
+// and integration for settling (gravity is forced on). Progress is reported via log.
+AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters material,
+                                SimulationOptions options);
+
+}  // namespace tidalfrag::dem

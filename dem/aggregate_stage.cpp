@@ -1,0 +1,90 @@
+#include "dem/aggregate_stage.hpp"
+
+#include "core/log.hpp"
+#include "dem/aggregate_builder.hpp"
+
+namespace tidalfrag::dem {
+namespace {
+
+Matrix columns(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+  Matrix m;
+  m.rows = a.size();
+  m.cols = 3;
+  m.data.resize(3 * a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    m.data[3 * i] = a[i];
+    m.data[3 * i + 1] = b[i];
+    m.data[3 * i + 2] = c[i];
+  }
+  return m;
+}
+
+class AggregateStage : public Stage {
+ public:
+  std::string name() const override { return "aggregate"; }
+  std::string description() const override {
+    return "build a settled self-gravitating rubble pile (power-law spheres) -> aggregate.h5";
+  }
+  std::string artifact() const override { return "aggregate"; }
+  std::vector<std::string> sections() const override { return {"aggregate"}; }
+  std::vector<std::string> effects() const override { return engine_effect_names(); }
+
+  void configure(ConfigNode& root, const SceneHeader& scene) override {
+    ConfigNode a = root.child("aggregate");
+    const Dimension none = dim::dimensionless;
+    spec_ = AggregateSpec{};
+    spec_.count = static_cast<std::size_t>(a.integer("count", 20000, 2, 50000000));
+    spec_.radius_ratio = a.quantity("radius_ratio", none, 3.0, Range::closed(1.0, 100.0));
+    spec_.size_index = a.quantity("size_index", none, -3.0, Range::closed(-10.0, 0.0));
+    spec_.body_radius = a.quantity("body_radius", dim::length, 100.0, Range::positive());
+    spec_.bulk_density = a.quantity("bulk_density", dim::density, 2000.0, Range::positive());
+    spec_.initial_packing = a.quantity("initial_packing", none, 0.30, Range::open(0.0, 0.4));
+    spec_.packing_guess = a.quantity("packing_guess", none, 0.60, Range::open(0.3, 0.74));
+    spec_.drag_time = a.quantity("drag_time", none, 0.25, Range::positive());
+    spec_.time_limit = a.quantity("time_limit", none, 30.0, Range::positive());
+    spec_.rest_tolerance = a.quantity("rest_tolerance", none, 1e-10, Range::positive());
+    spec_.static_overlap_fraction =
+        a.quantity("static_overlap_fraction", none, 0.002, Range::open(0.0, 0.01));
+    spec_.steps_per_contact = a.quantity("steps_per_contact", none, 20.0, Range::at_least(5.0));
+    spec_.seed = static_cast<std::uint64_t>(scene.seed);
+    const auto effects = a.string_list("effects", std::vector<std::string>{"self_gravity", "friction", "rolling", "twisting"},
+                                       engine_effect_names());
+    material_ = read_material(a.child("material"));
+    options_ = read_integration(a.child("integration"), effects);
+    threads_ = scene.threads;
+  }
+
+  void run(const StageContext& context, ArtifactWriter& out) override {
+    SimulationOptions options = options_;
+    options.threads = context.threads > 0 ? context.threads : threads_;
+    const AggregateResult r = build_aggregate(spec_, material_, options);
+    const ParticleArrays& p = r.particles;
+    out.write_matrix("particles/position", columns(p.x, p.y, p.z), "m", "sphere centres, centre of mass at the origin");
+    out.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s", "zero: the pile is at rest");
+    out.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s", "zero: the pile is at rest");
+    out.write("particles/radius", p.radius, "m", "sphere radii, dN/dr ~ r^size_index");
+    out.write("particles/mass", p.mass, "kg", "sphere masses at particle_density");
+    out.set_attribute("/", "bulk_density", r.bulk_density);
+    out.set_attribute("/", "body_radius", r.body_radius);
+    out.set_attribute("/", "particle_density", r.particle_density);
+    out.set_attribute("/", "max_overlap_fraction", r.max_overlap_fraction);
+    out.set_attribute("/", "settle_time", r.settle_time);
+    out.set_attribute("/", "settle_steps", static_cast<std::int64_t>(r.steps));
+    out.set_attribute("/", "settled", static_cast<std::int64_t>(r.settled ? 1 : 0));
+    log::info("aggregate: N " + std::to_string(p.size()) + ", R " + std::to_string(r.body_radius) + " m, bulk " +
+              std::to_string(r.bulk_density) + " kg/m^3, max overlap " +
+              std::to_string(100 * r.max_overlap_fraction) + "%");
+  }
+
+ private:
+  AggregateSpec spec_;
+  MaterialParameters material_;
+  SimulationOptions options_;
+  int threads_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<tidalfrag::Stage> make_aggregate_stage() { return std::make_unique<AggregateStage>(); }
+
+}  // namespace tidalfrag::dem

@@ -1,0 +1,110 @@
+// Simulation checkpoints (HDF5 through core/artifact.hpp): everything needed to continue
+// a run bit for bit - particles, clock, contact history and the cached fast forces.
+#include <stdexcept>
+
+#include "core/artifact.hpp"
+#include "dem/contact_engine.hpp"
+#include "dem/simulation.hpp"
+
+namespace tidalfrag::dem {
+namespace {
+
+constexpr const char* kSchema = "tidalfrag.dem_checkpoint";
+
+Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
+               const std::vector<double>& c) {
+  Matrix m;
+  m.rows = a.size();
+  m.cols = 3;
+  m.data.resize(3 * a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    m.data[3 * i] = a[i];
+    m.data[3 * i + 1] = b[i];
+    m.data[3 * i + 2] = c[i];
+  }
+  return m;
+}
+
+void split(const Matrix& m, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c,
+           const std::string& what) {
+  if (m.cols != 3) throw ArtifactError("checkpoint: dataset " + what + " must have 3 columns");
+  a.resize(m.rows);
+  b.resize(m.rows);
+  c.resize(m.rows);
+  for (std::size_t i = 0; i < m.rows; ++i) {
+    a[i] = m(i, 0);
+    b[i] = m(i, 1);
+    c[i] = m(i, 2);
+  }
+}
+
+}  // namespace
+
+void Simulation::write_checkpoint(const std::filesystem::path& path) const {
+  Provenance prov;
+  prov.schema_name = kSchema;
+  ArtifactWriter w(path, prov);
+  const ParticleArrays& p = particles_;
+  w.write_matrix("particles/position", columns(p.x, p.y, p.z), "m");
+  w.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s");
+  w.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s");
+  w.write("particles/radius", p.radius, "m");
+  w.write("particles/mass", p.mass, "kg");
+  w.write("particles/inertia", p.inertia, "kg m^2");
+  const NeighbourList& list = contacts_->neighbours();
+  const ContactHistory& h = contacts_->history();
+  w.write("contacts/first", std::vector<std::int64_t>(list.first.begin(), list.first.end()), "1");
+  w.write("contacts/second", std::vector<std::int64_t>(list.second.begin(), list.second.end()), "1");
+  w.write_matrix("contacts/tangential_spring", columns(h.sx, h.sy, h.sz), "m");
+  w.write_matrix("contacts/rolling_angle", columns(h.rx, h.ry, h.rz), "rad");
+  w.write("contacts/twisting_angle", h.twist, "rad");
+  w.write_matrix("forces/fast_acceleration", columns(fax_, fay_, faz_), "m/s^2");
+  w.write_matrix("forces/angular_acceleration", columns(alx_, aly_, alz_), "rad/s^2");
+  w.set_attribute("/", "time", time_);
+  w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_));
+  w.set_attribute("/", "time_step", dt_);
+  w.set_attribute("/", "k_N", material_.k_N);
+  w.set_attribute("/", "k_S", material_.k_S);
+  w.set_attribute("/", "cohesion", material_.input.cohesion);
+  w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0));
+  w.commit();
+}
+
+Simulation Simulation::read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
+                                       SimulationOptions options) {
+  ArtifactReader r(path, kSchema, 1);
+  ParticleArrays p;
+  split(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position");
+  split(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, "particles/velocity");
+  split(r.read_matrix("particles/spin"), p.wx, p.wy, p.wz, "particles/spin");
+  p.radius = r.read_doubles("particles/radius");
+  p.mass = r.read_doubles("particles/mass");
+  p.inertia = r.read_doubles("particles/inertia");
+  // The stored stiffness and step win over re-derivation, so the restart is exact.
+  material.k_N = r.attribute_double("/", "k_N");
+  material.k_S = r.attribute_double("/", "k_S");
+  options.time_step = r.attribute_double("/", "time_step");
+  options.start_time = r.attribute_double("/", "time");
+  const double cohesion = r.attribute_double("/", "cohesion");
+  Simulation sim(std::move(p), material, options);
+  sim.steps_ = sim.step_origin_ = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
+  if (cohesion > 0.0 && cohesion != sim.material_.input.cohesion) sim.set_cohesion(cohesion);
+
+  const auto first = r.read_ints("contacts/first");
+  const auto second = r.read_ints("contacts/second");
+  ContactHistory h;
+  split(r.read_matrix("contacts/tangential_spring"), h.sx, h.sy, h.sz, "contacts/tangential_spring");
+  split(r.read_matrix("contacts/rolling_angle"), h.rx, h.ry, h.rz, "contacts/rolling_angle");
+  h.twist = r.read_doubles("contacts/twisting_angle");
+  sim.contacts_->restore_history(std::vector<std::uint32_t>(first.begin(), first.end()),
+                                 std::vector<std::uint32_t>(second.begin(), second.end()), h);
+  if (r.attribute_double("/", "fast_forces_valid") != 0.0) {
+    split(r.read_matrix("forces/fast_acceleration"), sim.fax_, sim.fay_, sim.faz_, "forces/fast_acceleration");
+    split(r.read_matrix("forces/angular_acceleration"), sim.alx_, sim.aly_, sim.alz_,
+          "forces/angular_acceleration");
+    sim.fast_valid_ = true;
+  }
+  return sim;
+}
+
+}  // namespace tidalfrag::dem

@@ -1,0 +1,102 @@
+#pragma once
+// Soft-sphere contacts (SPEC.md section 3; Schwartz et al. 2012; Zhang et al. 2017):
+// per pair the normal spring-dashpot (always), tangential spring with Coulomb cap
+// (friction), rolling and twisting springs with caps (rolling, twisting) and the
+// cohesive pull (cohesion). The components are chosen once, at set-up, as one
+// template instance, so an effect that is off costs nothing in the hot loop.
+//
+// Contact history (tangential spring, rolling angle, twisting angle) lives in slots
+// parallel to the Verlet pair list, is carried across rebuilds by a merge of the two
+// sorted lists, is cleared when a pair separates, and is rotated with the contact
+// frame (projected onto the current tangent plane at unchanged length) every step.
+#include <cstdint>
+#include <vector>
+
+#include "dem/material.hpp"
+#include "dem/neighbour_list.hpp"
+#include "dem/particles.hpp"
+
+namespace tidalfrag::dem {
+
+struct ContactComponents {
+  bool friction = false;
+  bool rolling = false;
+  bool twisting = false;
+  bool cohesion = false;
+};
+
+struct ContactHistory {
+  std::vector<double> sx, sy, sz;  // tangential spring displacement (m)
+  std::vector<double> rx, ry, rz;  // accumulated rolling angle (rad, vector in the tangent plane)
+  std::vector<double> twist;       // accumulated twisting angle (rad)
+  void resize(std::size_t n);
+};
+
+struct ContactSummary {
+  std::size_t contacts = 0;
+  double max_overlap_fraction = 0.0;  // overlap / smaller radius
+  double sum_overlap_fraction = 0.0;
+  std::uint32_t max_i = 0, max_j = 0;
+  double spring_energy = 0.0;
+  double cohesion_energy = 0.0;
+};
+
+class ContactEngine {
+ public:
+  ContactEngine(const ResolvedMaterial& material, ContactComponents components, double skin,
+                int threads);
+
+  void set_cohesion(double c_p);
+  const ContactComponents& components() const { return components_; }
+  // Rebuilds the neighbour list when needed (or when forced), keeping the history of
+  // pairs that stay in the list. Returns true when it rebuilt.
+  bool update_neighbours(const ParticleArrays& p, bool force);
+  // Overwrites a (m/s^2) and alpha (rad/s^2) with the contact accelerations, advancing
+  // the spring histories by dt with the current (half-step) velocities; on entry a and
+  // alpha hold the previous accelerations, which predict the end-of-step velocities
+  // for the dashpots. Returns the largest
+  // overlap fraction seen (for the abort check).
+  double compute(const ParticleArrays& p, double dt, double* ax, double* ay, double* az,
+                 double* alx, double* aly, double* alz);
+  // Overlaps and stored spring energies at the current positions and history.
+  ContactSummary summary(const ParticleArrays& p) const;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> touching_pairs(const ParticleArrays& p) const;
+
+  // Copies the history of pairs (first[k], second[k]), sorted by (first, second), onto
+  // the matching pairs of the current list (checkpoint restart).
+  void restore_history(const std::vector<std::uint32_t>& first,
+                       const std::vector<std::uint32_t>& second, const ContactHistory& h);
+  const NeighbourList& neighbours() const { return list_; }
+  const ContactHistory& history() const { return history_; }
+  ContactHistory& mutable_history() { return history_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+
+  // The pair constants, resolved.
+  struct Constants {
+    double k_N, k_S, k_R_factor, k_T_factor;  // k_R = k_N (beta R_r)^2, k_T = 2 k_S (beta R_r)^2
+    double damp_N, damp_S;                    // 2|ln eps|/sqrt(pi^2+ln^2 eps)
+    double mu_S, mu_R, mu_T, beta, c_p;
+  };
+
+  // Accelerations of the previous step and the half step h they predict over.
+  struct Predictor {
+    const double *ax, *ay, *az, *alx, *aly, *alz;
+    double h;
+  };
+
+ private:
+  using Kernel = double (*)(const Constants&, const ParticleArrays&, const NeighbourList&,
+                          ContactHistory&, double dt, const Predictor&, double* buffer,
+                          std::size_t begin, std::size_t end);
+  Constants constants_{};
+  ContactComponents components_;
+  Kernel kernel_ = nullptr;
+  double skin_;
+  int threads_;
+  NeighbourList list_;
+  ContactHistory history_;
+  std::vector<double> buffer_;  // 9 per pair: force on first, torque on first, torque on second
+  std::uint64_t rebuilds_ = 0;
+};
+
+}  // namespace tidalfrag::dem

@@ -1,0 +1,692 @@
+#include "dem/flyby_stage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/artifact.hpp"
+#include "core/constants.hpp"
+#include "core/hash.hpp"
+#include "core/log.hpp"
+#include "dem/fragments.hpp"
+#include "dem/material.hpp"
+#include "dem/simulation.hpp"
+#include "dem/tidal_field.hpp"
+
+namespace tidalfrag::dem {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Effects handled by this stage on top of the engine's (engine_effect_names()).
+const std::vector<std::string> kStageEffects = {"stellar_tide", "sintering", "planet"};
+
+std::vector<std::string> known_effects() {
+  std::vector<std::string> all = engine_effect_names();
+  all.insert(all.end(), kStageEffects.begin(), kStageEffects.end());
+  return all;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+std::string fmt(double v, int precision = 3) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+// --- configuration -----------------------------------------------------------------
+
+struct FlybyConfig {
+  std::vector<std::string> effects;
+  MaterialParameters material;
+  SimulationOptions integration;
+  std::optional<double> start_time;   // s since periastron; default from the tidal onset
+  double start_tidal_fraction = 0.01;
+  double end_time = constants::day;    // s since periastron
+  bool sintering = false;
+  double sintering_time = 3.0 * constants::hour;
+  double sintering_cohesion = 400.0;   // c_p (Pa), paper: C = 5.2 Pa
+  PlanetPotential planet;
+  FragmentOptions fragments;
+  double statistics_min_mass = 1e6;    // kg, the paper's Fig. 1-2 threshold (log summary only)
+  std::vector<double> snapshot_times;  // s since periastron
+  bool checkpoints = true;
+  double checkpoint_interval = 0.0;    // simulated s between checkpoints; 0 = only by wall time
+  double checkpoint_wall_interval = 1800.0;  // wall s between checkpoints
+  bool resume = true;
+  double exposure_interval = 1800.0;   // simulated s between surface-exposure samples
+  double diagnostic_interval = 0.0;    // simulated s; 0 = (end - start) / 200
+  double progress_interval = 10.0;     // wall s between plain progress lines
+  HostStar star;
+  OrbitSpec orbit;
+  std::string resolved;                // resolved section YAML, for the checkpoint key
+};
+
+FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
+  FlybyConfig c;
+  c.star = scene.star;
+  c.orbit = scene.orbit;
+  c.effects = node.string_list("effects",
+                               std::vector<std::string>{"self_gravity", "friction", "rolling",
+                                                        "twisting", "stellar_tide"},
+                               known_effects());
+  const auto has = [&](const std::string& e) { return contains(c.effects, e); };
+  c.material = read_material(node.child("material"));
+  c.integration = read_integration(node.child("integration"), c.effects);
+
+  if (node.has("start_time")) c.start_time = node.quantity("start_time", dim::time);
+  c.start_tidal_fraction =
+      node.quantity("start_tidal_fraction", dim::dimensionless, 0.01, Range::open(0.0, 1.0));
+  c.end_time = node.quantity("end_time", dim::time, constants::day);
+  if (c.start_time && !(*c.start_time < c.end_time))
+    node.fail("end_time", "must be later than start_time (" + fmt(*c.start_time) + " s)");
+
+  c.sintering = has("sintering");
+  if (!c.sintering && node.has("sintering"))
+    node.fail("sintering", "given, but 'sintering' is not in flyby.effects");
+  if (c.sintering) {
+    ConfigNode s = node.child("sintering");
+    c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
+    std::string preset = s.string("cohesion_preset", std::string("C5.2"), cohesion_preset_names());
+    c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset),
+                                      Range::positive());
+  }
+  if (!has("planet") && node.has("planet"))
+    node.fail("planet", "given, but 'planet' is not in flyby.effects");
+  if (has("planet")) {
+    ConfigNode pl = node.child("planet");
+    c.planet.mass = pl.quantity("mass", dim::mass, constants::M_jupiter, Range::positive());
+    c.planet.semi_major_axis =
+        pl.quantity("semi_major_axis", dim::length, 5.2 * constants::AU, Range::positive());
+  }
+
+  ConfigNode f = node.child("fragments");
+  c.fragments.link_fraction =
+      f.quantity("link_fraction", dim::dimensionless, 0.02, Range::closed(0.0, 1.0));
+  c.fragments.merge_bound = f.boolean("merge_bound", false);
+  c.statistics_min_mass = f.quantity("statistics_min_mass", dim::mass, 1e6, Range::nonnegative());
+
+  ConfigNode snap = node.child("snapshots");
+  c.snapshot_times = snap.quantity_list("times", dim::time, std::vector<double>{});
+  std::sort(c.snapshot_times.begin(), c.snapshot_times.end());
+
+  ConfigNode ck = node.child("checkpoint");
+  c.checkpoints = ck.boolean("enabled", true);
+  c.checkpoint_interval = ck.quantity("interval", dim::time, 0.0, Range::nonnegative());
+  c.checkpoint_wall_interval =
+      ck.quantity("wall_interval", dim::time, 1800.0, Range::positive());
+  c.resume = ck.boolean("resume", true);
+
+  c.exposure_interval = node.quantity("exposure_interval", dim::time, 1800.0, Range::positive());
+  c.diagnostic_interval =
+      node.quantity("diagnostic_interval", dim::time, 0.0, Range::nonnegative());
+  c.progress_interval = node.quantity("progress_interval", dim::time, 10.0, Range::positive());
+  c.resolved = node.resolved_yaml();
+  return c;
+}
+
+// --- signals -----------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_pending_signal = 0;
+extern "C" void flyby_signal_handler(int signal) { g_pending_signal = signal; }
+
+// Catches SIGINT/SIGTERM for the lifetime of the run so a checkpoint can be written,
+// and restores the previous handlers afterwards.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_pending_signal = 0;
+    previous_int_ = std::signal(SIGINT, flyby_signal_handler);
+    previous_term_ = std::signal(SIGTERM, flyby_signal_handler);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  int pending() const { return g_pending_signal; }
+
+ private:
+  using Handler = void (*)(int);
+  Handler previous_int_ = SIG_DFL;
+  Handler previous_term_ = SIG_DFL;
+};
+
+// --- particle I/O --------------------------------------------------------------------
+
+Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
+               const std::vector<double>& c) {
+  Matrix m;
+  m.rows = a.size();
+  m.cols = 3;
+  m.data.resize(3 * a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    m.data[3 * i] = a[i];
+    m.data[3 * i + 1] = b[i];
+    m.data[3 * i + 2] = c[i];
+  }
+  return m;
+}
+
+void split_columns(const Matrix& m, std::vector<double>& a, std::vector<double>& b,
+                   std::vector<double>& c, const std::string& what, const fs::path& file) {
+  if (m.cols != 3)
+    throw ArtifactError(file.string() + ": dataset " + what + " must be N x 3, found " +
+                        std::to_string(m.rows) + " x " + std::to_string(m.cols));
+  a.resize(m.rows);
+  b.resize(m.rows);
+  c.resize(m.rows);
+  for (std::size_t i = 0; i < m.rows; ++i) {
+    a[i] = m(i, 0);
+    b[i] = m(i, 1);
+    c[i] = m(i, 2);
+  }
+}
+
+struct Aggregate {
+  ParticleArrays particles;
+  double body_radius = 0.0;
+  double bulk_density = 0.0;
+  std::string hash;
+};
+
+Aggregate read_aggregate(const fs::path& path) {
+  ArtifactReader r(path, "tidalfrag.aggregate", 1);
+  Aggregate a;
+  ParticleArrays& p = a.particles;
+  split_columns(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position", path);
+  split_columns(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, "particles/velocity", path);
+  split_columns(r.read_matrix("particles/spin"), p.wx, p.wy, p.wz, "particles/spin", path);
+  p.radius = r.read_doubles("particles/radius");
+  p.mass = r.read_doubles("particles/mass");
+  if (p.radius.size() != p.size() || p.mass.size() != p.size())
+    throw ArtifactError(path.string() + ": particles/radius and particles/mass must have one entry "
+                        "per row of particles/position (" + std::to_string(p.size()) + ")");
+  if (p.size() == 0) throw ArtifactError(path.string() + ": the aggregate has no particles");
+  p.inertia.assign(p.size(), 0.0);
+  p.set_uniform_sphere_inertia();
+  // Offsets from the reference centre of mass, which carries the whole orbital motion.
+  double c[3], v[3];
+  p.centre_of_mass(c);
+  p.centre_of_mass_velocity(v);
+  p.shift(c, v);
+  double extent = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    extent = std::max(extent, std::hypot(p.x[i], p.y[i], p.z[i]) + p.radius[i]);
+  a.body_radius = r.has_attribute("/", "body_radius") ? r.attribute_double("/", "body_radius") : extent;
+  a.bulk_density = r.has_attribute("/", "bulk_density")
+                       ? r.attribute_double("/", "bulk_density")
+                       : p.total_mass() / (4.0 / 3.0 * constants::pi * std::pow(a.body_radius, 3));
+  a.hash = r.has_attribute("/", "artifact_hash") ? r.artifact_hash() : std::string();
+  return a;
+}
+
+void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p) {
+  w.write_matrix(group + "/position", columns(p.x, p.y, p.z), "m",
+                 "position relative to the reference centre of mass (N x 3)");
+  w.write_matrix(group + "/velocity", columns(p.vx, p.vy, p.vz), "m/s",
+                 "velocity relative to the reference orbit (N x 3)");
+  w.write_matrix(group + "/spin", columns(p.wx, p.wy, p.wz), "rad/s", "angular velocity (N x 3)");
+  w.write(group + "/radius", p.radius, "m");
+  w.write(group + "/mass", p.mass, "kg");
+}
+
+// --- run-time records (kept in the checkpoint state so a resume is exact) -----------
+
+struct RunRecord {
+  std::vector<double> exposure;  // per particle: first time on a surface (NaN: not yet)
+  double next_exposure = 0.0;
+  double next_diagnostic = 0.0;
+  std::map<std::string, std::vector<double>> series;  // diagnostics time series
+};
+
+const std::map<std::string, std::string>& series_units() {
+  static const std::map<std::string, std::string> u = {
+      {"time", "s"}, {"distance", "m"}, {"kinetic_energy", "J"}, {"rotational_energy", "J"},
+      {"gravitational_energy", "J"}, {"spring_energy", "J"}, {"cohesion_energy", "J"},
+      {"external_energy", "J"}, {"total_energy", "J"}, {"momentum_x", "kg m/s"},
+      {"momentum_y", "kg m/s"}, {"momentum_z", "kg m/s"}, {"angular_momentum_x", "kg m^2/s"},
+      {"angular_momentum_y", "kg m^2/s"}, {"angular_momentum_z", "kg m^2/s"},
+      {"max_overlap_fraction", "1"}, {"contact_count", "1"}, {"touching_groups", "1"}};
+  return u;
+}
+
+void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
+                        RunRecord& rec) {
+  const Diagnostics d = sim.diagnostics();
+  auto& s = rec.series;
+  s["time"].push_back(sim.time());
+  s["distance"].push_back(orbit.distance_at(sim.time()));
+  s["kinetic_energy"].push_back(d.kinetic_energy);
+  s["rotational_energy"].push_back(d.rotational_energy);
+  s["gravitational_energy"].push_back(d.gravitational_energy);
+  s["spring_energy"].push_back(d.spring_energy);
+  s["cohesion_energy"].push_back(d.cohesion_energy);
+  s["external_energy"].push_back(d.external_energy);
+  s["total_energy"].push_back(d.total_energy());
+  s["momentum_x"].push_back(d.linear_momentum[0]);
+  s["momentum_y"].push_back(d.linear_momentum[1]);
+  s["momentum_z"].push_back(d.linear_momentum[2]);
+  s["angular_momentum_x"].push_back(d.angular_momentum[0]);
+  s["angular_momentum_y"].push_back(d.angular_momentum[1]);
+  s["angular_momentum_z"].push_back(d.angular_momentum[2]);
+  s["max_overlap_fraction"].push_back(d.max_overlap_fraction);
+  s["contact_count"].push_back(static_cast<double>(d.contact_count));
+  const auto labels = touching_groups(sim.particles(), link_fraction);
+  const auto groups = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
+  s["touching_groups"].push_back(static_cast<double>(groups));
+}
+
+void sample_exposure(const ParticleArrays& p, const std::vector<std::int64_t>& labels, double t,
+                     std::vector<double>& exposure) {
+  const std::size_t n_groups =
+      labels.empty() ? 0 : static_cast<std::size_t>(*std::max_element(labels.begin(), labels.end()) + 1);
+  const std::vector<char> surface = surface_particles(p, labels, n_groups);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (surface[i] && std::isnan(exposure[i])) exposure[i] = t;
+}
+
+// --- checkpoints ---------------------------------------------------------------------
+
+struct CheckpointFiles {
+  fs::path simulation, state;
+};
+
+CheckpointFiles checkpoint_files(const fs::path& output_dir) {
+  return {output_dir / "flyby_checkpoint" / "simulation.h5",
+          output_dir / "flyby_checkpoint" / "state.h5"};
+}
+
+constexpr const char* kStateSchema = "tidalfrag.flyby_checkpoint_state";
+
+void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key,
+                      const CheckpointFiles& files) {
+  fs::create_directories(files.simulation.parent_path());
+  sim.write_checkpoint(files.simulation);
+  Provenance prov;
+  prov.schema_name = kStateSchema;
+  ArtifactWriter w(files.state, prov);
+  w.set_attribute("/", "run_key", key);
+  w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()));
+  w.set_attribute("/", "time", sim.time());
+  w.set_attribute("/", "next_exposure", rec.next_exposure);
+  w.set_attribute("/", "next_diagnostic", rec.next_diagnostic);
+  w.write("exposure", rec.exposure, "s");
+  for (const auto& [name, values] : rec.series) w.write("series/" + name, values, series_units().at(name));
+  w.commit();
+}
+
+// The saved record if the checkpoint belongs to this very run (same scene section,
+// orbit, star and aggregate), otherwise nothing (and the reason is logged).
+std::optional<RunRecord> read_checkpoint_state(const CheckpointFiles& files, const std::string& key,
+                                               std::uint64_t* steps) {
+  if (!fs::exists(files.simulation) || !fs::exists(files.state)) return std::nullopt;
+  try {
+    ArtifactReader r(files.state, kStateSchema, 1);
+    if (r.attribute("/", "run_key") != key) {
+      log::warn("flyby: ignoring checkpoint " + files.simulation.string() +
+                ": it was written for a different scene or aggregate");
+      return std::nullopt;
+    }
+    RunRecord rec;
+    *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
+    rec.next_exposure = r.attribute_double("/", "next_exposure");
+    rec.next_diagnostic = r.attribute_double("/", "next_diagnostic");
+    rec.exposure = r.read_doubles("exposure");
+    for (const auto& [name, unit] : series_units())
+      if (r.has("series/" + name)) rec.series[name] = r.read_doubles("series/" + name);
+    return rec;
+  } catch (const std::exception& e) {
+    log::warn("flyby: ignoring unreadable checkpoint state " + files.state.string() + ": " + e.what());
+    return std::nullopt;
+  }
+}
+
+// --- snapshots and the XDMF sidecar ----------------------------------------------------
+
+struct SnapshotEntry {
+  double time;
+  std::string file;  // relative to the output directory
+  std::size_t count;
+};
+
+void write_snapshot(const fs::path& path, const ParticleArrays& p,
+                    const std::vector<std::int64_t>& labels, double t) {
+  fs::create_directories(path.parent_path());
+  Provenance prov;
+  prov.schema_name = "tidalfrag.dem_snapshot";
+  ArtifactWriter w(path, prov);
+  write_particles(w, "particles", p);
+  w.write("particles/fragment", labels, "1", "touching group (friends-of-friends, no merging)");
+  w.set_attribute("/", "time", t);
+  w.commit();
+}
+
+// Temporal collection of point clouds that ParaView's XDMF reader opens.
+void write_xdmf(const fs::path& path, const std::vector<SnapshotEntry>& entries) {
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+       "<Xdmf Version=\"3.0\">\n <Domain>\n"
+       "  <Grid Name=\"flyby\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& e : entries) {
+    const std::string n = std::to_string(e.count);
+    auto item = [&](const std::string& dims, const std::string& type, const std::string& dataset) {
+      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
+             "\" Precision=\"8\" Format=\"HDF\">" + e.file + ":" + dataset + "</DataItem>";
+    };
+    x << "   <Grid Name=\"t=" << fmt(e.time, 8) << " s\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << fmt(e.time, 12) << "\"/>\n"
+      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+      << "    <Geometry GeometryType=\"XYZ\">" << item(n + " 3", "Float", "/particles/position")
+      << "</Geometry>\n"
+      << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">"
+      << item(n, "Float", "/particles/radius") << "</Attribute>\n"
+      << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
+      << item(n + " 3", "Float", "/particles/velocity") << "</Attribute>\n"
+      << "    <Attribute Name=\"fragment\" AttributeType=\"Scalar\" Center=\"Node\">"
+      << item(n, "Int", "/particles/fragment") << "</Attribute>\n"
+      << "   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("flyby: cannot write " + tmp.string());
+    out << x.str();
+  }
+  fs::rename(tmp, path);
+}
+
+std::string snapshot_name(std::size_t index) {
+  std::ostringstream s;
+  s << "dem_snapshots/snapshot_";
+  s.width(4);
+  s.fill('0');
+  s << index << ".h5";
+  return s.str();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+// --- the stage -----------------------------------------------------------------------
+
+class FlybyStage final : public Stage {
+ public:
+  std::string name() const override { return "flyby"; }
+  std::string description() const override {
+    return "DEM tidal flyby of the rubble pile past the star, sintering, fragment statistics";
+  }
+  std::string artifact() const override { return "dem"; }
+  std::vector<std::string> inputs() const override { return {"aggregate"}; }
+  std::vector<std::string> sections() const override { return {"flyby"}; }
+  std::vector<std::string> effects() const override { return known_effects(); }
+
+  void configure(ConfigNode& root, const SceneHeader& scene) override {
+    config_ = read_flyby_config(root.child("flyby"), scene);
+  }
+
+  void run(const StageContext& context, ArtifactWriter& out) override;
+
+ private:
+  std::optional<FlybyConfig> config_;
+};
+
+void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
+  if (!config_) throw std::logic_error("flyby: run() called before configure()");
+  const FlybyConfig& cfg = *config_;
+  const auto input = context.inputs.find("aggregate");
+  if (input == context.inputs.end())
+    throw std::runtime_error("flyby: needs the 'aggregate' artifact (aggregate.h5) as input");
+  Aggregate agg = read_aggregate(input->second);
+  const std::size_t n = agg.particles.size();
+  const double body_mass = agg.particles.total_mass();
+  const double star_mass = cfg.star.mass;
+  const KeplerOrbit orbit = make_reference_orbit(star_mass, body_mass, cfg.orbit.periastron_distance,
+                                                 cfg.orbit.eccentricity);
+
+  // Start where the tide reaches start_tidal_fraction of the surface gravity (issue 5).
+  double start = 0.0;
+  if (cfg.start_time) {
+    start = *cfg.start_time;
+  } else {
+    double d = tidal_onset_distance(star_mass, body_mass, agg.body_radius, cfg.start_tidal_fraction);
+    if (d <= orbit.periastron_distance()) {
+      log::warn("flyby: the tide never reaches " + fmt(cfg.start_tidal_fraction) +
+                " of the surface gravity on this orbit; starting at periastron");
+      d = orbit.periastron_distance();
+    }
+    if (orbit.eccentricity() < 1.0)
+      d = std::min(d, orbit.semi_major_axis() * (1.0 + orbit.eccentricity()));
+    start = -orbit.time_at_distance(d);
+  }
+  if (!(start < cfg.end_time))
+    throw std::runtime_error("flyby: start time " + fmt(start) + " s is not before end_time " +
+                             fmt(cfg.end_time) + " s (times are seconds since periastron)");
+
+  SimulationOptions options = cfg.integration;
+  options.threads = context.threads;
+  options.start_time = start;
+  MaterialParameters material = cfg.material;
+
+  std::ostringstream key_text;
+  key_text.precision(17);
+  key_text << cfg.resolved << "|star " << star_mass << "|orbit " << cfg.orbit.periastron_distance
+           << " " << cfg.orbit.eccentricity << "|aggregate " << agg.hash << " " << n << " "
+           << body_mass;
+  const std::string run_key = content_hash(key_text.str());
+  const CheckpointFiles files = checkpoint_files(context.output_dir);
+
+  // Resume from the last checkpoint of this run, if any.
+  std::optional<Simulation> sim;
+  RunRecord rec;
+  bool resumed = false;
+  if (cfg.resume) {
+    std::uint64_t saved_steps = 0;
+    if (auto saved = read_checkpoint_state(files, run_key, &saved_steps)) {
+      Simulation restored = Simulation::read_checkpoint(files.simulation, material, options);
+      if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
+        sim.emplace(std::move(restored));
+        rec = std::move(*saved);
+        resumed = true;
+        log::info("flyby: resuming from " + files.simulation.string() + " at t = " +
+                  fmt(sim->time() / constants::hour, 4) + " h (step " +
+                  std::to_string(sim->step_count()) + ")");
+      } else {
+        log::warn("flyby: checkpoint and its state disagree; starting afresh");
+      }
+    }
+  }
+  if (!sim) {
+    sim.emplace(agg.particles, material, options);
+    rec.exposure.assign(n, kNaN);
+    rec.next_exposure = start;
+    rec.next_diagnostic = start;
+  }
+  if (contains(cfg.effects, "stellar_tide"))
+    sim->add_external_field(std::make_shared<StellarTide>(star_mass, orbit));
+
+  const double end = cfg.end_time;
+  const double diag_interval =
+      cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval : (end - start) / 200.0;
+  bool sintered = cfg.sintering && sim->time() >= cfg.sintering_time;
+  const auto sinter_now = [&] {
+    sim->set_cohesion(cfg.sintering_cohesion);
+    sintered = true;
+    log::info("flyby: sintering at t = " + fmt(sim->time() / constants::hour, 4) +
+              " h: cohesion c_p = " + fmt(cfg.sintering_cohesion) + " Pa");
+  };
+  if (cfg.sintering && !resumed && sim->time() >= cfg.sintering_time) sinter_now();
+
+  std::vector<SnapshotEntry> snapshots;
+  std::size_t next_snapshot = 0;
+  for (; next_snapshot < cfg.snapshot_times.size(); ++next_snapshot) {
+    if (cfg.snapshot_times[next_snapshot] > sim->time()) break;
+    if (resumed && fs::exists(context.output_dir / snapshot_name(next_snapshot)))
+      snapshots.push_back({cfg.snapshot_times[next_snapshot], snapshot_name(next_snapshot), n});
+  }
+  const fs::path xdmf = context.output_dir / "dem_snapshots.xdmf";
+
+  // Events due at the current time; run after every step so a checkpoint written
+  // afterwards captures them, and a resume continues with the same sequence.
+  const auto process_events = [&] {
+    const double t = sim->time();
+    if (cfg.sintering && !sintered && t >= cfg.sintering_time) sinter_now();
+    if (t >= rec.next_exposure) {
+      sample_exposure(sim->particles(), touching_groups(sim->particles(), cfg.fragments.link_fraction),
+                      t, rec.exposure);
+      while (rec.next_exposure <= t) rec.next_exposure += cfg.exposure_interval;
+    }
+    if (t >= rec.next_diagnostic) {
+      record_diagnostics(*sim, orbit, cfg.fragments.link_fraction, rec);
+      while (rec.next_diagnostic <= t) rec.next_diagnostic += diag_interval;
+    }
+    while (next_snapshot < cfg.snapshot_times.size() && t >= cfg.snapshot_times[next_snapshot]) {
+      const std::string file = snapshot_name(next_snapshot);
+      write_snapshot(context.output_dir / file, sim->particles(),
+                     touching_groups(sim->particles(), cfg.fragments.link_fraction), t);
+      snapshots.push_back({t, file, n});
+      write_xdmf(xdmf, snapshots);
+      ++next_snapshot;
+    }
+  };
+  if (!resumed) process_events();
+
+  const SignalGuard signals;
+  ProgressReporter progress("flyby", cfg.progress_interval);
+  const auto wall_start = Clock::now();
+  auto last_checkpoint_wall = wall_start;
+  auto last_detail_wall = wall_start - std::chrono::hours(1);
+  double next_checkpoint_time = cfg.checkpoint_interval > 0.0 ? sim->time() + cfg.checkpoint_interval : kInf;
+  const std::uint64_t first_step = sim->step_count();
+  const auto interval = static_cast<std::uint64_t>(std::max(1, options.gravity_interval));
+  std::string detail;
+
+  while (sim->time() + 0.5 * sim->time_step() < end) {
+    sim->step();
+    process_events();
+    const double t = sim->time();
+    // Checkpoints only between gravity intervals, where a restart is exact.
+    if (sim->step_count() % interval == 0) {
+      const double wall_since = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall).count();
+      const bool due = t >= next_checkpoint_time || wall_since >= cfg.checkpoint_wall_interval;
+      if (signals.pending() != 0 || (cfg.checkpoints && due)) {
+        write_checkpoint(*sim, rec, run_key, files);
+        last_checkpoint_wall = Clock::now();
+        while (next_checkpoint_time <= t) next_checkpoint_time += cfg.checkpoint_interval;
+      }
+      if (signals.pending() != 0)
+        throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
+                                 " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
+                                 files.simulation.string() + "; run the scene again to resume");
+    }
+    if ((sim->step_count() & 63u) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
+        const double wall = std::chrono::duration<double>(now - wall_start).count();
+        const double rate = wall > 0 ? static_cast<double>(sim->step_count() - first_step) / wall : 0.0;
+        detail = "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) +
+                 " m  contacts=" + std::to_string(sim->quick_diagnostics().contact_count) + "  " +
+                 fmt(rate, 3) + " steps/s";
+        last_detail_wall = now;
+      }
+      progress.update((t - start) / (end - start), detail);
+    }
+  }
+  const double wall_total = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  progress.finish(detail);
+
+  // Fragments at the end time.
+  const double t_end = sim->time();
+  const ParticleArrays& p = sim->particles();
+  OrbitalFrame frame;
+  frame.reference = orbit.state_at(t_end);
+  frame.gravitational_parameter = orbit.gravitational_parameter();
+  frame.reference_energy = orbit.specific_energy();
+  frame.planet = cfg.planet;
+  FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * star_mass);
+  sample_exposure(p, cat.particle_fragment, t_end, rec.exposure);
+  {
+    const std::vector<char> surface = surface_particles(p, cat.particle_fragment, cat.fragments.size());
+    std::vector<std::vector<double>> times(cat.fragments.size());
+    for (std::size_t i = 0; i < n; ++i)
+      if (surface[i]) times[static_cast<std::size_t>(cat.particle_fragment[i])].push_back(rec.exposure[i]);
+    for (std::size_t k = 0; k < cat.fragments.size(); ++k) cat.fragments[k].exposure_time = median(times[k]);
+  }
+  if (!rec.series.count("time") || rec.series["time"].back() < t_end)
+    record_diagnostics(*sim, orbit, cfg.fragments.link_fraction, rec);
+
+  // dem.h5 (docs/artifacts.md).
+  write_particles(out, "particles", p);
+  out.write("particles/fragment", cat.particle_fragment, "1",
+            "fragment id (row of fragments/), 0 = the largest");
+  out.write("particles/exposure_time", rec.exposure, "s",
+            "time since periastron at which the particle was first on a surface");
+  write_fragment_table(out, cat.fragments);
+  for (const auto& [name, values] : rec.series)
+    out.write("diagnostics/" + name, values, series_units().at(name));
+  out.set_attribute("/", "star_mass", star_mass);
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance);
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity);
+  out.set_attribute("/", "end_time", t_end);
+  out.set_attribute("/", "start_time", start);
+  out.set_attribute("/", "reference_energy", frame.reference_energy);
+  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter);
+  out.set_attribute("/", "body_mass", body_mass);
+  out.set_attribute("/", "body_radius", agg.body_radius);
+  out.set_attribute("/", "bulk_density", agg.bulk_density);
+  out.set_attribute("/", "time_step", sim->time_step());
+  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim->step_count()));
+  out.set_attribute("/", "k_N", sim->material().k_N);
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction);
+  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN);
+  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0);
+  out.set_attribute("/", "resumed", static_cast<std::int64_t>(resumed ? 1 : 0));
+  out.set_attribute("/", "wall_time", wall_total);
+
+  if (!snapshots.empty() || !cfg.snapshot_times.empty()) {
+    snapshots.push_back({t_end, "dem.h5", n});  // the final state, once dem.h5 is committed
+    write_xdmf(xdmf, snapshots);
+  }
+
+  std::size_t big = 0, escaping = 0;
+  for (const auto& f : cat.fragments) {
+    if (f.body.mass >= cfg.statistics_min_mass) ++big;
+    if (f.escaping) ++escaping;
+  }
+  log::info("flyby: " + std::to_string(cat.fragments.size()) + " fragments (" + std::to_string(big) +
+            " >= " + fmt(cfg.statistics_min_mass) + " kg, " + std::to_string(escaping) +
+            " escaping); largest " + fmt(cat.fragments.front().body.mass / body_mass, 4) +
+            " of the mass; " + std::to_string(sim->step_count()) + " steps in " +
+            format_duration(wall_total));
+
+  // A finished run has no use for its checkpoint (the artifact cache takes over).
+  std::error_code ignore;
+  fs::remove_all(files.simulation.parent_path(), ignore);
+}
+
+}  // namespace
+
+std::unique_ptr<tidalfrag::Stage> make_flyby_stage() { return std::make_unique<FlybyStage>(); }
+
+}  // namespace tidalfrag::dem

@@ -1,0 +1,37 @@
+#pragma once
+// Verlet pair list built from a hashed cell list (O(N)). Cells are sized by the
+// largest contact-plus-skin distance 2 r_max + skin, so any radius ratio (1:3 or
+// wider) finds every pair; the list holds every pair within r_i + r_j + skin and is
+// rebuilt when some particle has moved more than skin/2 since the last build, so no
+// contact can start between rebuilds.
+#include <cstdint>
+#include <vector>
+
+#include "dem/particles.hpp"
+
+namespace tidalfrag::dem {
+
+class NeighbourList {
+ public:
+  // Builds the list; pairs (i < j) come out sorted by (i, j), whatever the thread count.
+  void build(const ParticleArrays& p, double skin, int threads);
+  // True when a particle has moved more than skin/2 since the last build (or none yet).
+  bool needs_rebuild(const ParticleArrays& p, int threads) const;
+
+  std::size_t pair_count() const { return first.size(); }
+  double skin() const { return skin_; }
+
+  std::vector<std::uint32_t> first, second;  // pair k = (first[k], second[k]), first < second
+  // Per-particle incidence in CSR form, in increasing pair order: entries
+  // [offset[i], offset[i+1]) of `incident` are pair indices, with bit 31 set when i is
+  // the pair's second particle.
+  std::vector<std::uint32_t> offset, incident;
+  static constexpr std::uint32_t second_flag = 0x80000000u;
+
+ private:
+  double skin_ = 0.0;
+  bool built_ = false;
+  std::vector<double> x0_, y0_, z0_;  // positions at the last build
+};
+
+}  // namespace tidalfrag::dem

@@ -1,0 +1,92 @@
+#pragma once
+// Small scenes shared by the DEM engine tests.
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <algorithm>
+#include <random>
+
+#include "dem/simulation.hpp"
+
+namespace tidalfrag::dem::testing {
+
+// Per-particle acceleration given by a callback (uniform pulls, a bed's gravity).
+class LambdaField : public ExternalField {
+ public:
+  using Fn = std::function<void(double t, const ParticleArrays&, double*, double*, double*)>;
+  explicit LambdaField(Fn f) : f_(std::move(f)) {}
+  void add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay, double* az) const override {
+    f_(t, p, ax, ay, az);
+  }
+
+ private:
+  Fn f_;
+};
+
+inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * M_PI * r * r * r; }
+
+// A random, non-overlapping cloud of n spheres (radii in [r, 1.5 r]) inside radius R.
+inline ParticleArrays random_cloud(std::size_t n, double R, double r, double rho, unsigned seed,
+                                   double speed = 0.0, double spin = 0.0) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ParticleArrays p;
+  while (p.size() < n) {
+    const double c[3] = {u(gen) * R, u(gen) * R, u(gen) * R};
+    if (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > R * R) continue;
+    const double ri = r * (1.25 + 0.25 * u(gen));
+    bool free = true;
+    for (std::size_t j = 0; j < p.size() && free; ++j) {
+      const double dx = p.x[j] - c[0], dy = p.y[j] - c[1], dz = p.z[j] - c[2];
+      free = dx * dx + dy * dy + dz * dz > (ri + p.radius[j]) * (ri + p.radius[j]);
+    }
+    if (!free) continue;
+    p.add_sphere(c[0], c[1], c[2], ri, sphere_mass(ri, rho));
+    const std::size_t i = p.size() - 1;
+    p.vx[i] = speed * u(gen);
+    p.vy[i] = speed * u(gen);
+    p.vz[i] = speed * u(gen);
+    p.wx[i] = spin * u(gen);
+    p.wy[i] = spin * u(gen);
+    p.wz[i] = spin * u(gen);
+  }
+  return p;
+}
+
+inline SimulationOptions contact_only(std::vector<std::string> effects) {
+  SimulationOptions o;
+  o.effects = std::move(effects);
+  o.gravity = "none";
+  o.threads = 1;
+  return o;
+}
+
+
+// 200 spheres (r 0.5 .. 0.75 m, 2000 kg/m^3) at rest in a 5 m ball: they collapse,
+// collide and rebound for ~2.6 free-fall times within 1e5 steps.
+inline Simulation collapsing_cloud(std::vector<std::string> effects, double eps, const std::string& gravity,
+                            double theta, std::size_t n = 200, double speed = 0.0, double spin = 0.0) {
+  MaterialParameters m;
+  m.eps_N = m.eps_S = eps;
+  m.expected_max_speed = 5e-3;
+  SimulationOptions o;
+  o.effects = std::move(effects);
+  o.gravity = gravity;
+  o.opening_angle = theta;
+  o.threads = 1;
+  o.steps_per_contact = 30.0;  // dt = contact time / 30 (about 0.057 s here)
+  return Simulation(random_cloud(n, 5.0, 0.5, 2000.0, 7, speed, spin), m, o);
+}
+
+inline double energy_drift(Simulation& sim, std::uint64_t steps) {
+  const double e0 = sim.diagnostics().total_energy();
+  double worst = 0.0;
+  for (std::uint64_t s = 0; s < steps; ++s) {
+    sim.step();
+    if (sim.step_count() % 5000 == 0) worst = std::max(worst, std::fabs(sim.diagnostics().total_energy() - e0));
+  }
+  return worst / std::fabs(e0);
+}
+
+
+}  // namespace tidalfrag::dem::testing

@@ -1,0 +1,193 @@
+// Engine mechanics: neighbour search, thread determinism, checkpoints, scene parsing,
+// error reporting.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include "core/config.hpp"
+#include "dem/neighbour_list.hpp"
+#include "dem_test_support.hpp"
+
+using namespace tidalfrag;
+using namespace tidalfrag::dem;
+using namespace tidalfrag::dem::testing;
+
+TEST(NeighbourList, FindsEveryPairForARadiusRatioOfTen) {
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ParticleArrays p;
+  for (int i = 0; i < 1500; ++i)
+    p.add_sphere(30 * u(gen), 30 * u(gen), 30 * u(gen), 0.2 + 1.8 * std::pow(u(gen), 4), 1.0);
+  const double skin = 0.1;
+  NeighbourList list;
+  list.build(p, skin, 2);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> found;
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    ASSERT_LT(list.first[k], list.second[k]);
+    if (k) {
+      ASSERT_TRUE(std::make_pair(list.first[k - 1], list.second[k - 1]) < std::make_pair(list.first[k], list.second[k]));
+    }
+    found.emplace(list.first[k], list.second[k]);
+  }
+  std::size_t expected = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double d = std::sqrt(std::pow(p.x[i] - p.x[j], 2) + std::pow(p.y[i] - p.y[j], 2) + std::pow(p.z[i] - p.z[j], 2));
+      if (d < p.radius[i] + p.radius[j] + skin) {
+        ++expected;
+        EXPECT_TRUE(found.count({i, j})) << i << " " << j;
+      }
+    }
+  EXPECT_EQ(found.size(), expected);
+  EXPECT_GT(expected, 500u);
+}
+
+namespace {
+Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
+  MaterialParameters m;
+  m.expected_max_speed = 5e-3;
+  m.cohesion = 2.0;
+  SimulationOptions o;
+  o.effects = engine_effect_names();
+  o.gravity = "tree";
+  o.gravity_interval = 5;
+  o.threads = threads;
+  o.skin_fraction = skin_fraction;
+  return Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+}
+}  // namespace
+
+TEST(Simulation, BitwiseIdenticalAcrossThreadCounts) {
+  Simulation a = busy_cloud(1), b = busy_cloud(2);
+  for (int s = 0; s < 400; ++s) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(a.quick_diagnostics().contact_count, 5u);
+  const auto &p = a.particles(), &q = b.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.x[i], q.x[i]) << i;
+    ASSERT_EQ(p.vz[i], q.vz[i]) << i;
+    ASSERT_EQ(p.wy[i], q.wy[i]) << i;
+  }
+}
+
+TEST(Simulation, CheckpointRestartIsExact) {
+  Simulation a = busy_cloud(1);
+  for (int s = 0; s < 500; ++s) a.step();
+  const auto path = std::filesystem::temp_directory_path() / "tidalfrag_dem_checkpoint_test.h5";
+  a.write_checkpoint(path);
+  MaterialParameters m;
+  m.expected_max_speed = 5e-3;
+  m.cohesion = 2.0;
+  SimulationOptions o = a.options();
+  Simulation b = Simulation::read_checkpoint(path, m, o);
+  std::filesystem::remove(path);
+  EXPECT_EQ(b.step_count(), a.step_count());
+  EXPECT_EQ(b.time(), a.time());
+  for (int s = 0; s < 500; ++s) {
+    a.step();
+    b.step();
+  }
+  const auto &p = a.particles(), &q = b.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.x[i], q.x[i]) << i;
+    ASSERT_EQ(p.wx[i], q.wx[i]) << i;
+  }
+}
+
+TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
+  // A thin skin rebuilds the list far more often than a thick one; the runs must
+  // agree bit for bit, which needs every contact's history carried across rebuilds.
+  Simulation a = busy_cloud(1, 0.5), b = busy_cloud(1, 0.002);
+  for (int s = 0; s < 1500; ++s) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(b.quick_diagnostics().neighbour_rebuilds, a.quick_diagnostics().neighbour_rebuilds + 20);
+  EXPECT_GT(a.quick_diagnostics().contact_count, 10u);
+  const auto &p = a.particles(), &q = b.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.x[i], q.x[i]) << i;
+    ASSERT_EQ(p.wz[i], q.wz[i]) << i;
+  }
+}
+
+TEST(Simulation, AbortsOnExcessiveOverlapWithIds) {
+  MaterialParameters m;
+  m.k_N = 1.0;  // far too soft
+  ParticleArrays p;
+  p.add_sphere(-0.2, 0, 0, 0.1, 1.0);
+  p.add_sphere(0.2, 0, 0, 0.1, 1.0);
+  p.vx[0] = 1.0;
+  p.vx[1] = -1.0;
+  SimulationOptions o = contact_only({});
+  o.time_step = 1e-3;
+  Simulation sim(p, m, o);
+  try {
+    sim.advance_to(1.0);
+    FAIL() << "expected SimulationError";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("particles 0 and 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("t = "), std::string::npos) << what;
+  }
+}
+
+TEST(Simulation, RejectsUnknownEffectsAndBadParticles) {
+  ParticleArrays p;
+  p.add_sphere(0, 0, 0, 0.1, 1.0);
+  EXPECT_THROW(Simulation(p, MaterialParameters{}, contact_only({"stellar_tide"})), std::invalid_argument);
+  p.radius[0] = -1.0;
+  EXPECT_THROW(Simulation(p, MaterialParameters{}, contact_only({})), std::invalid_argument);
+}
+
+TEST(SceneParsing, MaterialPresetsAndIntegration) {
+  auto root = ConfigNode::load_string(
+      "material: {preset: phi38, cohesion_preset: C5.2, eps_N: 0.6}\n"
+      "integration: {gravity_interval: 20, opening_angle: 0.3, gravity_solver: direct}\n");
+  const MaterialParameters m = read_material(root.child("material"));
+  EXPECT_DOUBLE_EQ(m.mu_S, 1.3);
+  EXPECT_DOUBLE_EQ(m.beta, 0.7);
+  EXPECT_DOUBLE_EQ(m.cohesion, 400.0);
+  EXPECT_DOUBLE_EQ(m.eps_N, 0.6);
+  EXPECT_DOUBLE_EQ(m.mu_R, 1.05);
+  const SimulationOptions o =
+      read_integration(root.child("integration"), {"self_gravity", "friction", "stellar_tide"});
+  EXPECT_EQ(o.gravity_interval, 20);
+  EXPECT_EQ(o.gravity, "direct");
+  EXPECT_DOUBLE_EQ(o.opening_angle, 0.3);
+  EXPECT_EQ(o.effects, (std::vector<std::string>{"self_gravity", "friction"}));
+  EXPECT_NO_THROW(root.check_all_used());
+  auto bad = ConfigNode::load_string("material: {preset: phi99}\n");
+  EXPECT_THROW(read_material(bad.child("material")), ConfigError);
+  auto no_gravity = ConfigNode::load_string("integration: {}\n");
+  EXPECT_EQ(read_integration(no_gravity.child("integration"), {"friction"}).gravity, "none");
+}
+
+TEST(Material, DerivedStiffnessKeepsTheDesignOverlap) {
+  // Two of the heaviest spheres meeting at expected_max_speed overlap by
+  // max_overlap_fraction of the smallest radius (undamped bound).
+  ParticleArrays p;
+  p.add_sphere(-0.31, 0, 0, 0.3, sphere_mass(0.3, 3000));
+  p.add_sphere(0.31, 0, 0, 0.3, sphere_mass(0.3, 3000));
+  p.add_sphere(5, 0, 0, 0.1, sphere_mass(0.1, 3000));
+  p.vx[0] = 0.5;
+  p.vx[1] = -0.5;
+  MaterialParameters m;
+  m.expected_max_speed = 1.0;
+  m.eps_N = 1.0;
+  Simulation sim(p, m, contact_only({}));
+  double worst = 0.0;
+  while (sim.time() < 1.0) {
+    sim.step();
+    worst = std::max(worst, sim.quick_diagnostics().max_overlap_fraction * 0.3 / 0.1);
+  }
+  EXPECT_NEAR(worst, 0.01, 0.0005);
+  EXPECT_NEAR(sim.time_step() * 30.0, sim.material().contact_time, 1e-12);
+}

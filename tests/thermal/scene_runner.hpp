@@ -1,0 +1,42 @@
+#pragma once
+// Runs a scene's thermal stage without the pipeline (configure, check_all_used,
+// run, commit) and returns the artifact path. Test helper only.
+#include <filesystem>
+#include <string>
+
+#include "core/artifact.hpp"
+#include "core/config.hpp"
+#include "core/scene.hpp"
+#include "core/stage.hpp"
+#include "thermal/thermal_stage.hpp"
+
+namespace tidalfrag::thermal::test_support {
+
+inline std::filesystem::path run_thermal_scene(ConfigNode root, const std::string& tag) {
+  auto header = read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
+  auto stage = make_thermal_stage();
+  stage->configure(root, header);
+  for (const char* other : {"aggregate", "flyby", "drift", "outgassing"})
+    if (root.has(other)) root.mark_used(other);
+  root.check_all_used();
+  const auto dir = std::filesystem::path(TIDALFRAG_BINARY_DIR) / "test-out" / "thermal" / tag;
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "thermal.h5";
+  Provenance p;
+  p.schema_name = stage->schema_name();
+  p.resolved_scene_yaml = root.resolved_yaml();
+  ArtifactWriter w(path, p);
+  StageContext ctx;
+  ctx.scene = &header;
+  ctx.output_dir = dir;
+  ctx.threads = 1;
+  stage->run(ctx, w);
+  w.commit();
+  return path;
+}
+
+inline std::filesystem::path run_scene_file(const std::string& relative, const std::string& tag) {
+  return run_thermal_scene(ConfigNode::load_file(std::string(TIDALFRAG_SOURCE_DIR) + "/" + relative), tag);
+}
+
+}  // namespace tidalfrag::thermal::test_support

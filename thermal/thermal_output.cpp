@@ -1,0 +1,112 @@
+#include "thermal/thermal_output.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace tidalfrag::thermal {
+
+void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
+  const std::string g = d.group + "/";
+  out.write(g + "time", r.time, "s", "output times since periastron");
+  out.set_attribute(d.group, "fragment_index", static_cast<std::int64_t>(d.fragment_index));
+  out.set_attribute(d.group, "start_time", d.start_time);
+  out.set_attribute(d.group, "end_time", d.end_time);
+  out.set_attribute(d.group, "initial_temperature", d.initial_temperature);
+  std::vector<std::string> names;
+  std::vector<double> temps;
+  for (const auto& s : d.species) names.push_back(s.name), temps.push_back(s.temperature);
+  out.write_strings(g + "species_names", names, "species, in the column order of front_depth");
+  out.write(g + "species_temperature", temps, "K", "sublimation (melting) temperature");
+  out.write(g + "deepest_front_depth", r.deepest_front_depth, "m",
+            "deepest depth ever at or above the species temperature; ice below survives");
+  out.write_scalar(g + "peak_surface_temperature", r.peak_surface_temperature, "K");
+  out.write_scalar(g + "peak_surface_time", r.peak_surface_time, "s", "since periastron");
+  out.write(g + "surface_temperature", r.surface_temperature, "K", "T at z = 0");
+  out.write(g + "depths", d.depths, "m", "depths of the temperature columns");
+  out.write_matrix(g + "temperature", Matrix{r.probe_temperature, r.time.size(), d.depths.size()}, "K",
+                   "T(t, depth): n_time x n_depth");
+  out.write_matrix(g + "front_depth", Matrix{r.front_depth, r.time.size(), d.species.size()}, "m",
+                   "deepest z with T >= species temperature: n_time x n_species");
+  if (d.passage) {
+    out.write(g + "observation_span", std::vector<double>{d.observation_span.first, d.observation_span.second}, "s",
+              "since perihelion");
+    out.write(g + "observation_front_depth", r.observation_front_depth, "m",
+              "deepest front depth reached by the end of the observation span");
+  }
+  out.write(g + "grid/centre", d.grid->centre, "m", "cell centres");
+  out.write(g + "grid/width", d.grid->width, "m", "cell widths");
+  out.write(g + "max_temperature", r.max_cell_temperature, "K", "highest T ever per cell");
+  out.write(g + "final_temperature", r.final_profile, "K", "T per cell at end_time");
+  out.write(g + "profiles/time", r.profile_time, "s", "times of the full profiles");
+  out.write_matrix(g + "profiles/temperature",
+                   Matrix{r.profile_temperature, r.profile_time.size(), d.grid->size()}, "K",
+                   "T per cell: n_profile x n_cell");
+  std::vector<double> ct;
+  std::vector<std::int64_t> cp, cs, cd;
+  for (const auto& c : r.crossings) {
+    ct.push_back(c.time);
+    cp.push_back(c.probe);
+    cs.push_back(c.species);
+    cd.push_back(c.direction);
+  }
+  out.write(g + "crossings/time", ct, "s", "root-located times T(depth) = species temperature");
+  out.write(g + "crossings/depth_index", cp, "1", "index into depths");
+  out.write(g + "crossings/species_index", cs, "1", "index into species_names");
+  out.write(g + "crossings/direction", cd, "1", "+1 warming through, -1 cooling through");
+  out.write_scalar(g + "energy/net_surface_energy", r.net_surface_energy, "J/m^2",
+                   "time integral of absorbed - emitted - latent flux");
+  out.write_scalar(g + "energy/stored_heat_change", r.stored_heat_change, "J/m^2",
+                   "change in column heat content; equals net_surface_energy");
+  const auto& st = r.statistics;
+  out.write(g + "solver/steps", std::vector<std::int64_t>{st.steps});
+  out.write(g + "solver/rhs_evaluations", std::vector<std::int64_t>{st.rhs_evaluations});
+  out.write(g + "solver/jacobian_evaluations", std::vector<std::int64_t>{st.jacobian_evaluations});
+  out.write(g + "solver/root_evaluations", std::vector<std::int64_t>{st.root_evaluations});
+  out.write(g + "solver/error_test_failures", std::vector<std::int64_t>{st.error_test_failures});
+  out.write_scalar(g + "solver/wall_time", st.wall_time, "s", "time inside CVODE");
+  out.write(g + "solver/cells", std::vector<std::int64_t>{static_cast<std::int64_t>(d.grid->size())});
+}
+
+std::string summarize_thermal_artifact(const ArtifactReader& in) {
+  std::ostringstream s;
+  char buf[256];
+  for (const std::string top : {"formation", "passage"}) {
+    if (!in.has(top)) continue;
+    for (const auto& run : in.list(top)) {
+      const std::string g = top + "/" + run + "/";
+      const auto names = in.read_strings(g + "species_names");
+      const auto deepest = in.read_doubles(g + "deepest_front_depth");
+      std::snprintf(buf, sizeof buf, "%s/%s: fragment %g, t = %.6g .. %.6g d, T0 = %g K\n",
+                    top.c_str(), run.c_str(), in.attribute_double(top + "/" + run, "fragment_index"),
+                    in.attribute_double(top + "/" + run, "start_time") / 86400.0,
+                    in.attribute_double(top + "/" + run, "end_time") / 86400.0,
+                    in.attribute_double(top + "/" + run, "initial_temperature"));
+      s << buf;
+      std::snprintf(buf, sizeof buf, "  peak surface %.1f K at %.4g d\n",
+                    in.read_scalar(g + "peak_surface_temperature"),
+                    in.read_scalar(g + "peak_surface_time") / 86400.0);
+      s << buf;
+      std::vector<double> obs;
+      if (in.has(g + "observation_front_depth")) obs = in.read_doubles(g + "observation_front_depth");
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "  %-14s deepest front %.4f m", names[i].c_str(), deepest[i]);
+        s << buf;
+        if (i < obs.size()) {
+          std::snprintf(buf, sizeof buf, ", by end of observation span %.4f m", obs[i]);
+          s << buf;
+        }
+        s << "\n";
+      }
+      std::snprintf(buf, sizeof buf, "  solver: %lld cells, %lld steps, %lld rhs, %lld jac, %.3f s\n",
+                    static_cast<long long>(in.read_ints(g + "solver/cells").at(0)),
+                    static_cast<long long>(in.read_ints(g + "solver/steps").at(0)),
+                    static_cast<long long>(in.read_ints(g + "solver/rhs_evaluations").at(0)),
+                    static_cast<long long>(in.read_ints(g + "solver/jacobian_evaluations").at(0)),
+                    in.read_scalar(g + "solver/wall_time"));
+      s << buf;
+    }
+  }
+  return s.str();
+}
+
+}  // namespace tidalfrag::thermal

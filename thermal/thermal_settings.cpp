@@ -1,0 +1,174 @@
+#include "thermal/thermal_settings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+
+namespace tidalfrag::thermal {
+
+bool ThermalSettings::has(const std::string& effect) const {
+  return std::find(effects.begin(), effects.end(), effect) != effects.end();
+}
+
+namespace {
+
+void read_material(ConfigNode m, ThermalSettings& s) {
+  ThermalMaterial& mat = s.material;
+  mat.albedo = m.quantity("albedo", dim::dimensionless, mat.albedo, Range::half_open(0.0, 1.0));
+  mat.emissivity = m.quantity("emissivity", dim::dimensionless, mat.emissivity, Range::closed(0.0, 1.0));
+  mat.conductivity = m.quantity("conductivity", dim::thermal_conductivity, mat.conductivity, Range::positive());
+  mat.density = m.quantity("density", dim::density, mat.density, Range::positive());
+  mat.heat_capacity = m.quantity("heat_capacity", dim::specific_heat, mat.heat_capacity, Range::positive());
+}
+
+PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool formation) {
+  PassageSettings out;
+  if (formation) {
+    out.star = scene.star;
+    out.orbit = scene.orbit;
+  } else {
+    out.star = read_host_star(p.child("star"));
+    out.orbit = read_orbit(p.child("orbit"), out.star);
+  }
+  out.start_time = p.quantity("start_time", dim::time);
+  out.end_time = p.quantity("end_time", dim::time);
+  if (!(out.end_time > out.start_time))
+    p.fail("end_time", "must be later than start_time (" + std::to_string(out.start_time) + " s)");
+  out.initial_temperature =
+      p.quantity("initial_temperature", dim::temperature, 10.0, Range::positive());
+  if (formation) {
+    out.source = p.string("source", std::string("scene"), {"scene", "fragments"});
+    const std::string fallback = out.source == "fragments" ? "fragment" : "start";
+    out.exposure = p.string("exposure", fallback, out.source == "fragments"
+                                                      ? std::vector<std::string>{"fragment", "start", "periastron"}
+                                                      : std::vector<std::string>{"start", "periastron"});
+    if (out.exposure == "periastron" && !(out.start_time <= 0.0 && out.end_time > 0.0))
+      p.fail("exposure", "'periastron' needs start_time <= 0 < end_time");
+    ConfigNode sel = p.child("selection");
+    if (out.source == "fragments") {
+      out.selection.escaping_only = sel.boolean("escaping_only", true);
+      out.selection.min_mass = sel.quantity("min_mass", dim::mass, 1e6, Range::nonnegative());
+      out.selection.max_count = sel.integer("max_count", 8, 1, 100000);
+    } else if (sel.defined()) {
+      p.fail("selection", "applies only with 'source: fragments'");
+    }
+  } else {
+    if (p.has("observation_span")) {
+      auto span = p.quantity_list("observation_span", dim::time);
+      if (span.size() != 2 || !(span[1] > span[0]))
+        p.fail("observation_span", "must be two increasing times, e.g. [39.5 d, 114.5 d]");
+      if (span[0] < out.start_time || span[1] > out.end_time)
+        p.fail("observation_span", "must lie inside [start_time, end_time]");
+      out.observation_span = std::make_pair(span[0], span[1]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
+  ThermalSettings s;
+  s.effects = t.string_list("effects", std::vector<std::string>{}, known_thermal_effects());
+  read_material(t.child("material"), s);
+
+  HeatColumnOptions& col = s.column;
+  col.illumination.factor = t.quantity("illumination", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
+  ConfigNode rot = t.child("rotation");
+  if (s.has("rotation")) {
+    const std::string mode = rot.string("mode", std::string("average"), {"average", "spin"});
+    if (mode == "average") {
+      col.illumination.factor *= 0.25;  // fast rotator: intercepted pi R^2 over area 4 pi R^2
+    } else {
+      col.illumination.spin_period = rot.quantity("spin_period", dim::time, std::nullopt, Range::positive());
+      col.illumination.spin_phase = rot.quantity("phase", dim::angle, 0.0);
+    }
+  } else if (rot.defined()) {
+    t.fail("rotation", "is set but the effect 'rotation' is not in thermal.effects");
+  }
+  ConfigNode kT = t.child("conductivity_T");
+  if (s.has("conductivity_T")) {
+    ConductivityLaw law;
+    law.chi = kT.quantity("chi", dim::dimensionless, 1.0, Range::nonnegative());
+    law.reference_temperature = kT.quantity("reference_temperature", dim::temperature, 100.0, Range::positive());
+    col.conductivity_law = law;
+  } else if (kT.defined()) {
+    t.fail("conductivity_T", "is set but the effect 'conductivity_T' is not in thermal.effects");
+  }
+  ConfigNode lh = t.child("latent_heat");
+  if (s.has("latent_heat")) {
+    SublimationCooling c;
+    const Dimension specific_energy{0, 2, -2};
+    c.latent_heat = lh.quantity("latent_heat", specific_energy, c.latent_heat, Range::positive());
+    c.pressure_prefactor = lh.quantity("pressure_prefactor", dim::pressure, c.pressure_prefactor, Range::positive());
+    c.pressure_temperature = lh.quantity("pressure_temperature", dim::temperature, c.pressure_temperature, Range::positive());
+    c.molecular_mass = lh.quantity("molecular_mass", dim::mass, c.molecular_mass, Range::positive());
+    c.ice_fraction = lh.quantity("ice_fraction", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
+    col.latent_heat = c;
+  } else if (lh.defined()) {
+    t.fail("latent_heat", "is set but the effect 'latent_heat' is not in thermal.effects");
+  }
+
+  ConfigNode g = t.child("grid");
+  s.grid_spec.depth = g.quantity("depth", dim::length, 20.0, Range::positive());
+  s.grid_spec.first_cell = g.quantity("first_cell", dim::length, 1e-5, Range::positive());
+  if (g.has("growth")) s.grid_spec.growth = g.quantity("growth", dim::dimensionless, std::nullopt, Range::closed(1.0, 2.0));
+  if (g.has("cells")) s.grid_spec.cells = static_cast<std::size_t>(g.integer("cells", std::nullopt, 2, 200000));
+  if (!s.grid_spec.growth && !s.grid_spec.cells) s.grid_spec.growth = 1.05;
+  try {
+    s.grid = make_depth_grid(s.grid_spec);
+  } catch (const std::invalid_argument& e) {
+    t.fail("grid", e.what());
+  }
+
+  ConfigNode sol = t.child("solver");
+  s.rtol = sol.quantity("rtol", dim::dimensionless, 1e-6, Range::open(1e-14, 0.1));
+  s.atol = sol.quantity("atol", dim::temperature, 1e-6, Range::positive());
+  s.max_steps = sol.integer("max_steps", 5'000'000, 100, 1LL << 40);
+
+  ConfigNode sp = t.child("species");
+  for (const auto& d : paper_species())
+    s.species.push_back({d.name, sp.quantity(d.name, dim::temperature, d.temperature, Range::positive())});
+
+  ConfigNode out = t.child("output");
+  s.output.depths = out.quantity_list("depths", dim::length,
+                                      std::vector<double>{0.01, 0.1, 0.2, 0.5, 1.0, 3.0},
+                                      Range::nonnegative());
+  for (double z : s.output.depths)
+    if (z > s.grid.depth())
+      out.fail("depths", "depth " + std::to_string(z) + " m is below the column bottom L = " +
+                             std::to_string(s.grid.depth()) + " m; deepen thermal.grid.depth");
+  s.output.samples = out.integer("samples", 2000, 2, 10'000'000);
+  s.output.spacing = out.string("spacing", std::string("asinh"), {"asinh", "linear"});
+  s.output.time_scale = out.quantity("time_scale", dim::time, constants::day, Range::positive());
+  s.output.profile_times = out.quantity_list("profile_times", dim::time, std::vector<double>{});
+  std::sort(s.output.profile_times.begin(), s.output.profile_times.end());
+
+  if (t.has("formation")) s.formation = read_passage(t.child("formation"), scene, true);
+  if (t.has("passage")) s.passage = read_passage(t.child("passage"), scene, false);
+  if (!s.formation && !s.passage)
+    t.fail("", "needs a 'formation' section (host-star passage), a 'passage' section "
+               "(Solar System passage), or both");
+  return s;
+}
+
+std::vector<double> sample_times(double start, double end, long long count,
+                                 const std::string& spacing, double scale) {
+  std::vector<double> t(static_cast<std::size_t>(count));
+  const double n1 = static_cast<double>(count - 1);
+  if (spacing == "linear") {
+    for (long long i = 0; i < count; ++i) t[i] = start + (end - start) * static_cast<double>(i) / n1;
+  } else {
+    const double a = std::asinh(start / scale), b = std::asinh(end / scale);
+    for (long long i = 0; i < count; ++i)
+      t[i] = scale * std::sinh(a + (b - a) * static_cast<double>(i) / n1);
+  }
+  t.front() = start;
+  t.back() = end;
+  for (std::size_t i = 1; i < t.size(); ++i) t[i] = std::max(t[i], t[i - 1]);
+  return t;
+}
+
+}  // namespace tidalfrag::thermal

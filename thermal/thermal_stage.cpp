@@ -1,0 +1,211 @@
+#include "thermal/thermal_stage.hpp"
+
+#include <omp.h>
+
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "core/log.hpp"
+#include "thermal/flux_history.hpp"
+#include "thermal/thermal_output.hpp"
+#include "thermal/thermal_run.hpp"
+#include "thermal/thermal_settings.hpp"
+
+namespace tidalfrag {
+namespace {
+
+using namespace tidalfrag::thermal;
+
+struct Job {
+  std::string group;
+  long long fragment_index = -1;
+  double gravitational_parameter = 0.0, periastron_distance = 0.0, eccentricity = 1.0;
+  double flux_1AU = 0.0;
+  double start_time = 0.0, end_time = 0.0, initial_temperature = 10.0;
+  std::optional<std::pair<double, double>> observation_span;
+};
+
+std::string run_name(std::size_t i) {
+  char b[32];
+  std::snprintf(b, sizeof b, "run_%03zu", i);
+  return b;
+}
+
+class ThermalStage final : public Stage {
+ public:
+  std::string name() const override { return "thermal"; }
+  std::string description() const override {
+    return "1-D heat conduction (CVODE) and sublimation fronts along the host-star and Solar System passages";
+  }
+  std::string artifact() const override { return "thermal"; }
+  std::vector<std::string> optional_inputs() const override { return {"dem"}; }
+  std::vector<std::string> sections() const override { return {"thermal"}; }
+  std::vector<std::string> effects() const override { return known_thermal_effects(); }
+
+  void configure(ConfigNode& root, const SceneHeader& scene) override {
+    settings_ = read_thermal_settings(root.child("thermal"), scene);
+  }
+
+  void run(const StageContext& context, ArtifactWriter& out) override {
+    if (!settings_) throw std::logic_error("thermal stage: run() before configure()");
+    const ThermalSettings& s = *settings_;
+    std::vector<Job> jobs = make_jobs(context, s);
+    std::vector<RunResult> results(jobs.size());
+    std::vector<std::exception_ptr> errors(jobs.size());
+    const int threads = std::max(1, std::min<int>(context.threads > 0 ? context.threads : omp_get_max_threads(),
+                                                  static_cast<int>(jobs.size())));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+    for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
+      try {
+        results[j] = run_job(jobs[j], s);
+      } catch (...) {
+        errors[j] = std::current_exception();
+      }
+    }
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (!errors[j]) continue;
+      try {
+        std::rethrow_exception(errors[j]);
+      } catch (const std::exception& e) {
+        throw std::runtime_error("thermal stage, " + jobs[j].group + ": " + e.what());
+      }
+    }
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      RunDescription d;
+      d.group = jobs[j].group;
+      d.fragment_index = jobs[j].fragment_index;
+      d.start_time = jobs[j].start_time;
+      d.end_time = jobs[j].end_time;
+      d.initial_temperature = jobs[j].initial_temperature;
+      d.depths = s.output.depths;
+      d.species = s.species;
+      d.grid = &s.grid;
+      d.passage = jobs[j].observation_span.has_value();
+      if (d.passage) d.observation_span = *jobs[j].observation_span;
+      write_run(out, d, results[j]);
+      log::info("thermal " + d.group + ": peak surface " +
+                std::to_string(results[j].peak_surface_temperature) + " K, " +
+                std::to_string(results[j].statistics.steps) + " steps");
+    }
+    out.set_attribute("/", "albedo", s.material.albedo);
+    out.set_attribute("/", "emissivity", s.material.emissivity);
+    out.set_attribute("/", "conductivity", s.material.conductivity);
+    out.set_attribute("/", "density", s.material.density);
+    out.set_attribute("/", "heat_capacity", s.material.heat_capacity);
+    out.set_attribute("/", "illumination", s.column.illumination.factor);
+    out.set_attribute("/", "column_depth", s.grid.depth());
+  }
+
+ private:
+  static std::vector<Job> make_jobs(const StageContext& context, const ThermalSettings& s) {
+    std::vector<Job> jobs;
+    if (s.formation) {
+      const PassageSettings& f = *s.formation;
+      const double mu = constants::G * f.star.mass;
+      auto start_for = [&](double exposure_time) {
+        if (f.exposure == "periastron") return 0.0;
+        if (f.exposure == "fragment") return std::max(f.start_time, exposure_time);
+        return f.start_time;
+      };
+      if (f.source == "scene") {
+        Job j;
+        j.group = "formation/" + run_name(0);
+        j.gravitational_parameter = mu;
+        j.periastron_distance = f.orbit.periastron_distance;
+        j.eccentricity = f.orbit.eccentricity;
+        j.flux_1AU = f.star.flux_1AU;
+        j.start_time = start_for(f.start_time);
+        j.end_time = f.end_time;
+        j.initial_temperature = f.initial_temperature;
+        jobs.push_back(j);
+      } else {
+        auto it = context.inputs.find("dem");
+        if (it == context.inputs.end())
+          throw std::runtime_error(
+              "thermal stage: thermal.formation.source is 'fragments' but no dem.h5 artifact is "
+              "available; add the flyby stage to the scene or use 'source: scene'");
+        ArtifactReader dem(it->second, "tidalfrag.dem");
+        const auto mass = dem.read_doubles("fragments/mass");
+        const auto escaping = dem.read_ints("fragments/escaping");
+        const auto q = dem.read_doubles("fragments/periastron_distance");
+        const auto e = dem.read_doubles("fragments/eccentricity");
+        const auto exposure = dem.read_doubles("fragments/exposure_time");
+        for (std::size_t i = 0; i < mass.size(); ++i) {
+          if (static_cast<long long>(jobs.size()) >= f.selection.max_count) break;
+          if (mass[i] < f.selection.min_mass) continue;
+          if (f.selection.escaping_only && escaping[i] == 0) continue;
+          Job j;
+          j.group = "formation/" + run_name(jobs.size());
+          j.fragment_index = static_cast<long long>(i);
+          j.gravitational_parameter = mu;
+          j.periastron_distance = q[i];
+          j.eccentricity = e[i];
+          j.flux_1AU = f.star.flux_1AU;
+          j.start_time = start_for(exposure[i]);
+          j.end_time = f.end_time;
+          j.initial_temperature = f.initial_temperature;
+          if (!(j.end_time > j.start_time))
+            throw std::runtime_error("thermal stage: fragment " + std::to_string(i) +
+                                     " is exposed after formation.end_time; raise end_time");
+          jobs.push_back(j);
+        }
+        if (jobs.empty())
+          log::warn("thermal stage: no fragment of dem.h5 passes thermal.formation.selection");
+      }
+    }
+    if (s.passage) {
+      const PassageSettings& p = *s.passage;
+      Job j;
+      j.group = "passage/" + run_name(0);
+      j.gravitational_parameter = constants::G * p.star.mass;
+      j.periastron_distance = p.orbit.periastron_distance;
+      j.eccentricity = p.orbit.eccentricity;
+      j.flux_1AU = p.star.flux_1AU;
+      j.start_time = p.start_time;
+      j.end_time = p.end_time;
+      j.initial_temperature = p.initial_temperature;
+      j.observation_span = p.observation_span ? p.observation_span
+                                              : std::make_optional(std::make_pair(p.end_time, p.end_time));
+      jobs.push_back(j);
+    }
+    return jobs;
+  }
+
+  static RunResult run_job(const Job& job, const ThermalSettings& s) {
+    const KeplerOrbit orbit(job.gravitational_parameter, job.periastron_distance, job.eccentricity);
+    const StellarOrbitFlux flux(orbit, job.flux_1AU);
+    const HeatColumn column(s.grid, s.material, flux, s.column);
+    RunSpec spec;
+    spec.start_time = job.start_time;
+    spec.end_time = job.end_time;
+    spec.initial_temperature = job.initial_temperature;
+    spec.output_times = sample_times(job.start_time, job.end_time, s.output.samples, s.output.spacing,
+                                     s.output.time_scale);
+    for (double t : s.output.profile_times)
+      if (t >= job.start_time && t <= job.end_time) spec.profile_times.push_back(t);
+    spec.probe_depths = s.output.depths;
+    spec.species = s.species;
+    spec.breakpoints = {0.0};  // periastron: never step over the flux spike
+    spec.observation_span = job.observation_span;
+    spec.rtol = s.rtol;
+    spec.atol = s.atol;
+    spec.max_steps = s.max_steps;
+    return run_thermal(column, spec);
+  }
+
+  std::optional<ThermalSettings> settings_;
+};
+
+}  // namespace
+
+}  // namespace tidalfrag
+
+namespace tidalfrag::thermal {
+std::unique_ptr<Stage> make_thermal_stage() { return std::make_unique<ThermalStage>(); }
+}  // namespace tidalfrag::thermal

@@ -1,0 +1,10 @@
+#pragma once
+// The thermal stage (SPEC.md section 4): scene section `thermal`, artifact
+// `thermal.h5`, optional input `dem` (per-fragment runs).
+#include <memory>
+
+#include "core/stage.hpp"
+
+namespace tidalfrag::thermal {
+std::unique_ptr<Stage> make_thermal_stage();
+}  // namespace tidalfrag::thermal
