@@ -174,6 +174,35 @@ void ConfigNode::fail(const std::string& key, const std::string& message) const 
   throw ConfigError(state_->file, line, column, key_path(key), message);
 }
 
+void ConfigNode::apply_override(const std::string& dotted_key, const std::string& value) {
+  if (!node_.IsMap()) fail("", "cannot override keys of a section that is not a map");
+  std::vector<std::string> parts;
+  std::size_t start = 0, dot;
+  while ((dot = dotted_key.find('.', start)) != std::string::npos) {
+    parts.push_back(dotted_key.substr(start, dot - start));
+    start = dot + 1;
+  }
+  parts.push_back(dotted_key.substr(start));
+  for (const auto& p : parts)
+    if (p.empty()) throw ConfigError(state_->file, 0, 0, dotted_key, "override key has an empty part");
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(state_->file, 0, 0, dotted_key, "override value '" + value + "' is not valid YAML: " + e.msg);
+  }
+  std::vector<YAML::Node> chain{node_};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next.IsMap()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = parsed;
+}
+
 void ConfigNode::mark_used(const std::string& key) {
   auto it = state_->maps.find(path_);
   if (it != state_->maps.end()) it->second.asked.insert(key);

@@ -82,6 +82,10 @@ class ConfigNode {
   // Elements of a sequence of maps (e.g. ISM phases).
   std::vector<ConfigNode> child_list(const std::string& key);
 
+  // Replaces (or adds) the value at a dotted key path, e.g. "aggregate.count" = "2000",
+  // before anything is read: command-line overrides. The value is parsed as YAML.
+  void apply_override(const std::string& dotted_key, const std::string& value);
+
   // Marks a key as read without reading it (for keys handled elsewhere).
   void mark_used(const std::string& key);
 

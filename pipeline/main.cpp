@@ -46,8 +46,9 @@ void print_outcomes(const Plan& plan, const std::vector<StageOutcome>& outcomes)
   }
 }
 
-int run_scene(const std::string& scene, const std::string& out, const RunOptions& options, bool report) {
-  Plan plan = load_plan(scene, out);
+int run_scene(const std::string& scene, const std::string& out, const std::vector<std::string>& overrides,
+              const RunOptions& options, bool report) {
+  Plan plan = load_plan(scene, out, overrides);
   auto outcomes = run_plan(plan, options);
   print_outcomes(plan, outcomes);
   if (report && !options.dry_run) {
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
 
   std::string scene, out, only, from, artifact, sweep_file, report_dir;
   bool force = false, dry_run = false, no_report = false, no_plots = false;
+  std::vector<std::string> overrides;
 
   auto* run = app.add_subcommand("run", "Run the stages a scene names (reusing up-to-date artifacts)");
   run->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
@@ -86,11 +88,13 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "Ignore the cache and recompute every stage in scope");
   run->add_flag("--dry-run", dry_run, "Say what would run, run nothing");
   run->add_flag("--no-report", no_report, "Skip the Markdown report and plots at the end");
+  run->add_option("--set", overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
 
   auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
   validate->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
   bool print_resolved = false;
   validate->add_flag("--resolved", print_resolved, "Print the resolved scene (SI, defaults filled in)");
+  validate->add_option("--set", overrides, "Override a scene value (repeatable)");
 
   auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
   info->add_option("artifact", artifact, "Artifact file")->required()->check(CLI::ExistingFile);
@@ -123,9 +127,9 @@ int main(int argc, char** argv) {
     options.dry_run = dry_run;
 
     if (*run) {
-      code = run_scene(scene, out, options, !no_report);
+      code = run_scene(scene, out, overrides, options, !no_report);
     } else if (*validate) {
-      Plan plan = load_plan(scene);
+      Plan plan = load_plan(scene, "", overrides);
       std::cout << scene << ": ok — scene '" << plan.header.name << "', stages:";
       for (const auto& s : plan.header.stages) std::cout << " " << s;
       std::cout << "; artifacts in " << plan.output_dir.string() << "\n";

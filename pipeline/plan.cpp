@@ -40,15 +40,22 @@ std::string sections_yaml(const YAML::Node& resolved, const std::vector<std::str
 }
 }  // namespace
 
-Plan load_plan(const std::string& scene_file, const std::string& output_override) {
-  return load_plan(scene_file, output_override, make_available_stages());
+Plan load_plan(const std::string& scene_file, const std::string& output_override,
+               const std::vector<std::string>& overrides) {
+  return load_plan(scene_file, output_override, make_available_stages(), overrides);
 }
 
 Plan load_plan(const std::string& scene_file, const std::string& output_override,
-               std::vector<std::unique_ptr<Stage>> available) {
+               std::vector<std::unique_ptr<Stage>> available, const std::vector<std::string>& overrides) {
   Plan plan;
   plan.scene_file = scene_file;
   ConfigNode root = ConfigNode::load_file(scene_file);
+  for (const auto& entry : overrides) {
+    auto eq = entry.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(scene_file, 0, 0, entry, "--set expects key.path=value, e.g. aggregate.count=2000");
+    root.apply_override(entry.substr(0, eq), entry.substr(eq + 1));
+  }
   plan.header = read_scene_header(root, all_stage_names());
   if (!output_override.empty()) plan.header.output_dir = output_override;
   plan.output_dir = plan.header.output_dir;

@@ -35,10 +35,13 @@ struct Plan {
 
 // Loads and validates a scene (every stage whose section is present is configured,
 // unknown keys anywhere are errors). `output_override` replaces output_dir.
-Plan load_plan(const std::string& scene_file, const std::string& output_override = "");
+// `overrides` are "dotted.key=value" pairs applied on top of the file (--set).
+Plan load_plan(const std::string& scene_file, const std::string& output_override = "",
+               const std::vector<std::string>& overrides = {});
 // The same with an explicit set of stages (tests use stand-in stages).
 Plan load_plan(const std::string& scene_file, const std::string& output_override,
-               std::vector<std::unique_ptr<Stage>> available);
+               std::vector<std::unique_ptr<Stage>> available,
+               const std::vector<std::string>& overrides = {});
 
 // The hash stored in an artifact: stage name, schema, resolved config, the hashes
 // of its inputs and the code version (DESIGN.md "Stage contract").

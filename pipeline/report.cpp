@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <set>
 
 #include "core/artifact.hpp"
 #include "pipeline/summary.hpp"
@@ -17,7 +16,8 @@ namespace tidalfrag::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
-// Plot script for each artifact kind; each takes the artifact and a folder for PNGs.
+// Plot script for each artifact kind; each takes the artifact and a folder for PNGs
+// (plot_dem.py names the folder with -o because it also takes several files).
 const std::map<std::string, std::string>& plot_scripts() {
   static const std::map<std::string, std::string> scripts = {
       {"dem", "plot_dem.py"}, {"thermal", "plot_thermal.py"}, {"drift", "plot_dynamics.py"},
@@ -25,11 +25,11 @@ const std::map<std::string, std::string>& plot_scripts() {
   return scripts;
 }
 
-std::set<fs::path> pngs_in(const fs::path& dir) {
-  std::set<fs::path> out;
+std::map<fs::path, fs::file_time_type> pngs_in(const fs::path& dir) {
+  std::map<fs::path, fs::file_time_type> out;
   if (fs::exists(dir))
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".png") out.insert(e.path());
+      if (e.path().extension() == ".png") out[e.path()] = fs::last_write_time(e.path());
   return out;
 }
 }  // namespace
@@ -56,15 +56,16 @@ ReportResult write_report(const fs::path& output_dir, bool make_plots) {
       fs::path script_path = fs::path(TIDALFRAG_SOURCE_DIR) / "scripts" / script->second;
       if (!fs::exists(script_path)) continue;
       auto before = pngs_in(plots_dir);
-      std::string cmd = "/usr/bin/python3 '" + script_path.string() + "' '" + path.string() + "' '" +
+      const std::string dir_flag = artifact == "dem" ? "-o '" : "'";
+      std::string cmd = "/usr/bin/python3 '" + script_path.string() + "' '" + path.string() + "' " + dir_flag +
                         plots_dir.string() + "' > '" + (plots_dir / (artifact + ".log")).string() + "' 2>&1";
       if (std::system(cmd.c_str()) != 0) {
         result.warnings.push_back(script->second + " failed for " + path.string() + " (see " +
                                   (plots_dir / (artifact + ".log")).string() + ")");
         continue;
       }
-      for (const auto& png : pngs_in(plots_dir))
-        if (!before.count(png)) {
+      for (const auto& [png, mtime] : pngs_in(plots_dir))
+        if (!before.count(png) || before.at(png) != mtime) {  // written by this script now
           result.plots.push_back(png);
           md << "![" << png.stem().string() << "](plots/" << png.filename().string() << ")\n\n";
         }

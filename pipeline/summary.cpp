@@ -123,30 +123,50 @@ std::string thermal_summary(const ArtifactReader& r) {
   return out.str();
 }
 
+// Range "lo .. hi" of a per-body column, scaled.
+std::string range_of(const std::vector<double>& v, double scale, const char* unit) {
+  if (v.empty()) return "";
+  double lo = v[0], hi = v[0];
+  for (double x : v) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  std::string out = fmt(lo / scale, "%.3g");
+  if (hi > lo * (1 + 1e-3)) out += " .. " + fmt(hi / scale, "%.3g");
+  return out + " " + unit;
+}
+
 std::string drift_summary(const ArtifactReader& r) {
   std::ostringstream out;
-  for (const std::string name : {"final_speed", "terminal_speed_drag", "terminal_speed_alfven"}) {
-    for (const std::string prefix : {"", "bodies/", "summary/"}) {
-      auto v = maybe(r, prefix + name);
-      if (v.empty()) continue;
-      out << name << ":";
-      for (std::size_t i = 0; i < std::min<std::size_t>(v.size(), 5); ++i) out << " " << fmt(v[i] / 1e3, "%.3g") << " km/s";
-      if (v.size() > 5) out << " ...";
-      out << "\n";
-      break;
-    }
-  }
+  auto final_speed = maybe(r, "bodies/final_speed");
+  out << "bodies: " << final_speed.size();
+  if (r.has("age")) out << ", age " << fmt(r.read_scalar("age") / constants::Gyr, "%.3g") << " Gyr";
+  out << "\n";
+  if (!final_speed.empty()) out << "final speed: " << range_of(final_speed, 1e3, "km/s");
+  if (r.has("stellar_dispersion_at_age"))
+    out << " (stars of that age: " << fmt(r.read_scalar("stellar_dispersion_at_age") / 1e3, "%.3g") << " km/s)";
+  out << "\n";
+  auto drag = maybe(r, "bodies/terminal_speed_gas_drag"), alfven = maybe(r, "bodies/terminal_speed_alfven");
+  if (!drag.empty()) out << "terminal speed, gas drag: " << range_of(drag, 1e3, "km/s") << "\n";
+  if (!alfven.empty()) out << "terminal speed, Alfven wing: " << range_of(alfven, 1e3, "km/s") << "\n";
+  auto harris = maybe(r, "bodies/harris_damping_time");
+  if (!harris.empty()) out << "tumbling damping (Harris): " << range_of(harris, constants::Gyr, "Gyr") << "\n";
   return out.str();
 }
 
 std::string outgassing_summary(const ArtifactReader& r) {
   std::ostringstream out;
-  for (const std::string name : {"verdict", "summary/verdict"})
-    if (r.has(name)) {
-      for (const auto& s : r.read_strings(name)) out << "outgassing: " << s << "\n";
-      break;
-    }
-  if (r.has_attribute("/", "verdict")) out << "outgassing: " << r.attribute("/", "verdict") << "\n";
+  if (!r.has("bodies/verdict")) return "";
+  auto verdicts = r.read_strings("bodies/verdict");
+  std::size_t sufficient = 0;
+  for (const auto& v : verdicts)
+    if (v.rfind("sufficient", 0) == 0) ++sufficient;
+  if (verdicts.size() == 1) {
+    out << "verdict: " << verdicts[0] << "\n";
+  } else {
+    out << "verdict: " << sufficient << " of " << verdicts.size() << " bodies sufficient; first: "
+        << (verdicts.empty() ? "" : verdicts[0]) << "\n";
+  }
   return out.str();
 }
 

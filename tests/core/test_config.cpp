@@ -146,3 +146,12 @@ TEST(Config, WhiteDwarfNeedsLuminosity) {
                              [](ConfigNode& r) { read_scene_header(r, kStages); });
   EXPECT_NE(msg.find("luminosity"), std::string::npos) << msg;
 }
+
+TEST(Config, CommandLineOverrides) {
+  ConfigNode root = ConfigNode::load_string("aggregate:\n  count: 20000\n", "s.yaml");
+  root.apply_override("aggregate.count", "2000");
+  root.apply_override("flyby.material.preset", "phi27");
+  EXPECT_EQ(root.child("aggregate").integer("count"), 2000);
+  EXPECT_EQ(root.child("flyby").child("material").string("preset"), "phi27");
+  EXPECT_THROW(root.apply_override("a..b", "1"), ConfigError);
+}

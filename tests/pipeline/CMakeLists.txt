@@ -10,3 +10,14 @@ if(TARGET tidalfrag)
   set_tests_properties(cli.missing_scene_is_exit_2 PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(cli.help cli.version cli.missing_scene_is_exit_2 PROPERTIES LABELS unit)
 endif()
+if(TARGET tidalfrag)
+  add_test(NAME pipeline.quickstart_end_to_end
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_e2e.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(pipeline.quickstart_end_to_end PROPERTIES LABELS physics TIMEOUT 600)
+  add_test(NAME cli.bad_scene_is_exit_2_with_line
+    COMMAND bash -c "out=$($<TARGET_FILE:tidalfrag> validate ${CMAKE_CURRENT_SOURCE_DIR}/bad_scene.yaml 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'bad_scene.yaml:6:3' && echo \"$out\" | grep -q \"did you mean 'eccentricity'\"")
+  set_tests_properties(cli.bad_scene_is_exit_2_with_line PROPERTIES LABELS unit)
+  add_test(NAME cli.every_config_validates
+    COMMAND bash -c "for f in ${PROJECT_SOURCE_DIR}/configs/*.yaml; do case $f in */sweep_*) continue;; esac; $<TARGET_FILE:tidalfrag> -q validate $f || exit 1; done")
+  set_tests_properties(cli.every_config_validates PROPERTIES LABELS unit)
+endif()
