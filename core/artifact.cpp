@@ -115,6 +115,21 @@ void write_numeric_attribute(hid_t obj, const std::string& name, hid_t type, T v
 
 }  // namespace
 
+Matrix stack_columns(const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& z) {
+  if (y.size() != x.size() || z.size() != x.size()) throw ArtifactError("stack_columns: columns differ in length");
+  Matrix m;
+  m.rows = x.size();
+  m.cols = 3;
+  m.data.resize(3 * x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    m.data[3 * i] = x[i];
+    m.data[3 * i + 1] = y[i];
+    m.data[3 * i + 2] = z[i];
+  }
+  return m;
+}
+
 struct ArtifactWriter::Impl {
   Handle file;
   Handle link_plist;  // creates intermediate groups

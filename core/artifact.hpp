@@ -34,6 +34,10 @@ struct Matrix {
   double operator()(std::size_t r, std::size_t c) const { return data[r * cols + c]; }
 };
 
+// N x 3 matrix from three columns (x, y, z arrays of a structure of arrays).
+Matrix stack_columns(const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& z);
+
 class ArtifactWriter {
  public:
   // Opens `<final_path>.tmp-<pid>` for writing; nothing appears at final_path until

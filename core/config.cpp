@@ -191,7 +191,18 @@ void ConfigNode::apply_override(const std::string& dotted_key, const std::string
   } catch (const YAML::Exception& e) {
     throw ConfigError(state_->file, 0, 0, dotted_key, "override value '" + value + "' is not valid YAML: " + e.msg);
   }
-  std::vector<YAML::Node> chain{node_};
+  set_yaml_path(node_, dotted_key, parsed);
+}
+
+void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
+  std::vector<std::string> parts;
+  std::size_t start = 0, dot;
+  while ((dot = dotted_key.find('.', start)) != std::string::npos) {
+    parts.push_back(dotted_key.substr(start, dot - start));
+    start = dot + 1;
+  }
+  parts.push_back(dotted_key.substr(start));
+  std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];
     if (!next.IsMap()) {
@@ -200,7 +211,7 @@ void ConfigNode::apply_override(const std::string& dotted_key, const std::string
     }
     chain.push_back(next);
   }
-  chain.back()[parts.back()] = parsed;
+  chain.back()[parts.back()] = value;
 }
 
 void ConfigNode::mark_used(const std::string& key) {

@@ -112,6 +112,9 @@ class ConfigNode {
   std::string path_;
 };
 
+// Sets a dotted key path ("flyby.material.preset") in a YAML tree, creating maps.
+void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value);
+
 // Closest candidate by edit distance, empty when none is close.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 

@@ -6,17 +6,9 @@
 namespace tidalfrag::dem {
 namespace {
 
-Matrix columns(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
-  Matrix m;
-  m.rows = a.size();
-  m.cols = 3;
-  m.data.resize(3 * a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    m.data[3 * i] = a[i];
-    m.data[3 * i + 1] = b[i];
-    m.data[3 * i + 2] = c[i];
-  }
-  return m;
+Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
+               const std::vector<double>& c) {
+  return stack_columns(a, b, c);
 }
 
 class AggregateStage : public Stage {

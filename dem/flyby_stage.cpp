@@ -172,16 +172,7 @@ class SignalGuard {
 
 Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
                const std::vector<double>& c) {
-  Matrix m;
-  m.rows = a.size();
-  m.cols = 3;
-  m.data.resize(3 * a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    m.data[3 * i] = a[i];
-    m.data[3 * i + 1] = b[i];
-    m.data[3 * i + 2] = c[i];
-  }
-  return m;
+  return stack_columns(a, b, c);
 }
 
 void split_columns(const Matrix& m, std::vector<double>& a, std::vector<double>& b,

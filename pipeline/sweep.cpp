@@ -13,27 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Sets a dotted key path in a YAML tree, creating maps on the way.
-void set_path(YAML::Node root, const std::string& dotted, const YAML::Node& value) {
-  std::vector<std::string> parts;
-  std::size_t start = 0, dot;
-  while ((dot = dotted.find('.', start)) != std::string::npos) {
-    parts.push_back(dotted.substr(start, dot - start));
-    start = dot + 1;
-  }
-  parts.push_back(dotted.substr(start));
-  std::vector<YAML::Node> chain{root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (!next.IsMap()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
-    }
-    chain.push_back(next);
-  }
-  chain.back()[parts.back()] = value;
-}
-
 std::string short_key(const std::string& dotted) {
   auto dot = dotted.find_last_of('.');
   return dot == std::string::npos ? dotted : dotted.substr(dot + 1);
@@ -80,7 +59,7 @@ std::vector<SweepPoint> expand_sweep(const std::string& sweep_file) {
     std::string suffix;
     for (std::size_t a = 0; a < axes.size(); ++a) {
       const YAML::Node& v = axes[a].second[index[a]];
-      set_path(scene, axes[a].first, v);
+      set_yaml_path(scene, axes[a].first, v);
       suffix += "__" + short_key(axes[a].first) + "=" + (v.IsScalar() ? v.Scalar() : std::to_string(index[a]));
     }
     SweepPoint p;
