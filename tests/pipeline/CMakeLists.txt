@@ -21,3 +21,10 @@ if(TARGET tidalfrag)
     COMMAND bash -c "for f in ${PROJECT_SOURCE_DIR}/configs/*.yaml; do case $f in */sweep_*) continue;; esac; $<TARGET_FILE:tidalfrag> -q validate $f || exit 1; done")
   set_tests_properties(cli.every_config_validates PROPERTIES LABELS unit)
 endif()
+if(TIDALFRAG_MPI AND TARGET tidalfrag)
+  # Two ranks split a four-scene thermal sweep; every scene's artifact must appear.
+  find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
+  add_test(NAME pipeline.sweep_under_mpirun_2
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.sh ${MPIEXEC_PROGRAM} $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(pipeline.sweep_under_mpirun_2 PROPERTIES LABELS unit TIMEOUT 300)
+endif()
