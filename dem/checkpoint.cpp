@@ -53,6 +53,10 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   w.write_matrix("forces/angular_acceleration", columns(alx_, aly_, alz_), "rad/s^2");
   w.set_attribute("/", "time", time_);
   w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_));
+  // The clock's origin: time = clock_origin + (steps - step_origin) dt, the same
+  // expression before and after a resume.
+  w.set_attribute("/", "clock_origin", clock_origin_);
+  w.set_attribute("/", "step_origin", static_cast<std::int64_t>(step_origin_));
   w.set_attribute("/", "time_step", dt_);
   w.set_attribute("/", "k_N", material_.k_N);
   w.set_attribute("/", "k_S", material_.k_S);
@@ -63,6 +67,12 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) const {
 
 Simulation Simulation::read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
                                        SimulationOptions options) {
+  return read_checkpoint(path, std::move(material), std::move(options), {});
+}
+
+Simulation Simulation::read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
+                                       SimulationOptions options,
+                                       std::vector<std::shared_ptr<const ExternalField>> fields) {
   ArtifactReader r(path, kSchema, 1);
   ParticleArrays p;
   split(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position");
@@ -75,10 +85,17 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   material.k_N = r.attribute_double("/", "k_N");
   material.k_S = r.attribute_double("/", "k_S");
   options.time_step = r.attribute_double("/", "time_step");
-  options.start_time = r.attribute_double("/", "time");
+  const double time = r.attribute_double("/", "time");
+  const auto steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
+  // Older checkpoints have no clock origin: the clock then restarts at the stored time.
+  const bool has_origin = r.has_attribute("/", "clock_origin") && r.has_attribute("/", "step_origin");
+  options.start_time = has_origin ? r.attribute_double("/", "clock_origin") : time;
   const double cohesion = r.attribute_double("/", "cohesion");
   Simulation sim(std::move(p), material, options);
-  sim.steps_ = sim.step_origin_ = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
+  sim.steps_ = steps;
+  sim.step_origin_ = has_origin ? static_cast<std::uint64_t>(r.attribute_double("/", "step_origin")) : steps;
+  sim.time_ = time;
+  for (auto& f : fields) sim.add_external_field(std::move(f));
   if (cohesion > 0.0 && cohesion != sim.material_.input.cohesion) sim.set_cohesion(cohesion);
 
   const auto first = r.read_ints("contacts/first");

@@ -488,6 +488,9 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const std::string run_key = content_hash(key_text.str());
   const CheckpointFiles files = checkpoint_files(context.output_dir);
 
+  std::vector<std::shared_ptr<const ExternalField>> fields;
+  if (contains(cfg.effects, "stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
+
   // Resume from the last checkpoint of this run, if any.
   std::optional<Simulation> sim;
   RunRecord rec;
@@ -495,7 +498,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   if (cfg.resume) {
     std::uint64_t saved_steps = 0;
     if (auto saved = read_checkpoint_state(files, run_key, &saved_steps)) {
-      Simulation restored = Simulation::read_checkpoint(files.simulation, material, options);
+      Simulation restored = Simulation::read_checkpoint(files.simulation, material, options, fields);
       if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
         sim.emplace(std::move(restored));
         rec = std::move(*saved);
@@ -514,8 +517,8 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
     rec.next_exposure = start;
     rec.next_diagnostic = start;
   }
-  if (contains(cfg.effects, "stellar_tide"))
-    sim->add_external_field(std::make_shared<StellarTide>(star_mass, orbit));
+  if (!resumed)
+    for (const auto& f : fields) sim->add_external_field(f);
 
   const double end = cfg.end_time;
   const double diag_interval =

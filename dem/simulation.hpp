@@ -152,6 +152,13 @@ class Simulation {
   void write_checkpoint(const std::filesystem::path& path) const;
   static Simulation read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
                                     SimulationOptions options);
+  // The same, with the external fields the checkpointed run had: they are attached
+  // before the cached fast forces (which include them) are restored, so those forces
+  // stay valid and the first step after the resume is exact. (add_external_field on a
+  // restored simulation invalidates them.)
+  static Simulation read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
+                                    SimulationOptions options,
+                                    std::vector<std::shared_ptr<const ExternalField>> fields);
 
  private:
   void compute_fast_forces(double history_dt);  // contacts + external at time_

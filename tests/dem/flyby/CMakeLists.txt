@@ -1,6 +1,5 @@
-# Flyby tests (issue 5). Fast ones run by default; the paper's physics checks and the
-# bitwise-restart known failure are labelled slow (docs/scene_flyby.md has the
-# commands and the measured numbers).
+# Flyby tests (issue 5). Fast ones run by default; the paper's physics checks are
+# labelled slow (docs/scene_flyby.md has the commands and the measured numbers).
 tidalfrag_test(NAME test_flyby_tidal_field
   SOURCES test_tidal_field.cpp
   LIBS tidalfrag_dem
@@ -17,7 +16,7 @@ tidalfrag_test(NAME test_flyby_stage
 tidalfrag_test(NAME test_flyby_restart_exact
   SOURCES test_flyby_restart_exact.cpp
   LIBS tidalfrag_dem
-  LABELS slow known_failure)
+  LABELS physics)
 tidalfrag_test(NAME test_flyby_physics
   SOURCES test_flyby_physics.cpp
   LIBS tidalfrag_dem

@@ -1,12 +1,8 @@
-// Known failure (labels slow, known_failure): a resumed flyby should be bitwise
-// identical to an uninterrupted one (issue 5). It is not yet, because of two engine
-// details outside the flyby code (docs/scene_flyby.md, "Restart"):
-//  - Simulation::add_external_field() invalidates the fast forces that
-//    read_checkpoint() restored, so the first step after a resume recomputes contact
-//    forces (tangential/rolling springs are re-projected: last-bit changes);
-//  - after read_checkpoint the clock is t_ckpt + (steps - steps_ckpt) dt instead of
-//    t_start + steps dt, so the tide is evaluated at times that differ in the last bit.
-// Granular dynamics amplify last-bit differences; measured: ~1e-4 m after 1800 s.
+// A resumed flyby is bitwise identical to an uninterrupted one (issue 5). This needs
+// the checkpoint to restore the cached fast forces together with the external fields
+// (Simulation::read_checkpoint with fields, not add_external_field afterwards, which
+// invalidates them) and the clock origin (time = t_start + steps dt in both runs);
+// granular dynamics amplify any last-bit difference (it was 0.025 m after 1,500 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
