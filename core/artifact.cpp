@@ -130,6 +130,21 @@ Matrix stack_columns(const std::vector<double>& x, const std::vector<double>& y,
   return m;
 }
 
+void unstack_columns(const Matrix& m, std::vector<double>& x, std::vector<double>& y,
+                     std::vector<double>& z, const std::string& what) {
+  if (m.cols != 3)
+    throw ArtifactError("dataset " + what + " must be N x 3, found " + std::to_string(m.rows) + " x " +
+                        std::to_string(m.cols));
+  x.resize(m.rows);
+  y.resize(m.rows);
+  z.resize(m.rows);
+  for (std::size_t i = 0; i < m.rows; ++i) {
+    x[i] = m(i, 0);
+    y[i] = m(i, 1);
+    z[i] = m(i, 2);
+  }
+}
+
 struct ArtifactWriter::Impl {
   Handle file;
   Handle link_plist;  // creates intermediate groups

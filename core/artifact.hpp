@@ -38,6 +38,10 @@ struct Matrix {
 Matrix stack_columns(const std::vector<double>& x, const std::vector<double>& y,
                      const std::vector<double>& z);
 
+// The inverse: three columns of an N x 3 matrix; `what` names it in the error.
+void unstack_columns(const Matrix& m, std::vector<double>& x, std::vector<double>& y,
+                     std::vector<double>& z, const std::string& what);
+
 class ArtifactWriter {
  public:
   // Opens `<final_path>.tmp-<pid>` for writing; nothing appears at final_path until

@@ -18,15 +18,7 @@ Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
 
 void split(const Matrix& m, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c,
            const std::string& what) {
-  if (m.cols != 3) throw ArtifactError("checkpoint: dataset " + what + " must have 3 columns");
-  a.resize(m.rows);
-  b.resize(m.rows);
-  c.resize(m.rows);
-  for (std::size_t i = 0; i < m.rows; ++i) {
-    a[i] = m(i, 0);
-    b[i] = m(i, 1);
-    c[i] = m(i, 2);
-  }
+  unstack_columns(m, a, b, c, "checkpoint " + what);
 }
 
 }  // namespace

@@ -177,17 +177,7 @@ Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
 
 void split_columns(const Matrix& m, std::vector<double>& a, std::vector<double>& b,
                    std::vector<double>& c, const std::string& what, const fs::path& file) {
-  if (m.cols != 3)
-    throw ArtifactError(file.string() + ": dataset " + what + " must be N x 3, found " +
-                        std::to_string(m.rows) + " x " + std::to_string(m.cols));
-  a.resize(m.rows);
-  b.resize(m.rows);
-  c.resize(m.rows);
-  for (std::size_t i = 0; i < m.rows; ++i) {
-    a[i] = m(i, 0);
-    b[i] = m(i, 1);
-    c[i] = m(i, 2);
-  }
+  unstack_columns(m, a, b, c, file.string() + ": " + what);
 }
 
 struct Aggregate {
