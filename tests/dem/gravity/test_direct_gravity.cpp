@@ -9,20 +9,13 @@
 #include "core/constants.hpp"
 #include "dem/gravity/gravity.hpp"
 #include "dem/gravity/uniform_sphere_cloud.hpp"
+#include "gravity_test_support.hpp"
 
 namespace tidalfrag::dem {
 namespace {
 
-struct Field {
-  std::vector<double> x, y, z;
-  explicit Field(std::size_t n) : x(n), y(n), z(n) {}
-};
-
-Field accelerations(GravitySolver& solver, const SphereCloud& cloud) {
-  Field a(cloud.x.size());
-  solver.accelerations(cloud.sources(), a.x.data(), a.y.data(), a.z.data());
-  return a;
-}
+using testing::Field;
+using testing::accelerations;
 
 SphereCloud two_spheres(double separation, double r1, double r2) {
   SphereCloud c;

@@ -9,20 +9,13 @@
 #include "dem/gravity/force_error.hpp"
 #include "dem/gravity/gravity.hpp"
 #include "dem/gravity/uniform_sphere_cloud.hpp"
+#include "gravity_test_support.hpp"
 
 namespace tidalfrag::dem {
 namespace {
 
-struct Field {
-  std::vector<double> x, y, z;
-  explicit Field(std::size_t n) : x(n), y(n), z(n) {}
-};
-
-Field accelerations(GravitySolver& solver, const SphereCloud& cloud) {
-  Field a(cloud.x.size());
-  solver.accelerations(cloud.sources(), a.x.data(), a.y.data(), a.z.data());
-  return a;
-}
+using testing::Field;
+using testing::accelerations;
 
 ForceError error_against(const Field& a, const Field& ref) {
   return relative_force_error(a.x, a.y, a.z, ref.x, ref.y, ref.z);
