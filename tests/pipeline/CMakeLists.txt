@@ -8,7 +8,10 @@ if(TARGET tidalfrag)
   add_test(NAME cli.version COMMAND tidalfrag --version)
   add_test(NAME cli.missing_scene_is_exit_2 COMMAND tidalfrag validate ${PROJECT_SOURCE_DIR}/configs/does_not_exist.yaml)
   set_tests_properties(cli.missing_scene_is_exit_2 PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(cli.help cli.version cli.missing_scene_is_exit_2 PROPERTIES LABELS unit)
+  # The README calls build/tidalfrag by that literal path, not through CMake.
+  add_test(NAME cli.readme_binary_path_exists
+    COMMAND bash -c "grep -q 'build/tidalfrag run configs/quickstart.yaml' ${PROJECT_SOURCE_DIR}/README.md && ${PROJECT_BINARY_DIR}/tidalfrag --version")
+  set_tests_properties(cli.help cli.version cli.missing_scene_is_exit_2 cli.readme_binary_path_exists PROPERTIES LABELS unit)
 endif()
 if(TARGET tidalfrag)
   add_test(NAME pipeline.quickstart_end_to_end
