@@ -290,6 +290,8 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   out.settle_time = first.time + second.time;
   out.steps = first.steps + second.steps;
   out.settled = first.settled && second.settled;
+  log::info("aggregate: collapse " + std::to_string(first.time / t_ff) + " t_ff, rest " +
+            std::to_string(second.time / t_ff) + " t_ff, " + std::to_string(out.steps) + " steps");
   if (!out.settled)
     log::warn("aggregate: not at rest within the time limit (K/|U| = " + std::to_string(second.ratio) +
               "); raise time_limit or drag");
