@@ -32,6 +32,10 @@ class Stage {
   virtual std::vector<std::string> inputs() const { return {}; }           // required
   virtual std::vector<std::string> optional_inputs() const { return {}; }  // used if present
   virtual std::vector<std::string> sections() const = 0;  // scene keys read, e.g. {"thermal"}
+  // Shared top-level sections the result depends on (part of the cache hash). The
+  // parent body does not depend on the orbit it will fly, so one aggregate serves
+  // every scene that shares its section and seed.
+  virtual std::vector<std::string> header_sections() const { return {"star", "orbit", "seed"}; }
   virtual std::vector<std::string> effects() const { return {}; }          // known effect names
   // Schema stamped on the artifact; readers check it.
   virtual std::string schema_name() const { return "tidalfrag." + artifact(); }

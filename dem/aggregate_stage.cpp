@@ -19,6 +19,7 @@ class AggregateStage : public Stage {
   }
   std::string artifact() const override { return "aggregate"; }
   std::vector<std::string> sections() const override { return {"aggregate"}; }
+  std::vector<std::string> header_sections() const override { return {"seed"}; }
   std::vector<std::string> effects() const override { return engine_effect_names(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {

@@ -21,6 +21,8 @@ const PlannedStage* Plan::find(const std::string& name) const {
 }
 
 std::filesystem::path Plan::artifact_path(const std::string& artifact) const {
+  const auto external = external_inputs.find(artifact);
+  if (external != external_inputs.end()) return external->second;
   return output_dir / (artifact + ".h5");
 }
 
@@ -65,6 +67,8 @@ Plan load_plan(const std::string& scene_file, const std::string& output_override
                              [&](const auto& s) { return s->name() == name; });
     if (!built) root.fail("stages", "stage '" + name + "' is not available in this build");
   }
+  std::vector<std::string> artifact_names;
+  for (const auto& stage : available) artifact_names.push_back(stage->artifact());
   for (auto& stage : available) {
     const std::string name = stage->name();
     bool selected = std::find(plan.header.stages.begin(), plan.header.stages.end(), name) !=
@@ -79,13 +83,26 @@ Plan load_plan(const std::string& scene_file, const std::string& output_override
     planned.stage = std::move(stage);
     plan.stages.push_back(std::move(planned));
   }
+  // `inputs: {aggregate: out/aggregate_paper/aggregate.h5}`: an artifact another scene
+  // wrote. Its producer must not run here (it would write to output_dir instead).
+  if (root.has("inputs")) {
+    ConfigNode inputs = root.child("inputs");
+    for (const auto& artifact : artifact_names) {
+      if (!inputs.has(artifact)) continue;
+      const PlannedStage* producer = plan.find(producer_of(artifact));
+      if (producer && producer->selected)
+        inputs.fail(artifact, "this scene also runs stage '" + producer->stage->name() + "', which writes " +
+                                  artifact + ".h5 into output_dir; drop one of the two");
+      plan.external_inputs[artifact] = inputs.string(artifact);
+    }
+  }
   root.check_all_used();
 
   // Every shared section is part of every stage's config (star and orbit set the flux,
   // the tide and the fragments' orbits); each stage adds its own sections.
   const YAML::Node resolved = root.resolved();
   for (auto& planned : plan.stages) {
-    std::vector<std::string> keys = {"star", "orbit", "seed"};
+    std::vector<std::string> keys = planned.stage->header_sections();
     for (const auto& s : planned.stage->sections()) keys.push_back(s);
     planned.config_yaml = sections_yaml(resolved, keys);
     planned.config_hash = content_hash(planned.config_yaml);

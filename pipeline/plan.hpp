@@ -26,6 +26,9 @@ struct Plan {
   SceneHeader header;
   std::string resolved_scene_yaml;
   std::filesystem::path output_dir;
+  // Artifacts taken from elsewhere (scene key `inputs:`, e.g. one settled aggregate
+  // shared by every Figure 1/2 scene) instead of <output_dir>/<artifact>.h5.
+  std::map<std::string, std::filesystem::path> external_inputs;
   std::vector<PlannedStage> stages;    // every configured stage, dependency order
 
   PlannedStage* find(const std::string& name);

@@ -227,3 +227,75 @@ TEST(Cache, ValidationCatchesTyposInEveryStageSection) {
   }
   EXPECT_THROW(load_plan(scene.file.string(), "", stand_ins()), ConfigError);
 }
+
+// `inputs:` points a scene at an artifact another scene wrote (one settled aggregate
+// for every Figure 1/2 scene): the flyby reads it, nothing is written over it, and a
+// new aggregate there makes the flyby rerun.
+TEST(Cache, SharedInputIsReadFromElsewhereAndTracked) {
+  Scene producer("shared_producer");
+  producer.write(3, "[aggregate]");
+  producer.run();
+  const fs::path shared = producer.dir / "out" / "aggregate.h5";
+  ASSERT_TRUE(fs::exists(shared));
+
+  Scene consumer("shared_consumer");
+  auto write_consumer = [&] {
+    std::ofstream out(consumer.file);
+    out << "stages: [flyby]\n"
+        << "output_dir: " << (consumer.dir / "out").string() << "\n"
+        << "inputs: {aggregate: " << shared.string() << "}\n"
+        << "star: {mass: 0.5 M_sun}\norbit: {periastron_distance: 4.5e8 m}\n"
+        << "flyby: {value: 2}\n";
+  };
+  write_consumer();
+  run_counts().clear();
+  EXPECT_EQ(statuses(consumer.run())["flyby"], "ran");
+  EXPECT_FALSE(fs::exists(consumer.dir / "out" / "aggregate.h5"));
+  EXPECT_EQ(statuses(consumer.run())["flyby"], "reused");
+
+  // Rebuild the shared aggregate with another value: the consumer's flyby is stale.
+  {
+    std::ofstream out(producer.file);
+    out << "stages: [aggregate]\noutput_dir: " << (producer.dir / "out").string() << "\n"
+        << "star: {mass: 0.5 M_sun}\norbit: {periastron_distance: 3.5e8 m}\naggregate: {value: 7}\n";
+  }
+  producer.run();
+  EXPECT_EQ(statuses(consumer.run())["flyby"], "ran");
+  EXPECT_EQ(run_counts()["flyby"], 2);
+  EXPECT_EQ(run_counts()["aggregate"], 1);
+}
+
+TEST(Cache, SharedInputAndItsProducerTogetherIsAnError) {
+  Scene scene("shared_conflict");
+  {
+    std::ofstream out(scene.file);
+    out << "stages: [aggregate, flyby]\noutput_dir: " << (scene.dir / "out").string() << "\n"
+        << "inputs: {aggregate: elsewhere/aggregate.h5}\n"
+        << "star: {mass: 0.5 M_sun}\norbit: {periastron_distance: 3.5e8 m}\n"
+        << "aggregate: {value: 1}\nflyby: {value: 2}\n";
+  }
+  try {
+    scene.run();
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "inputs.aggregate");
+    EXPECT_NE(std::string(e.what()).find("also runs stage 'aggregate'"), std::string::npos) << e.what();
+  }
+}
+
+// The parent body does not depend on the orbit (the real aggregate stage): scenes that
+// differ only in the periastron distance or the star share the aggregate's cache hash.
+TEST(Cache, AggregateHashIgnoresTheOrbit) {
+  auto hash_of = [](const std::string& dp, const std::string& seed) {
+    Scene scene("orbit_" + dp + "_" + seed);
+    {
+      std::ofstream out(scene.file);
+      out << "stages: [aggregate]\noutput_dir: " << (scene.dir / "out").string() << "\nseed: " << seed << "\n"
+          << "star: {mass: 0.5 M_sun}\norbit: {periastron_distance: " << dp << " m}\n"
+          << "aggregate: {count: 100}\n";
+    }
+    return load_plan(scene.file.string()).find("aggregate")->config_hash;
+  };
+  EXPECT_EQ(hash_of("3.5e8", "1"), hash_of("6e8", "1"));
+  EXPECT_NE(hash_of("3.5e8", "1"), hash_of("3.5e8", "2"));  // the seed still counts
+}
