@@ -16,6 +16,7 @@
 #include "core/constants.hpp"
 #include "core/hash.hpp"
 #include "core/log.hpp"
+#include "dem/aggregate_io.hpp"
 #include "dem/fragments.hpp"
 #include "dem/material.hpp"
 #include "dem/simulation.hpp"
@@ -173,49 +174,6 @@ class SignalGuard {
 Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
                const std::vector<double>& c) {
   return stack_columns(a, b, c);
-}
-
-void split_columns(const Matrix& m, std::vector<double>& a, std::vector<double>& b,
-                   std::vector<double>& c, const std::string& what, const fs::path& file) {
-  unstack_columns(m, a, b, c, file.string() + ": " + what);
-}
-
-struct Aggregate {
-  ParticleArrays particles;
-  double body_radius = 0.0;
-  double bulk_density = 0.0;
-  std::string hash;
-};
-
-Aggregate read_aggregate(const fs::path& path) {
-  ArtifactReader r(path, "tidalfrag.aggregate", 1);
-  Aggregate a;
-  ParticleArrays& p = a.particles;
-  split_columns(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position", path);
-  split_columns(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, "particles/velocity", path);
-  split_columns(r.read_matrix("particles/spin"), p.wx, p.wy, p.wz, "particles/spin", path);
-  p.radius = r.read_doubles("particles/radius");
-  p.mass = r.read_doubles("particles/mass");
-  if (p.radius.size() != p.size() || p.mass.size() != p.size())
-    throw ArtifactError(path.string() + ": particles/radius and particles/mass must have one entry "
-                        "per row of particles/position (" + std::to_string(p.size()) + ")");
-  if (p.size() == 0) throw ArtifactError(path.string() + ": the aggregate has no particles");
-  p.inertia.assign(p.size(), 0.0);
-  p.set_uniform_sphere_inertia();
-  // Offsets from the reference centre of mass, which carries the whole orbital motion.
-  double c[3], v[3];
-  p.centre_of_mass(c);
-  p.centre_of_mass_velocity(v);
-  p.shift(c, v);
-  double extent = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    extent = std::max(extent, std::hypot(p.x[i], p.y[i], p.z[i]) + p.radius[i]);
-  a.body_radius = r.has_attribute("/", "body_radius") ? r.attribute_double("/", "body_radius") : extent;
-  a.bulk_density = r.has_attribute("/", "bulk_density")
-                       ? r.attribute_double("/", "bulk_density")
-                       : p.total_mass() / (4.0 / 3.0 * constants::pi * std::pow(a.body_radius, 3));
-  a.hash = r.has_attribute("/", "artifact_hash") ? r.artifact_hash() : std::string();
-  return a;
 }
 
 void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p) {
@@ -439,7 +397,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const auto input = context.inputs.find("aggregate");
   if (input == context.inputs.end())
     throw std::runtime_error("flyby: needs the 'aggregate' artifact (aggregate.h5) as input");
-  Aggregate agg = read_aggregate(input->second);
+  StoredAggregate agg = read_aggregate(input->second);
   const std::size_t n = agg.particles.size();
   const double body_mass = agg.particles.total_mass();
   const double star_mass = cfg.star.mass;

@@ -1,0 +1,21 @@
+#pragma once
+// The aggregate artifact (aggregate.h5, schema tidalfrag.aggregate v1): a settled
+// rubble pile at rest, read by the flyby stage, the DEM benchmark and tests.
+#include <filesystem>
+#include <string>
+
+#include "dem/particles.hpp"
+
+namespace tidalfrag::dem {
+
+struct StoredAggregate {
+  ParticleArrays particles;   // centre of mass at the origin, at rest; uniform-sphere inertia
+  double body_radius = 0.0;   // m (attribute, or the outer extent when absent)
+  double bulk_density = 0.0;  // kg/m^3
+  std::string hash;           // artifact_hash attribute (cache provenance), may be empty
+};
+
+// Throws ArtifactError naming the file for a wrong schema or inconsistent datasets.
+StoredAggregate read_aggregate(const std::filesystem::path& path);
+
+}  // namespace tidalfrag::dem
