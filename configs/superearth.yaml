@@ -12,13 +12,13 @@ aggregate:
   count: 20000
   body_radius: 2e7 m
   bulk_density: 2000 kg/m^3
-  material: {preset: phi35, expected_max_speed: 1e5 m/s}
+  material: {preset: phi35}
 flyby:
   effects: [self_gravity, friction, rolling, twisting, stellar_tide, planet]
   end_time: 1 d   # start: default, where the tide is 1% of the surface gravity
-  # Speeds scale with R_p (v ~ R_p sqrt(G rho_p)): 0.5 m/s at 100 m is 1e5 m/s here,
-  # which keeps the contact time, and so the number of steps, that of the 100 m body.
-  material: {preset: phi35, expected_max_speed: 1e5 m/s}
+  # k_N from the escape speed (the default, 21 km/s here): speeds scale with R_p, so the
+  # contact time, and the number of steps, stay those of the 100 m body.
+  material: {preset: phi35}
   planet: {mass: 1 M_jup, semi_major_axis: 5.2 AU}   # escape criterion only
   integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 4}
   fragments: {link_fraction: 0.02, merge_bound: false}

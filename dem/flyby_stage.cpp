@@ -19,6 +19,7 @@
 #include "dem/aggregate_io.hpp"
 #include "dem/fragments.hpp"
 #include "dem/material.hpp"
+#include "dem/relax.hpp"
 #include "dem/simulation.hpp"
 #include "dem/tidal_field.hpp"
 
@@ -73,6 +74,7 @@ struct FlybyConfig {
   double exposure_interval = 1800.0;   // simulated s between surface-exposure samples
   double diagnostic_interval = 0.0;    // simulated s; 0 = (end - start) / 200
   double progress_interval = 10.0;     // wall s between plain progress lines
+  double relax_contact_times = 200.0;  // damped re-equilibration at the flyby's k_N (dem/relax.hpp); 0 = off
   HostStar star;
   OrbitSpec orbit;
   std::string resolved;                // resolved section YAML, for the checkpoint key
@@ -94,6 +96,7 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   c.start_tidal_fraction =
       node.quantity("start_tidal_fraction", dim::dimensionless, 0.01, Range::open(0.0, 1.0));
   c.end_time = node.quantity("end_time", dim::time, constants::day);
+  c.relax_contact_times = node.quantity("relax_contact_times", dim::dimensionless, 200.0, Range::nonnegative());
   if (c.start_time && !(*c.start_time < c.end_time))
     node.fail("end_time", "must be later than start_time (" + fmt(*c.start_time) + " s)");
 
@@ -459,7 +462,19 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
       }
     }
   }
+  std::optional<RelaxReport> relaxed;
   if (!sim) {
+    if (cfg.relax_contact_times > 0.0) {
+      // The aggregate was settled with a softer spring (dem/relax.hpp); no tide yet.
+      RelaxReport report;
+      agg.particles = relax_under_contact_law(std::move(agg.particles), material, options,
+                                              cfg.relax_contact_times, &report);
+      relaxed = report;
+      log::info("flyby: relaxed the pile at k_N = " + fmt(resolve_material(material, agg.particles).k_N) +
+                " N/m for " + fmt(report.duration) + " s (" + std::to_string(report.steps) +
+                " steps): max overlap " + fmt(100 * report.max_overlap_before) + "% -> " +
+                fmt(100 * report.max_overlap_after) + "%, radius change " + fmt(report.radius_change));
+    }
     sim.emplace(agg.particles, material, options);
     rec.exposure.assign(n, kNaN);
     rec.next_exposure = start;
@@ -600,6 +615,12 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   out.set_attribute("/", "time_step", sim->time_step());
   out.set_attribute("/", "steps", static_cast<std::int64_t>(sim->step_count()));
   out.set_attribute("/", "k_N", sim->material().k_N);
+  out.set_attribute("/", "impact_speed", sim->material().impact_speed);
+  if (relaxed) {
+    out.set_attribute("/", "relax_max_overlap_before", relaxed->max_overlap_before);
+    out.set_attribute("/", "relax_max_overlap_after", relaxed->max_overlap_after);
+    out.set_attribute("/", "relax_radius_change", relaxed->radius_change);
+  }
   out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction);
   out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN);
   out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0);

@@ -79,14 +79,29 @@ MaterialParameters read_material(ConfigNode node) {
   m.k_S = node.quantity("k_S", dim::stiffness, m.k_S, Range::nonnegative());
   m.max_overlap_fraction =
       node.quantity("max_overlap_fraction", none, m.max_overlap_fraction, Range{0.0, 0.5, false, true});
-  m.expected_max_speed =
-      node.quantity("expected_max_speed", dim::velocity, m.expected_max_speed, Range::positive());
+  // `escape` (default) or a speed.
+  if (node.has("expected_max_speed") && node.string("expected_max_speed") != "escape")
+    m.expected_max_speed = node.quantity("expected_max_speed", dim::velocity, std::nullopt, Range::positive());
+  else {
+    node.string("expected_max_speed", std::string("escape"));  // recorded in the resolved scene
+    m.expected_max_speed = 0.0;
+  }
   return m;
 }
 
 double damping_coefficient(double k, double m, double eps) {
   const double l = std::log(eps);
   return 2.0 * std::fabs(l) * std::sqrt(k * m / (constants::pi * constants::pi + l * l));
+}
+
+double escape_speed(const ParticleArrays& p) {
+  if (p.size() == 0) throw std::invalid_argument("escape_speed: no particles");
+  double c[3];
+  p.centre_of_mass(c);
+  double extent = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    extent = std::max(extent, std::hypot(p.x[i] - c[0], p.y[i] - c[1], p.z[i] - c[2]) + p.radius[i]);
+  return std::sqrt(2.0 * constants::G * p.total_mass() / extent);
 }
 
 ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArrays& p) {
@@ -102,11 +117,14 @@ ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArr
   if (m.k_N > 0.0) {
     r.k_N = m.k_N;
   } else {
-    if (!(m.max_overlap_fraction > 0.0) || !(m.expected_max_speed > 0.0))
+    if (!(m.max_overlap_fraction > 0.0) || !(m.expected_max_speed >= 0.0))
       throw std::invalid_argument(
-          "material: k_N = 0 needs max_overlap_fraction > 0 and expected_max_speed > 0");
+          "material: k_N = 0 needs max_overlap_fraction > 0 and expected_max_speed >= 0 (0 = escape speed)");
+    r.impact_speed = m.expected_max_speed > 0.0 ? m.expected_max_speed : escape_speed(p);
+    if (!(r.impact_speed > 0.0))
+      throw std::invalid_argument("material: the escape speed of a massless particle set is 0; give expected_max_speed or k_N");
     const double x = m.max_overlap_fraction * r.smallest_radius;
-    r.k_N = 0.5 * (*mmax) * m.expected_max_speed * m.expected_max_speed / (x * x);
+    r.k_N = 0.5 * (*mmax) * r.impact_speed * r.impact_speed / (x * x);
   }
   r.k_S = m.k_S > 0.0 ? m.k_S : 2.0 / 7.0 * r.k_N;
   const double mu = 0.5 * (*mmin);

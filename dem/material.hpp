@@ -17,7 +17,11 @@ struct MaterialParameters {
   // oscillation frequencies equal (paper Methods).
   double k_S = 0.0;
   double max_overlap_fraction = 0.01;  // of the smallest radius (paper: 1%)
-  double expected_max_speed = 0.5;     // m/s, the fastest expected collision speed
+  // m/s, the fastest expected collision speed; 0 = the escape speed of the whole
+  // particle set, sqrt(2 G M / R) (impacts inside a self-gravitating pile and between
+  // its tidal fragments happen at about that speed). That choice is scale-free: for
+  // bodies of one density, k_N grows as R^3 and the contact time stays the same.
+  double expected_max_speed = 0.0;
   double eps_N = 0.55;                 // normal restitution (paper, Chau et al. 2002)
   double eps_S = 0.55;                 // tangential restitution; also rolling/twisting dashpots
   double mu_S = 1.0;                   // static friction (phi35 preset)
@@ -40,7 +44,8 @@ double cohesion_preset(const std::string& name);
 // Reads a scene's material section (keys documented in docs/scene_dem.md):
 //   preset (phi27|phi32|phi35|phi38, default phi35), cohesion_preset (none|C0.8|C2.1|C5.2),
 //   mu_S, beta, cohesion (Pa; override the presets), mu_R, mu_T, eps_N, eps_S,
-//   k_N, k_S (N/m, 0 = derived), max_overlap_fraction, expected_max_speed (m/s).
+//   k_N, k_S (N/m, 0 = derived), max_overlap_fraction, expected_max_speed (m/s, or
+//   `escape`, the default).
 // An undefined node gives the defaults (phi35, no cohesion).
 MaterialParameters read_material(ConfigNode node);
 
@@ -56,9 +61,15 @@ struct ResolvedMaterial {
   double contact_time = 0.0;    // s, damped half period of the softest-loaded pair
   double smallest_radius = 0.0; // m
   double largest_radius = 0.0;  // m
+  double impact_speed = 0.0;    // m/s, the speed k_N was derived for (0 when k_N is given)
 };
 
-// k_N (when 0): the two heaviest particles meeting at expected_max_speed overlap by
+// Escape speed from the surface of a particle set: sqrt(2 G M / R), R the largest
+// distance of a sphere's far side from the centre of mass.
+double escape_speed(const ParticleArrays& p);
+
+// k_N (when 0): the two heaviest particles meeting at expected_max_speed (or, when that
+// is 0, at escape_speed(p)) overlap by
 // max_overlap_fraction of the smallest radius, (1/2) mu v^2 = (1/2) k_N x^2 with
 // mu = m_max/2. The contact time is that of the lightest pair (mu = m_min/2):
 // pi / sqrt(k_N/mu - (c/(2 mu))^2). Throws std::invalid_argument for an empty set.

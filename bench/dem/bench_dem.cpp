@@ -10,7 +10,8 @@
 //
 // Throughput: every pile spins rigidly at 0.3 of the breakup rate (so particles move
 // through the neighbour cells as a tumbling fragment does), all four contact components,
-// phi35 material with k_N from 1% overlap at 0.5 m/s (the flyby defaults), Barnes-Hut
+// phi35 material with k_N from 1% overlap at the escape speed (the flyby defaults;
+// the pile is first relaxed at that k_N, dem/relax.hpp), Barnes-Hut
 // theta 0.5, gravity every step (k = 1) and every k = 20 steps. Prints particle-steps/s,
 // time per phase, contacts, resident memory per particle, and the fitted cost exponent.
 //
@@ -33,6 +34,7 @@
 #include "core/constants.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/gravity/gravity.hpp"
+#include "dem/relax.hpp"
 #include "dem/simulation.hpp"
 
 using namespace tidalfrag;
@@ -239,11 +241,13 @@ int main(int argc, char** argv) {
   std::vector<fs::path> files;
   bool large = false, with_accuracy = true;
   int threads = omp_get_max_threads();
+  double relax_contact_times = 200.0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--large") large = true;
     else if (arg == "--no-accuracy") with_accuracy = false;
     else if (arg == "--threads" && a + 1 < argc) threads = std::atoi(argv[++a]);
+    else if (arg == "--relax" && a + 1 < argc) relax_contact_times = std::atof(argv[++a]);
     else if (arg == "-h" || arg == "--help") { usage(); return 0; }
     else if (!arg.empty() && arg[0] == '-') { usage(); return 2; }
     else files.emplace_back(arg);
@@ -258,12 +262,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<ParticleArrays> piles;
-  for (const auto& f : files) piles.push_back(read_aggregate(f).particles);
+  for (const auto& f : files) {
+    // Re-equilibrate at the flyby's k_N first, as the flyby stage does (dem/relax.hpp).
+    RelaxReport rr;
+    const auto t = std::chrono::steady_clock::now();
+    piles.push_back(relax_under_contact_law(read_aggregate(f).particles, flyby_material(),
+                                            engine_options(20, 0.5, "tree", threads), relax_contact_times, &rr));
+    std::printf("# %s: N = %zu, relaxed at the flyby k_N in %.1f s wall (%llu steps): max overlap %.3e%% -> %.3e%%,"
+                " radius change %.2e, K/|U| %.1e, %zu contacts\n", f.c_str(), piles.back().size(), seconds_since(t),
+                static_cast<unsigned long long>(rr.steps), 100 * rr.max_overlap_before, 100 * rr.max_overlap_after,
+                rr.radius_change, rr.kinetic_to_potential, rr.contacts_after);
+  }
   std::sort(piles.begin(), piles.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
   if (large) piles.push_back(replicate(piles.back(), 5));
 
   std::printf("# DEM throughput, %d threads, settled piles spinning at 0.3x breakup, all four contact\n"
-              "# components (phi35, k_N from 1%% overlap at 0.5 m/s), tree gravity theta 0.5\n", threads);
+              "# components (phi35, k_N from 1%% overlap at the escape speed), tree gravity theta 0.5\n", threads);
   std::printf("%8s %4s %10s %14s %9s | %7s %7s %7s %7s | %8s %8s %8s\n", "N", "k", "dt s", "particle-st/s",
               "ms/step", "neigh%", "cont%", "grav%", "integ%", "contacts", "c/part", "B/part");
   std::vector<double> logn, logt;

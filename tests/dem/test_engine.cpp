@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/config.hpp"
+#include "core/constants.hpp"
 #include "dem/neighbour_list.hpp"
 #include "dem_test_support.hpp"
 
@@ -190,4 +191,45 @@ TEST(Material, DerivedStiffnessKeepsTheDesignOverlap) {
   }
   EXPECT_NEAR(worst, 0.01, 0.0005);
   EXPECT_NEAR(sim.time_step() * 30.0, sim.material().contact_time, 1e-12);
+}
+
+// Default k_N: two heaviest spheres meeting at the pile's escape speed sqrt(2GM/R)
+// overlap by 1% of the smallest radius. Scale-free: a pile scaled by s in length at the
+// same density has k_N x s^3 and the same contact time.
+TEST(Material, EscapeSpeedDefaultIsScaleFree) {
+  auto pile = [](double s) {
+    ParticleArrays p;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const double r = s * (1.0 + 0.5 * ((i + j) % 3));
+        p.add_sphere(s * 6.0 * i, s * 6.0 * j, 0.0, r, sphere_mass(r, 2000));
+      }
+    return p;
+  };
+  const ParticleArrays small = pile(1.0), big = pile(1000.0);
+  MaterialParameters m;  // expected_max_speed = 0: escape speed
+  const ResolvedMaterial a = resolve_material(m, small), b = resolve_material(m, big);
+  double c[3];
+  small.centre_of_mass(c);
+  double extent = 0.0;
+  for (std::size_t i = 0; i < small.size(); ++i)
+    extent = std::max(extent, std::hypot(small.x[i] - c[0], small.y[i] - c[1], small.z[i] - c[2]) + small.radius[i]);
+  EXPECT_NEAR(a.impact_speed, std::sqrt(2.0 * tidalfrag::constants::G * small.total_mass() / extent), 1e-6 * a.impact_speed);
+  EXPECT_NEAR(b.impact_speed / a.impact_speed, 1000.0, 1e-9);
+  EXPECT_NEAR(b.k_N / a.k_N, 1e9, 1e-3);
+  EXPECT_NEAR(b.contact_time / a.contact_time, 1.0, 1e-9);
+  const double m_max = sphere_mass(2.0, 2000), x = 0.01 * 1.0;
+  EXPECT_NEAR(a.k_N, 0.5 * m_max * a.impact_speed * a.impact_speed / (x * x), 1e-9 * a.k_N);
+}
+
+TEST(Material, ExpectedMaxSpeedReadsEscapeOrASpeed) {
+  auto read = [](const std::string& text) {
+    auto root = ConfigNode::load_string(text);
+    return read_material(root.child("material")).expected_max_speed;
+  };
+  EXPECT_EQ(read("material: {}\n"), 0.0);
+  EXPECT_EQ(read("material: {expected_max_speed: escape}\n"), 0.0);
+  EXPECT_DOUBLE_EQ(read("material: {expected_max_speed: 2 km/s}\n"), 2000.0);
+  EXPECT_THROW(read("material: {expected_max_speed: -1 m/s}\n"), ConfigError);
+  EXPECT_THROW(read("material: {expected_max_speed: fast}\n"), ConfigError);
 }
