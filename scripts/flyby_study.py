@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Fragment statistics of flyby runs side by side (issue 5 physics checks and the
+accuracy-versus-time study).
+
+    /usr/bin/python3 scripts/flyby_study.py RUN_DIR_OR_DEM_H5 ... [--min-count 5] [--csv FILE]
+
+For each dem.h5: particles, steps, time step, wall time; number of fragments (>= 2
+particles), the largest fragment's mass fraction, fragments with >= --min-count
+particles and their median / minimum c/a and effective spin periods; escaping
+fragments (count and mass fraction) and the largest f_E.
+
+Ejection check (SPEC section 2, paper Methods "Ejection condition"): a fragment's
+energy change Delta E = E' - E_0 is set by its offset at periastron and hardly depends
+on e_0 when 1 - e_0 << 1, so it escapes when Delta E > |E_0| = G M_s (1 - e_0) / (2 d_p).
+The run's largest Delta E gives the critical (1 - e_0) below which some fragment
+escapes; the paper's estimate is (1 + 2f) R_p / d_p with f ~ 1. Both are printed.
+"""
+import argparse
+import math
+import os
+import sys
+
+import h5py
+import numpy as np
+
+G = 6.6743e-11
+
+
+def load(path):
+    if os.path.isdir(path):
+        path = os.path.join(path, "dem.h5")
+    with h5py.File(path, "r") as f:
+        a = dict(f.attrs)
+        fr = {k: f["fragments/" + k][()] for k in f["fragments"].keys()
+              if f["fragments/" + k].ndim == 1}
+        n = f["particles/radius"].shape[0]
+    return path, a, fr, n
+
+
+def row(path, min_count):
+    path, a, fr, n = load(path)
+    mass, count = fr["mass"], fr["count"]
+    total = a["body_mass"]
+    multi = count >= 2
+    big = count >= min_count
+    ca = fr["c_over_a"][big]
+    period_h = fr["effective_spin_period"][big] / 3600.0
+    esc = fr["escaping"] > 0.5
+    f_e = fr["energy_change_fraction"]
+    e0 = a["eccentricity"]
+    dp = a["periastron_distance"]
+    ms = a["star_mass"]
+    e_ref = a["reference_energy"]
+    # Delta E per unit mass (J/kg) = f_E |E_0|; for a parabolic reference use E' itself.
+    delta_e = fr["orbital_energy"] - e_ref
+    crit = 2.0 * dp * np.max(delta_e) / (G * ms)
+    paper = 3.0 * a["body_radius"] / dp  # (1 + 2f) R_p / d_p, f = 1
+    return {
+        "run": os.path.basename(os.path.dirname(os.path.abspath(path))),
+        "N": n,
+        "steps": int(a["steps"]),
+        "dt_s": a["time_step"],
+        "wall_s": a["wall_time"],
+        "fragments": int(np.sum(multi)),
+        "largest": float(np.max(mass) / total),
+        "n_big": int(np.sum(big)),
+        "median_ca": float(np.median(ca)) if ca.size else float("nan"),
+        "min_ca": float(np.min(ca)) if ca.size else float("nan"),
+        "n_ca_lt_0.3": int(np.sum(ca < 0.3)),
+        "P_h_range": "%.1f-%.1f" % (np.min(period_h), np.max(period_h)) if period_h.size else "-",
+        "escaping": int(np.sum(esc & multi)),
+        "esc_mass": float(np.sum(mass[esc]) / total),
+        "max_fE": float(np.nanmax(f_e)) if np.any(np.isfinite(f_e)) else float("nan"),
+        "1-e0": 1.0 - e0,
+        "crit_1-e0": crit,
+        "paper_crit": paper,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--min-count", type=int, default=5, help="particles a fragment needs for shape statistics")
+    ap.add_argument("--csv", help="also write the table as CSV")
+    args = ap.parse_args()
+    rows = []
+    for r in args.runs:
+        try:
+            rows.append(row(r, args.min_count))
+        except (OSError, KeyError) as e:
+            print("flyby_study: %s: %s" % (r, e), file=sys.stderr)
+    if not rows:
+        return 2
+    keys = list(rows[0].keys())
+    fmt = {"dt_s": "%.2e", "wall_s": "%.0f", "largest": "%.3f", "median_ca": "%.2f", "min_ca": "%.2f",
+           "esc_mass": "%.3f", "max_fE": "%.2f", "1-e0": "%.1e", "crit_1-e0": "%.2e", "paper_crit": "%.2e"}
+    cells = [[(fmt.get(k, "%s") % r[k]) for k in keys] for r in rows]
+    widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
+    print("  ".join(k.rjust(w) for k, w in zip(keys, widths)))
+    for c in cells:
+        print("  ".join(v.rjust(w) for v, w in zip(c, widths)))
+    if args.csv:
+        with open(args.csv, "w") as out:
+            out.write(",".join(keys) + "\n")
+            for c in cells:
+                out.write(",".join(c) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
