@@ -11,13 +11,30 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TIDALFRAG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TIDALFRAG_SANITIZE_THREAD "Build with ThreadSanitizer (clang + libomp; scripts/tsan_dem.sh)" OFF)
 option(TIDALFRAG_MPI "Build the MPI sweep driver (needs OpenMPI)" OFF)
 option(TIDALFRAG_BUILD_TESTS "Build the test suite" ON)
 option(TIDALFRAG_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(TIDALFRAG_FUZZ "Build the libFuzzer targets in fuzz/ (clang; adds ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(TIDALFRAG_SANITIZE AND TIDALFRAG_SANITIZE_THREAD)
+  message(FATAL_ERROR "TIDALFRAG_SANITIZE and TIDALFRAG_SANITIZE_THREAD cannot be combined: "
+                      "ThreadSanitizer and AddressSanitizer need separate builds")
+endif()
 if(TIDALFRAG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # No recovery: the first UBSan report aborts the test, so CI cannot scroll past it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(TIDALFRAG_SANITIZE_THREAD)
+  # gcc's libgomp is not instrumented (false races); build with clang, whose libomp
+  # talks to TSan through the Archer tool (docs/limits.md, "ThreadSanitizer").
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+if(TIDALFRAG_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -59,3 +76,4 @@ endif()
 if(TIDALFRAG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)

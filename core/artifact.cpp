@@ -1,13 +1,21 @@
 #include "core/artifact.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
+#include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 
+#include "core/log.hpp"
 #include "core/version.hpp"
 
 namespace tidalfrag {
@@ -39,6 +47,11 @@ class Handle {
   }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  hid_t release() {
+    hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   hid_t id_ = -1;
@@ -47,12 +60,192 @@ class Handle {
 
 void silence_hdf5_errors() {
   static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  std::call_once(once, [] {
+    // No library shutdown at exit: after a write failure (full disk) HDF5 1.10.8 cannot
+    // close the file, and its exit handler then crashes trying again (found by
+    // tests/hardening cli.run_faults.disk_full). The OS closes the descriptors anyway.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  });
 }
 
 hid_t check(hid_t id, const std::string& what) {
   if (id < 0) throw ArtifactError("HDF5: " + what);
   return id;
+}
+
+// What the HDF5 library found, from its error stack (printing is silenced): the
+// innermost entry says where the problem was detected ("truncated file: eof = ...",
+// "incorrect metadata checksum ...", "unable to read ...").
+// A failed write(2) is reduced to its errno text ("File too large").
+std::string hdf5_error_detail() {
+  std::string detail;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* e, void* data) -> herr_t {
+        if (n == 0 && e && e->desc) *static_cast<std::string*>(data) = e->desc;
+        return 0;
+      },
+      &detail);
+  const std::string marker = "error message = '";
+  auto at = detail.find(marker);
+  if (at != std::string::npos) {
+    auto end = detail.find('\'', at + marker.size());
+    detail = detail.substr(at + marker.size(), end == std::string::npos ? std::string::npos : end - at - marker.size());
+  }
+  if (detail.size() > 200) detail = detail.substr(0, 200) + "...";
+  return detail.empty() ? "HDF5 gave no reason" : detail;
+}
+
+std::string file_name_of(hid_t object) {
+  ssize_t len = H5Fget_name(object, nullptr, 0);
+  if (len <= 0) return "(unknown file)";
+  std::string name(static_cast<std::size_t>(len), '\0');
+  H5Fget_name(object, name.data(), static_cast<std::size_t>(len) + 1);
+  return name;
+}
+
+// Writer failures (disk full, quota, I/O): the file named, what failed, why.
+hid_t check_write(hid_t id, hid_t object, const std::string& what) {
+  if (id < 0)
+    throw ArtifactWriteError("cannot write " + file_name_of(object) + ": " + what + ": " + hdf5_error_detail() +
+                             " (disk full or out of quota?)");
+  return id;
+}
+
+// Reader failures: the file named, what could not be read, why, and what to do.
+hid_t check_read(hid_t id, const std::filesystem::path& path, const std::string& what) {
+  if (id < 0)
+    throw ArtifactError(path.string() + ": cannot read " + what + ": " + hdf5_error_detail() +
+                        " (the file is corrupted or truncated; rerun the stage that writes it)");
+  return id;
+}
+
+// Whole-file checksum (docs/artifacts.md "Faults"). The first kUserBlockSize bytes of an
+// artifact are an HDF5 user block, which HDF5 skips; commit() writes into it
+//   "tidalfrag-checksum v1 <16 hex digits> <byte count>\n"
+// for the bytes after it. The reader checks it before the HDF5 library parses anything:
+// a truncated or damaged file is an error message, never a silent misread, and never a
+// crash inside libhdf5 (whose global-heap reader does not survive every flipped byte).
+constexpr std::size_t kUserBlockSize = 512;
+constexpr const char* kChecksumMarker = "tidalfrag-checksum v1 ";
+
+// 64-bit checksum of `length` bytes from `offset`: four multiply-xorshift lanes over
+// 8-byte words (several GB/s), not cryptographic; it catches accidental damage.
+bool file_checksum(int fd, std::uint64_t offset, std::uint64_t length, std::uint64_t& sum) {
+  constexpr std::uint64_t kMul = 0x9E3779B97F4A7C15ULL;
+  std::uint64_t lane[4] = {0x243F6A8885A308D3ULL, 0x13198A2E03707344ULL, 0xA4093822299F31D0ULL,
+                           0x082EFA98EC4E6C89ULL};
+  std::vector<unsigned char> buf(1 << 20);  // a multiple of 32: only the last block has a tail
+  std::uint64_t done = 0;
+  while (done < length) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), length - done));
+    std::size_t got = 0;
+    while (got < want) {
+      ssize_t n = ::pread(fd, buf.data() + got, want - got, static_cast<off_t>(offset + done + got));
+      if (n <= 0) return false;
+      got += static_cast<std::size_t>(n);
+    }
+    std::size_t i = 0;
+    for (; i + 32 <= want; i += 32)
+      for (int k = 0; k < 4; ++k) {
+        std::uint64_t w;
+        std::memcpy(&w, buf.data() + i + 8 * k, 8);
+        lane[k] = (lane[k] ^ w) * kMul;
+        lane[k] ^= lane[k] >> 29;
+      }
+    for (; i < want; ++i) {
+      lane[0] = (lane[0] ^ buf[i]) * kMul;
+      lane[0] ^= lane[0] >> 29;
+    }
+    done += want;
+  }
+  sum = length;
+  for (std::uint64_t l : lane) {
+    sum = (sum ^ l) * kMul;
+    sum ^= sum >> 32;
+  }
+  return true;
+}
+
+std::string hex64(std::uint64_t v) {
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(v));
+  return out;
+}
+
+// Writes the checksum block of a closed HDF5 file and syncs it to disk.
+void seal_with_checksum(const std::filesystem::path& path) {
+  auto fail = [&](const std::string& what) {
+    throw ArtifactWriteError("cannot write " + path.string() + ": " + what + ": " + std::strerror(errno) +
+                             " (disk full or out of quota?)");
+  };
+  int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) fail("reopen to checksum");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || static_cast<std::uint64_t>(st.st_size) < kUserBlockSize) {
+    ::close(fd);
+    fail("size");
+  }
+  const std::uint64_t length = static_cast<std::uint64_t>(st.st_size) - kUserBlockSize;
+  std::uint64_t sum = 0;
+  if (!file_checksum(fd, kUserBlockSize, length, sum)) {
+    ::close(fd);
+    fail("read back");
+  }
+  const std::string header = kChecksumMarker + hex64(sum) + " " + std::to_string(length) + "\n";
+  if (::pwrite(fd, header.data(), header.size(), 0) != static_cast<ssize_t>(header.size()) || ::fsync(fd) != 0) {
+    ::close(fd);
+    fail("checksum block");
+  }
+  if (::close(fd) != 0) fail("close");
+}
+
+// Checks the checksum block; throws ArtifactError naming the file and the fault.
+void verify_checksum(const std::filesystem::path& path, std::uintmax_t file_size) {
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ArtifactError(path.string() + ": cannot open: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  char header[kUserBlockSize] = {};
+  const ssize_t got = ::pread(fd, header, sizeof header, 0);
+  const std::string marker = kChecksumMarker;
+  const bool has_marker = got >= static_cast<ssize_t>(marker.size()) && std::memcmp(header, kChecksumMarker, marker.size()) == 0;
+  if (!has_marker) {
+    static const char kHdf5Signature[] = "\x89HDF\r\n\x1a\n";
+    const bool hdf5 = got >= 8 && std::memcmp(header, kHdf5Signature, 8) == 0;
+    if (!hdf5)
+      throw ArtifactError(path.string() + " is not a tidalfrag artifact (it does not start with a tidalfrag "
+                                          "checksum block or an HDF5 signature)");
+    // A plain HDF5 file (written by h5py or another program, or by a tidalfrag older
+    // than the checksum): readable, but libhdf5 parses it unverified.
+    static std::mutex warned_mutex;
+    static std::set<std::string> warned;  // once per file and process
+    std::lock_guard<std::mutex> lock(warned_mutex);
+    if (warned.insert(std::filesystem::absolute(path).string()).second)
+      log::warn(path.string() + " has no tidalfrag checksum block (written by another program or an older "
+                                "tidalfrag): reading it unverified");
+    return;
+  }
+  unsigned long long stored = 0, length = 0;
+  char newline = 0;
+  std::string text(header + marker.size(), header + std::min<std::size_t>(static_cast<std::size_t>(got), 64));
+  if (std::sscanf(text.c_str(), "%16llx %llu%c", &stored, &length, &newline) != 3 || newline != '\n')
+    throw ArtifactError(path.string() + ": its checksum block is damaged (the file is corrupted; rerun the stage "
+                                        "that writes it)");
+  const std::uint64_t actual_length = file_size < kUserBlockSize ? 0 : file_size - kUserBlockSize;
+  if (actual_length != length)
+    throw ArtifactError(path.string() + (actual_length < length ? " is truncated" : " has extra bytes") + ": " +
+                        std::to_string(file_size) + " bytes, the checksum block says " +
+                        std::to_string(length + kUserBlockSize) + " (rerun the stage that writes it)");
+  std::uint64_t sum = 0;
+  if (!file_checksum(fd, kUserBlockSize, length, sum))
+    throw ArtifactError(path.string() + ": cannot read the file: " + std::strerror(errno));
+  if (sum != stored)
+    throw ArtifactError(path.string() + " fails its checksum (stored " + hex64(stored) + ", computed " + hex64(sum) +
+                        "): the file is corrupted; rerun the stage that writes it");
 }
 
 Handle vl_string_type() {
@@ -156,8 +349,12 @@ ArtifactWriter::ArtifactWriter(const std::filesystem::path& final_path, const Pr
   if (final_path_.has_parent_path()) std::filesystem::create_directories(final_path_.parent_path());
   temp_path_ = final_path_;
   temp_path_ += ".tmp-" + std::to_string(::getpid());
-  hid_t f = H5Fcreate(temp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw ArtifactError("cannot create " + temp_path_.string() + " (is the directory writable?)");
+  Handle fcpl(check(H5Pcreate(H5P_FILE_CREATE), "file create plist"), H5Pclose);
+  check(H5Pset_userblock(fcpl.get(), kUserBlockSize), "user block");  // room for the checksum
+  hid_t f = H5Fcreate(temp_path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+  if (f < 0)
+    throw ArtifactError("cannot create " + temp_path_.string() + ": " + hdf5_error_detail() +
+                        " (is the directory writable?)");
   impl_->file = Handle(f, H5Fclose);
   impl_->link_plist = Handle(check(H5Pcreate(H5P_LINK_CREATE), "link plist"), H5Pclose);
   H5Pset_create_intermediate_group(impl_->link_plist.get(), 1);
@@ -191,12 +388,13 @@ void write_dataset(hid_t file, hid_t lcpl, const std::string& name, hid_t mem_ty
                    const std::string& description) {
   Handle space(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "dataspace"),
                H5Sclose);
-  Handle ds(check(H5Dcreate2(file, name.c_str(), file_type, space.get(), lcpl, H5P_DEFAULT, H5P_DEFAULT),
-                  "cannot create dataset '" + name + "' (does it exist already?)"),
+  Handle ds(check_write(H5Dcreate2(file, name.c_str(), file_type, space.get(), lcpl, H5P_DEFAULT, H5P_DEFAULT),
+                        file, "cannot create dataset '" + name + "' (does it exist already?)"),
             H5Dclose);
   bool empty = false;
   for (hsize_t d : dims) empty = empty || d == 0;
-  if (!empty) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write '" + name + "'");
+  if (!empty)
+    check_write(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, "dataset '" + name + "'");
   if (!units.empty()) write_string_attribute(ds.get(), "units", units);
   if (!description.empty()) write_string_attribute(ds.get(), "description", description);
 }
@@ -241,11 +439,12 @@ void ArtifactWriter::write_strings(const std::string& name, const std::vector<st
 void ArtifactWriter::write_scalar(const std::string& name, double value, const std::string& units,
                                   const std::string& description) {
   Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
-  Handle ds(check(H5Dcreate2(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
-                             impl_->link_plist.get(), H5P_DEFAULT, H5P_DEFAULT),
-                  "cannot create dataset '" + name + "'"),
+  Handle ds(check_write(H5Dcreate2(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
+                                   impl_->link_plist.get(), H5P_DEFAULT, H5P_DEFAULT),
+                        impl_->file.get(), "cannot create dataset '" + name + "'"),
             H5Dclose);
-  check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), "write " + name);
+  check_write(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), impl_->file.get(),
+              "dataset '" + name + "'");
   write_string_attribute(ds.get(), "units", units.empty() ? "1" : units);
   if (!description.empty()) write_string_attribute(ds.get(), "description", description);
 }
@@ -280,10 +479,21 @@ void ArtifactWriter::set_attribute(const std::string& object, const std::string&
 
 void ArtifactWriter::commit() {
   if (committed_) return;
-  check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "flush " + temp_path_.string());
+  // Cached chunks and metadata reach the disk here: a full disk fails here, before
+  // anything is renamed, and the destructor removes the temporary file.
+  check_write(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), impl_->file.get(), "flush");
   impl_->link_plist.reset();
-  impl_->file.reset();
-  std::filesystem::rename(temp_path_, final_path_);  // atomic on one filesystem
+  std::string closing_name = file_name_of(impl_->file.get());
+  herr_t closed = H5Fclose(impl_->file.release());  // closed (or unusable) either way
+  if (closed < 0)
+    throw ArtifactWriteError("cannot write " + closing_name + ": close: " + hdf5_error_detail() +
+                             " (disk full or out of quota?)");
+  seal_with_checksum(temp_path_);
+  std::error_code ec;
+  std::filesystem::rename(temp_path_, final_path_, ec);  // atomic on one filesystem
+  if (ec)
+    throw ArtifactWriteError("cannot rename " + temp_path_.string() + " to " + final_path_.string() + ": " +
+                             ec.message());
   committed_ = true;
 }
 
@@ -291,15 +501,27 @@ void ArtifactWriter::commit() {
 
 struct ArtifactReader::Impl {
   Handle file;
+  std::uintmax_t file_size = 0;  // bytes; bounds what a dataset may claim to hold
 };
 
 ArtifactReader::ArtifactReader(const std::filesystem::path& path, const std::string& expected_schema,
                                int expected_version)
     : impl_(std::make_unique<Impl>()), path_(path) {
   silence_hdf5_errors();
-  if (!std::filesystem::exists(path_)) throw ArtifactError("artifact " + path_.string() + " does not exist");
+  std::error_code ec;
+  if (!std::filesystem::exists(path_, ec)) throw ArtifactError("artifact " + path_.string() + " does not exist");
+  if (std::filesystem::is_directory(path_, ec))
+    throw ArtifactError(path_.string() + " is a directory, not an artifact (.h5 file)");
+  impl_->file_size = std::filesystem::file_size(path_, ec);
+  if (ec) throw ArtifactError(path_.string() + ": cannot read the file: " + ec.message());
+  if (impl_->file_size == 0) throw ArtifactError(path_.string() + " is empty (0 bytes), not an artifact");
+  verify_checksum(path_, impl_->file_size);  // before libhdf5 reads a byte of it
+  if (H5Fis_hdf5(path_.c_str()) <= 0)
+    throw ArtifactError(path_.string() + " is not an HDF5 file (no HDF5 signature after its checksum block)");
   hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) throw ArtifactError(path_.string() + " is not a readable HDF5 file");
+  if (f < 0)
+    throw ArtifactError(path_.string() + " is a damaged HDF5 file: " + hdf5_error_detail() +
+                        " (truncated or corrupted; rerun the stage that writes it)");
   impl_->file = Handle(f, H5Fclose);
   if (!expected_schema.empty()) {
     std::string found = has_attribute("/", "schema_name") ? attribute("/", "schema_name") : "(none)";
@@ -319,13 +541,17 @@ bool ArtifactReader::has(const std::string& name) const { return path_exists(imp
 
 std::vector<std::string> ArtifactReader::list(const std::string& group) const {
   std::vector<std::string> names;
-  Handle g(check(H5Gopen2(impl_->file.get(), group.c_str(), H5P_DEFAULT), "no group " + group), H5Gclose);
+  Handle g(check_read(H5Gopen2(impl_->file.get(), group.c_str(), H5P_DEFAULT), path_, "group '" + group + "'"),
+           H5Gclose);
   H5G_info_t info;
-  H5Gget_info(g.get(), &info);
+  check_read(H5Gget_info(g.get(), &info), path_, "the links of group '" + group + "'");
   for (hsize_t i = 0; i < info.nlinks; ++i) {
     ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    check_read(len < 0 ? -1 : 0, path_, "link " + std::to_string(i) + " of group '" + group + "'");
     std::string name(static_cast<std::size_t>(len), '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), len + 1, H5P_DEFAULT);
+    check_read(H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
+                                  static_cast<std::size_t>(len) + 1, H5P_DEFAULT) < 0 ? -1 : 0,
+               path_, "link " + std::to_string(i) + " of group '" + group + "'");
     names.push_back(name);
   }
   return names;
@@ -335,63 +561,88 @@ namespace {
 Handle open_dataset(hid_t file, const std::filesystem::path& path, const std::string& name) {
   if (!path_exists(file, name))
     throw ArtifactError(path.string() + ": dataset '" + name + "' is missing");
-  return Handle(check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), "cannot open dataset " + name), H5Dclose);
+  return Handle(check_read(H5Dopen2(file, name.c_str(), H5P_DEFAULT), path, "dataset '" + name + "'"), H5Dclose);
 }
 
-std::vector<hsize_t> dataset_dims(hid_t ds) {
-  Handle space(H5Dget_space(ds), H5Sclose);
-  int rank = H5Sget_simple_extent_ndims(space.get());
-  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+std::vector<hsize_t> dataset_dims(hid_t ds, const std::filesystem::path& path, const std::string& name) {
+  Handle space(check_read(H5Dget_space(ds), path, "the shape of dataset '" + name + "'"), H5Sclose);
+  int rank = check_read(H5Sget_simple_extent_ndims(space.get()), path, "the rank of dataset '" + name + "'");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) check_read(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), path, "the shape of '" + name + "'");
   return dims;
 }
 
-std::size_t element_count(const std::vector<hsize_t>& dims) {
+// Elements of a dataset about to be read into memory of `element_size` bytes each. A
+// damaged header can claim any shape: the product must not overflow, and the data must
+// fit the file (allowing for compression by foreign writers), so a corrupted file is an
+// error rather than an enormous allocation.
+std::size_t checked_element_count(hid_t ds, const std::vector<hsize_t>& dims, std::size_t element_size,
+                                  std::uintmax_t file_size, const std::filesystem::path& path,
+                                  const std::string& name) {
   std::size_t n = 1;
-  for (hsize_t d : dims) n *= d;
+  for (hsize_t d : dims) {
+    if (d != 0 && n > std::numeric_limits<std::size_t>::max() / d)
+      throw ArtifactError(path.string() + ": dataset '" + name + "' claims an impossible shape (the file is corrupted)");
+    n *= static_cast<std::size_t>(d);
+  }
+  if (n == 0) return 0;
+  const double bytes = static_cast<double>(n) * static_cast<double>(element_size);
+  const double stored = static_cast<double>(std::min<std::uintmax_t>(H5Dget_storage_size(ds), file_size));
+  const double allowed = std::max(1024.0 * stored, double(1 << 20));
+  if (bytes > allowed)
+    throw ArtifactError(path.string() + ": dataset '" + name + "' claims " + std::to_string(n) +
+                        " elements, but the file holds only " + std::to_string(static_cast<long long>(stored)) +
+                        " bytes of it (the file is corrupted or truncated; rerun the stage that writes it)");
   return n;
 }
 }  // namespace
 
 std::vector<double> ArtifactReader::read_doubles(const std::string& name) const {
   Handle ds = open_dataset(impl_->file.get(), path_, name);
-  std::vector<double> out(element_count(dataset_dims(ds.get())));
+  std::vector<double> out(checked_element_count(ds.get(), dataset_dims(ds.get(), path_, name), sizeof(double),
+                                                impl_->file_size, path_, name));
   if (!out.empty())
-    check(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
+    check_read(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), path_,
+               "dataset '" + name + "' as numbers");
   return out;
 }
 
 std::vector<std::int64_t> ArtifactReader::read_ints(const std::string& name) const {
   Handle ds = open_dataset(impl_->file.get(), path_, name);
-  std::vector<std::int64_t> out(element_count(dataset_dims(ds.get())));
+  std::vector<std::int64_t> out(checked_element_count(ds.get(), dataset_dims(ds.get(), path_, name),
+                                                      sizeof(std::int64_t), impl_->file_size, path_, name));
   if (!out.empty())
-    check(H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
+    check_read(H5Dread(ds.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), path_,
+               "dataset '" + name + "' as integers");
   return out;
 }
 
 Matrix ArtifactReader::read_matrix(const std::string& name) const {
   Handle ds = open_dataset(impl_->file.get(), path_, name);
-  auto dims = dataset_dims(ds.get());
+  auto dims = dataset_dims(ds.get(), path_, name);
   if (dims.size() != 2)
     throw ArtifactError(path_.string() + ": dataset '" + name + "' has rank " + std::to_string(dims.size()) +
                         ", expected a 2-D table");
   Matrix m;
+  m.data.resize(checked_element_count(ds.get(), dims, sizeof(double), impl_->file_size, path_, name));
   m.rows = dims[0];
   m.cols = dims[1];
-  m.data.resize(m.rows * m.cols);
   if (!m.data.empty())
-    check(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()), "read " + name);
+    check_read(H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data.data()), path_,
+               "dataset '" + name + "' as numbers");
   return m;
 }
 
 std::vector<std::string> ArtifactReader::read_strings(const std::string& name) const {
   Handle ds = open_dataset(impl_->file.get(), path_, name);
-  std::size_t n = element_count(dataset_dims(ds.get()));
+  std::size_t n = checked_element_count(ds.get(), dataset_dims(ds.get(), path_, name), sizeof(char*),
+                                        impl_->file_size, path_, name);
   std::vector<std::string> out;
   if (n == 0) return out;
   Handle type = vl_string_type();
   std::vector<char*> ptrs(n, nullptr);
-  check(H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "read " + name);
+  check_read(H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), path_,
+             "dataset '" + name + "' as strings");
   for (char* p : ptrs) out.emplace_back(p ? p : "");
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, ptrs.data());
@@ -406,7 +657,7 @@ double ArtifactReader::read_scalar(const std::string& name) const {
 
 std::vector<std::size_t> ArtifactReader::shape(const std::string& name) const {
   Handle ds = open_dataset(impl_->file.get(), path_, name);
-  auto dims = dataset_dims(ds.get());
+  auto dims = dataset_dims(ds.get(), path_, name);
   return std::vector<std::size_t>(dims.begin(), dims.end());
 }
 
@@ -416,14 +667,27 @@ bool ArtifactReader::has_attribute(const std::string& object, const std::string&
   return H5Aexists_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
+namespace {
+// Attributes are read into one value; a damaged (or foreign) file may hold an array.
+void require_single_value(hid_t attr, const std::filesystem::path& path, const std::string& what) {
+  Handle space(check_read(H5Aget_space(attr), path, "the shape of " + what), H5Sclose);
+  hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n != 1)
+    throw ArtifactError(path.string() + ": " + what + " holds " + std::to_string(static_cast<long long>(n)) +
+                        " values, expected one");
+}
+}  // namespace
+
 std::string ArtifactReader::attribute(const std::string& object, const std::string& name) const {
   std::string o = object.empty() ? "/" : object;
   if (!has_attribute(o, name))
     throw ArtifactError(path_.string() + ": attribute '" + name + "' of '" + o + "' is missing");
-  Handle attr(check(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                    "open attribute " + name),
+  const std::string what = "attribute '" + name + "' of '" + o + "'";
+  Handle attr(check_read(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                         path_, what),
               H5Aclose);
-  Handle ftype(H5Aget_type(attr.get()), H5Tclose);
+  require_single_value(attr.get(), path_, what);
+  Handle ftype(check_read(H5Aget_type(attr.get()), path_, "the type of " + what), H5Tclose);
   if (H5Tget_class(ftype.get()) != H5T_STRING) {
     std::ostringstream out;
     out.precision(17);
@@ -433,14 +697,16 @@ std::string ArtifactReader::attribute(const std::string& object, const std::stri
   if (H5Tis_variable_str(ftype.get()) > 0) {
     Handle type = vl_string_type();
     char* p = nullptr;
-    check(H5Aread(attr.get(), type.get(), &p), "read attribute " + name);
+    check_read(H5Aread(attr.get(), type.get(), &p), path_, what);
     std::string s = p ? p : "";
     H5free_memory(p);
     return s;
   }
   std::size_t size = H5Tget_size(ftype.get());
+  if (size == 0 || size > H5Aget_storage_size(attr.get()))
+    throw ArtifactError(path_.string() + ": " + what + " claims a string longer than it stores (the file is corrupted)");
   std::string s(size, '\0');
-  check(H5Aread(attr.get(), ftype.get(), s.data()), "read attribute " + name);
+  check_read(H5Aread(attr.get(), ftype.get(), s.data()), path_, what);
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
 }
@@ -449,11 +715,17 @@ double ArtifactReader::attribute_double(const std::string& object, const std::st
   std::string o = object.empty() ? "/" : object;
   if (!has_attribute(o, name))
     throw ArtifactError(path_.string() + ": attribute '" + name + "' of '" + o + "' is missing");
-  Handle attr(check(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                    "open attribute " + name),
+  const std::string what = "attribute '" + name + "' of '" + o + "'";
+  Handle attr(check_read(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                         path_, what),
               H5Aclose);
+  require_single_value(attr.get(), path_, what);
+  Handle ftype(check_read(H5Aget_type(attr.get()), path_, "the type of " + what), H5Tclose);
+  const H5T_class_t type_class = H5Tget_class(ftype.get());
+  if (type_class != H5T_INTEGER && type_class != H5T_FLOAT)
+    throw ArtifactError(path_.string() + ": " + what + " is not a number");
   double v = 0.0;
-  check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), "attribute '" + name + "' is not numeric");
+  check_read(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), path_, what + " as a number");
   return v;
 }
 

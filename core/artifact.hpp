@@ -11,7 +11,17 @@
 
 namespace tidalfrag {
 
+// An artifact that is missing, truncated, corrupted or of the wrong schema: the input
+// is bad, the command line exits with 2.
 class ArtifactError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writing an artifact failed (disk full, quota, I/O error): the input was fine, the
+// run failed, the command line exits with 1. The temporary file is removed and an
+// existing artifact of the same name is left untouched (docs/artifacts.md "Faults").
+class ArtifactWriteError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

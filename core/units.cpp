@@ -130,6 +130,8 @@ const std::map<std::string, UnitDef>& unit_table() {
   return table;
 }
 
+constexpr int kMaxUnitPower = 12;
+
 [[noreturn]] void unknown_unit(const std::string& symbol, const std::string& text) {
   throw UnitError("unknown unit '" + symbol + "' in \"" + text + "\"; known units: " +
                   known_units_help());
@@ -154,6 +156,12 @@ void parse_factor(const std::string& expr, std::size_t& pos, int sign, const std
     std::string p = expr.substr(pstart, pos - pstart);
     if (p.empty() || p == "-" || p == "+")
       throw UnitError("malformed power in unit expression \"" + text + "\"");
+    // Bounded before conversion: std::stoi would throw std::out_of_range (found by
+    // fuzz/fuzz_units), and no physical unit needs more than a few powers.
+    std::size_t digits = p.size() - ((p[0] == '-' || p[0] == '+') ? 1 : 0);
+    if (digits > 2 || std::abs(std::stoi(p)) > kMaxUnitPower)
+      throw UnitError("power '^" + p + "' in unit expression \"" + text + "\" is out of range; allowed: -" +
+                      std::to_string(kMaxUnitPower) + " to " + std::to_string(kMaxUnitPower));
     power = std::stoi(p);
   }
   if (symbol == "1" && power == 1) return;  // "1/s"
@@ -212,7 +220,11 @@ Quantity parse_quantity(const std::string& text) {
     // An operator right after spaces ("W / m") keeps working.
     while (p < expr.size() && expr[p] == ' ' && p + 1 < expr.size() && expr[p + 1] == '/') ++p;
   }
-  return {number * scale, dimension};
+  const double value = number * scale;
+  // "1e300 kpc^3" is a finite number in a finite unit whose product is not.
+  if (!std::isfinite(value))
+    throw UnitError("\"" + text + "\" is too large: the value in SI units overflows a double (|x| > 1.8e308)");
+  return {value, dimension};
 }
 
 double parse_quantity_as(const std::string& text, const Dimension& expected) {

@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
       std::cout << "; artifacts in " << plan.output_dir.string() << "\n";
       if (print_resolved) std::cout << plan.resolved_scene_yaml << "\n";
     } else if (*info) {
+      verify_artifact(artifact);  // wrong schema or version: exit 2 with what was found
       std::cout << describe_artifact(artifact);
     } else if (*stages) {
       for (const auto& s : make_available_stages()) {

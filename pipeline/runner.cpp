@@ -1,6 +1,12 @@
 #include "pipeline/runner.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,7 +30,160 @@ std::string stored_hash(const std::filesystem::path& path) {
   }
 }
 
+// Creates the output directory; a path that cannot be a directory (a parent is a
+// regular file, no permission, read-only file system) is the user's input to fix.
+void create_output_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("cannot create output directory " + dir.string() + ": " +
+                     (ec ? ec.message() : std::string("a file of that name exists")) +
+                     "; choose another output_dir in the scene or --out");
+}
+
+// scene.resolved.yaml, replaced atomically like the artifacts: a full disk leaves the
+// previous copy in place.
+void write_resolved_scene(const Plan& plan) {
+  const auto final_path = plan.output_dir / "scene.resolved.yaml";
+  auto temp_path = final_path;
+  temp_path += ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(temp_path);
+    out << "# resolved from " << plan.scene_file << " (SI units, defaults filled in)\n"
+        << plan.resolved_scene_yaml << "\n";
+    out.flush();
+    if (!out) {
+      const int err = errno;
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(temp_path, ec);
+      throw ArtifactWriteError("cannot write " + temp_path.string() + ": " +
+                               (err ? std::strerror(err) : "write failed") + " (disk full or out of quota?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp_path, final_path, ec);
+  if (ec) {
+    std::filesystem::remove(temp_path, ec);
+    throw ArtifactWriteError("cannot rename " + temp_path.string() + " to " + final_path.string());
+  }
+}
+
 }  // namespace
+
+std::filesystem::path OutputLock::lock_path(const std::filesystem::path& output_dir) {
+  return output_dir / ".tidalfrag.lock";
+}
+
+OutputLock::OutputLock(const std::filesystem::path& output_dir) {
+  const auto path = lock_path(output_dir);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw UsageError("cannot open the lock file " + path.string() + ": " + std::strerror(errno) +
+                     "; is the output directory writable?");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[32] = {};
+    ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+    if (n > 0) holder = std::string(buf, static_cast<std::size_t>(n));
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw UsageError("output directory " + output_dir.string() + " is in use by another tidalfrag run" +
+                       (holder.empty() ? std::string() : " (pid " + holder + ")") + ", which holds " + path.string() +
+                       "; wait for it to finish or write elsewhere with --out");
+    throw UsageError("cannot lock " + path.string() + ": " + std::strerror(err));
+  }
+  // Who holds it, for the message above; the lock itself is the flock, not this text.
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) == 0) {
+    ssize_t written = ::pwrite(fd_, pid.data(), pid.size(), 0);
+    (void)written;
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock; the file stays (removing it would race)
+}
+
+void verify_artifact(const std::filesystem::path& path) {
+  ArtifactReader reader(path);
+  if (!reader.has_attribute("/", "software_name") || reader.attribute("/", "software_name") != "tidalfrag")
+    throw ArtifactError(path.string() + " is an HDF5 file but not a tidalfrag artifact (no software_name "
+                                        "'tidalfrag' on its root)");
+  if (!reader.has_attribute("/", "schema_name"))
+    throw ArtifactError(path.string() + ": the schema_name attribute is missing (the file is damaged; rerun the "
+                                        "stage that writes it)");
+  const std::string schema = reader.schema_name();
+  const int version = reader.has_attribute("/", "schema_version")
+                          ? static_cast<int>(reader.attribute_double("/", "schema_version"))
+                          : -1;
+  // The stages' artifacts, and the flyby's own checkpoint files (dem/checkpoint.cpp,
+  // dem/flyby_stage.cpp), which `tidalfrag info` may be pointed at too.
+  std::map<std::string, std::pair<int, std::string>> known = {
+      {"tidalfrag.dem_checkpoint", {1, "flyby"}}, {"tidalfrag.flyby_checkpoint_state", {1, "flyby"}}};
+  for (const auto& stage : make_available_stages())
+    known[stage->schema_name()] = {stage->schema_version(), stage->name()};
+  auto it = known.find(schema);
+  if (it == known.end()) {
+    std::string list;
+    for (const auto& [name, entry] : known) list += (list.empty() ? "" : ", ") + name;
+    throw ArtifactError(path.string() + ": unknown schema '" + schema + "'; this build reads " + list);
+  }
+  if (version != it->second.first)
+    throw ArtifactError(path.string() + ": schema '" + schema + "' version " + std::to_string(version) +
+                        ", this build reads version " + std::to_string(it->second.first) +
+                        " (rerun stage '" + it->second.second + "' to rewrite it)");
+  // What the next stages read (docs/artifacts.md): absent means damaged or hand-made.
+  static const std::map<std::string, std::vector<std::string>> required = {
+      {"tidalfrag.aggregate", {"particles/position", "particles/velocity", "particles/spin", "particles/radius",
+                               "particles/mass"}},
+      {"tidalfrag.dem", {"fragments/mass", "fragments/a", "fragments/b", "fragments/c", "fragments/bulk_density",
+                         "fragments/escaping", "fragments/v_infinity", "fragments/effective_spin_period",
+                         "fragments/periastron_distance", "fragments/eccentricity", "fragments/exposure_time"}},
+      {"tidalfrag.drift", {"time", "bodies/speed"}},
+      {"tidalfrag.outgassing", {"bodies/verdict"}},
+  };
+  auto needed = required.find(schema);
+  if (needed != required.end())
+    for (const auto& name : needed->second)
+      if (!reader.has(name))
+        throw ArtifactError(path.string() + ": dataset '" + name + "' is missing (schema '" + schema +
+                            "' has it; the file is damaged or was not written by stage '" + it->second.second +
+                            "')");
+  // Every dataset must read (the file checksum passed; this catches what HDF5 rejects).
+  // Bounded: HDF5 hard links can form a cycle, which `info`'s recursive walk must not meet.
+  std::vector<std::pair<std::string, int>> groups = {{"/", 0}};
+  std::size_t visited = 0;
+  while (!groups.empty()) {
+    const auto [group, depth] = groups.back();
+    groups.pop_back();
+    if (depth > 64 || ++visited > 100000)
+      throw ArtifactError(path.string() + ": groups nest deeper than 64 levels or hold over 100000 objects "
+                                          "(a link cycle? the file is damaged or not a tidalfrag artifact)");
+    for (const auto& child : reader.list(group)) {
+      const std::string name = group == "/" ? child : group + "/" + child;
+      std::vector<std::size_t> shape;
+      try {
+        shape = reader.shape(name);
+      } catch (const ArtifactError&) {
+        groups.push_back({name, depth + 1});  // a group
+        continue;
+      }
+      try {
+        reader.read_doubles(name);
+      } catch (const ArtifactError& numeric_error) {
+        try {
+          reader.read_strings(name);
+        } catch (const ArtifactError&) {
+          throw numeric_error;
+        }
+      }
+    }
+  }
+}
 
 std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   for (const std::string* requested : {&options.only, &options.from}) {
@@ -51,12 +210,11 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
 
   bool started_from = options.from.empty();
   std::vector<StageOutcome> outcomes;
-  std::filesystem::create_directories(plan.output_dir);
-  {
-    std::ofstream scene_copy(plan.output_dir / "scene.resolved.yaml");
-    scene_copy << "# resolved from " << plan.scene_file << " (SI units, defaults filled in)\n"
-               << plan.resolved_scene_yaml << "\n";
-  }
+  create_output_directory(plan.output_dir);
+  // Held until the last artifact is committed: two runs into one directory would
+  // otherwise overwrite each other's scene copy and race on the cache.
+  OutputLock lock(plan.output_dir);
+  write_resolved_scene(plan);
   const int threads = plan.header.threads > 0 ? plan.header.threads
                                               : std::max(1u, std::thread::hardware_concurrency());
 
@@ -84,6 +242,11 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     std::map<std::string, std::string> input_hashes;
     for (const auto& in : s.inputs) {
       auto in_path = plan.artifact_path(in);
+      if (in_scope && !std::filesystem::exists(in_path) && plan.external_inputs.count(in))
+        throw UsageError("stage '" + name + "' needs " + in_path.string() + " (scene key inputs." + in +
+                         "), which does not exist; build it first with a scene that runs stage '" +
+                         producer_of(in) + "' into " + in_path.parent_path().string() +
+                         (in == "aggregate" ? " (e.g. tidalfrag run configs/aggregate_paper.yaml)" : ""));
       if (in_scope && !std::filesystem::exists(in_path))
         throw UsageError("stage '" + name + "' needs " + in_path.string() + " (written by stage '" +
                          producer_of(in) + "'), which does not exist; run the scene without --only first");

@@ -1,6 +1,7 @@
 #pragma once
 // Runs a plan: stages in dependency order, reusing artifacts whose stored hash
 // matches, writing new ones atomically.
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,6 +32,32 @@ struct StageOutcome {
   std::string hash;
 };
 
+// Takes the output-directory lock (OutputLock) for the whole run; a second run into
+// the same directory throws UsageError at once.
 std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options);
+
+// An exclusive advisory lock, flock(2) on <output_dir>/.tidalfrag.lock, held from
+// construction to destruction; the holder's PID is written into the file. A second
+// lock on the same directory (another process, or another OutputLock here) throws
+// UsageError naming that PID. The kernel drops the lock when the holder dies, so a
+// killed run never leaves a stale lock. (docs/artifacts.md "Faults")
+class OutputLock {
+ public:
+  explicit OutputLock(const std::filesystem::path& output_dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  static std::filesystem::path lock_path(const std::filesystem::path& output_dir);
+
+ private:
+  int fd_ = -1;
+};
+
+// Checks that `path` is an artifact this build can read (`tidalfrag info`): a tidalfrag
+// file whose schema name and version are one a stage (or the flyby checkpoints)
+// writes (its whole-file checksum already checked on open), holding the datasets the
+// next stages read from it, every dataset readable. Throws ArtifactError naming the file, what was found
+// and what is expected.
+void verify_artifact(const std::filesystem::path& path);
 
 }  // namespace tidalfrag::pipeline

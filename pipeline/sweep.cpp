@@ -41,10 +41,13 @@ std::vector<SweepPoint> expand_sweep(const std::string& sweep_file) {
   std::vector<std::pair<std::string, std::vector<YAML::Node>>> axes;
   for (auto it = grid_node.begin(); it != grid_node.end(); ++it) {
     std::vector<YAML::Node> values;
-    if (it->second.IsSequence())
-      for (const auto& v : it->second) values.push_back(v);
+    // A copy: it-> yields a temporary proxy, and a range-for over its member would
+    // iterate a destroyed node (AddressSanitizer: stack-use-after-scope).
+    const YAML::Node axis = it->second;
+    if (axis.IsSequence())
+      for (const auto& v : axis) values.push_back(v);
     else
-      values.push_back(it->second);
+      values.push_back(axis);
     axes.emplace_back(it->first.Scalar(), values);
   }
 

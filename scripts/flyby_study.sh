@@ -23,16 +23,22 @@ scaled() {  # scaled copy of the aggregate: lengths x s, masses x s^3 (same dens
   local s=$1 out=$2
   [ -f "$out/aggregate.h5" ] && return
   mkdir -p "$out"
-  cp "$AGG/aggregate.h5" "$out/aggregate.h5.tmp"
-  /usr/bin/python3 - "$out/aggregate.h5.tmp" "$s" <<'EOF'
+  # A new plain HDF5 file (h5py writes no tidalfrag checksum block: read unverified).
+  /usr/bin/python3 - "$AGG/aggregate.h5" "$out/aggregate.h5.tmp" "$s" <<'EOF'
 import sys, h5py
-path, s = sys.argv[1], float(sys.argv[2])
-with h5py.File(path, "r+") as f:
-    f["particles/position"][...] = f["particles/position"][()] * s
-    f["particles/radius"][...] = f["particles/radius"][()] * s
-    f["particles/mass"][...] = f["particles/mass"][()] * s ** 3
-    f.attrs["body_radius"] = f.attrs["body_radius"] * s
-    f.attrs["artifact_hash"] = "scaled-x%g-of-%s" % (s, f.attrs["artifact_hash"])
+src_path, dst_path, s = sys.argv[1], sys.argv[2], float(sys.argv[3])
+scale = {"particles/position": s, "particles/radius": s, "particles/mass": s ** 3}
+with h5py.File(src_path, "r") as src, h5py.File(dst_path, "w") as dst:
+    for k, v in src.attrs.items():
+        dst.attrs[k] = v
+    def copy(name, obj):
+        if isinstance(obj, h5py.Dataset):
+            d = dst.create_dataset(name, data=obj[()] * scale.get(name, 1.0))
+            for k, v in obj.attrs.items():
+                d.attrs[k] = v
+    src.visititems(copy)
+    dst.attrs["body_radius"] = src.attrs["body_radius"] * s
+    dst.attrs["artifact_hash"] = "scaled-x%g-of-%s" % (s, src.attrs["artifact_hash"])
 EOF
   mv "$out/aggregate.h5.tmp" "$out/aggregate.h5"
 }

@@ -11,17 +11,26 @@ function(tidalfrag_test)
   target_compile_definitions(${T_NAME} PRIVATE
     TIDALFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TIDALFRAG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  # Several labels must reach the generated test file as one list argument.
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  # Labels are set after discovery from the TEST_LIST variable: a list-valued LABELS
+  # passed through gtest_discover_tests(PROPERTIES ...) keeps only its first entry.
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
-    PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT}
+    PROPERTIES TIMEOUT ${T_TIMEOUT}
+    TEST_LIST ${T_NAME}_TESTS
     DISCOVERY_TIMEOUT 60)
+  set(_labels_file ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake)
+  file(WRITE ${_labels_file}
+       "if(${T_NAME}_TESTS)\n  set_tests_properties(\${${T_NAME}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_labels_file})
 endfunction()
 
 add_subdirectory(core)
+if(TARGET tidalfrag_pipeline)
+  add_subdirectory(hardening)  # issue 8: faults, hostile input, concurrent runs
+endif()
 foreach(_module ${TIDALFRAG_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/CMakeLists.txt)
     add_subdirectory(${_module})
   endif()
 endforeach()
+add_subdirectory(stability)  # numerical stability suite across modules (label stability)

@@ -8,11 +8,22 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <numeric>
 #include <sstream>
 
 namespace tidalfrag::thermal {
+
+namespace {
+// CVodeGetReturnFlagName returns a malloc'd string that the caller frees (LeakSanitizer).
+std::string return_flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown flag";
+  std::free(name);
+  return s;
+}
+}  // namespace
 
 struct CvodeIntegrator::Handles {
   SUNContext context = nullptr;
@@ -163,7 +174,7 @@ void CvodeIntegrator::fail(const char* where, int flag) {
     if (CVodeGetCurrentTime(h_->cvode, &tc) == CV_SUCCESS) t = tc;
   }
   m << "thermal solver: " << where << " failed at t = " << t << " s (" << t / 86400.0
-    << " d) with " << CVodeGetReturnFlagName(flag) << " (" << flag << ")";
+    << " d) with " << return_flag_name(flag) << " (" << flag << ")";
   if (!h_->last_message.empty()) m << "; CVODE says: " << h_->last_message;
   if (h_->cvode && h_->y) {
     N_Vector ele = N_VClone(h_->y), ewt = N_VClone(h_->y);
@@ -232,7 +243,7 @@ void CvodeIntegrator::dky(double t, int k, double* y_out) const {
   if (flag < 0) {
     N_VDestroy(out);
     std::ostringstream m;
-    m << "thermal solver: cannot interpolate at t = " << t << " s (" << CVodeGetReturnFlagName(flag)
+    m << "thermal solver: cannot interpolate at t = " << t << " s (" << return_flag_name(flag)
       << "); output times must lie inside the last step";
     throw SolverError(m.str(), t, flag);
   }

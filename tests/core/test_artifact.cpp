@@ -115,3 +115,31 @@ TEST(Artifact, ReadableByH5dumpAndH5py) {
                    "assert list(f['fragments/mass'][:]) == [1.0, 2.5]; assert f.attrs['schema_name'] == 'tidalfrag.test'\"";
   EXPECT_EQ(std::system(py.c_str()), 0);
 }
+
+// A plain HDF5 file (h5py, no tidalfrag checksum block) with the right schema is read,
+// unverified; the same bytes edited inside a sealed artifact fail its checksum.
+TEST(Artifact, PlainHdf5FromH5pyIsReadUnverified) {
+  fs::path path = scratch("plain.h5");
+  std::string py = "/usr/bin/python3 -c \"import h5py; f = h5py.File('" + path.string() +
+                   "', 'w'); f.attrs['schema_name'] = 'tidalfrag.test'; f.attrs['schema_version'] = 1; "
+                   "d = f.create_dataset('fragments/mass', data=[3.0, 4.0]); d.attrs['units'] = 'kg'\"";
+  ASSERT_EQ(std::system(py.c_str()), 0);
+  ArtifactReader r(path, "tidalfrag.test", 1);
+  EXPECT_EQ(r.read_doubles("fragments/mass"), (std::vector<double>{3.0, 4.0}));
+
+  fs::path sealed = scratch("sealed_then_edited.h5");
+  {
+    ArtifactWriter w(sealed, prov());
+    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg");
+    w.commit();
+  }
+  std::string edit = "/usr/bin/python3 -c \"import h5py; f = h5py.File('" + sealed.string() +
+                     "', 'r+'); f['fragments/mass'][0] = 7.0\"";
+  ASSERT_EQ(std::system(edit.c_str()), 0);
+  try {
+    ArtifactReader bad(sealed);
+    FAIL() << "an edited sealed artifact must fail its checksum";
+  } catch (const ArtifactError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,2 @@
+stages: [thermal
+star: {mass: 1e400 kg}

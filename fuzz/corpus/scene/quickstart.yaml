@@ -1,0 +1,65 @@
+# Quickstart: every stage of the paper on a small body, a few minutes on 2 cores.
+# A 100 m rubble pile of 400 spheres (the paper uses ~20,000; see fig1_*.yaml) flies
+# past a 0.5 M_sun star on a parabolic orbit with d_p = 3.5e8 m and is torn apart
+# (Fig. 1); the escaping fragments' surfaces are heated along their own orbits and
+# again in a Solar System passage like 'Oumuamua's (Fig. 3); they drift 5 Gyr through
+# the ISM; and the outgassing check asks whether the ice left can drive the observed
+# non-gravitational acceleration.
+name: quickstart
+stages: [aggregate, flyby, thermal, drift, outgassing]
+output_dir: out/quickstart
+seed: 7
+star: {mass: 0.5 M_sun, kind: main_sequence}
+orbit: {periastron_distance: 3.5e8 m, eccentricity: 1.0}
+
+aggregate:
+  count: 400
+  time_limit: 20
+
+flyby:
+  effects: [self_gravity, friction, rolling, twisting, stellar_tide]
+  start_time: -1 h
+  end_time: 4 h
+  material: {preset: phi35, max_overlap_fraction: 0.05, expected_max_speed: 0.05}
+  integration: {steps_per_contact: 15, gravity_interval: 2, gravity_solver: direct}
+  checkpoint: {interval: 30 min}
+
+thermal:
+  material: {albedo: 0.01, emissivity: 0.95, conductivity: 0.001 W/m/K, density: 1000 kg/m^3, heat_capacity: 550 J/kg/K}
+  species: {H2O: 144 K, CO2: 80 K, CO: 28 K, silicate_melt: 1600 K}
+  formation:
+    source: fragments          # one run per escaping fragment, along its own orbit
+    selection: {escaping_only: true, min_mass: 1e6 kg, max_count: 4}
+    start_time: 0 d            # fragments start when their surface is exposed (dem.h5 exposure_time)
+    end_time: 20000 d
+    exposure: periastron
+    initial_temperature: 20 K
+  passage:
+    star: {mass: 1 M_sun, radius: 1 R_sun}
+    orbit: {periastron_distance: 0.2559116 AU, eccentricity: 1.201134}
+    start_time: -51000 d
+    end_time: 200 d
+    initial_temperature: 10 K
+    observation_span: [39.5 d, 114.5 d]
+
+drift:
+  effects: [galactic_heating, gas_drag, alfven_wing]
+  age: 5 Gyr
+  body: {source: dem}
+  ism:
+    history: cyclic
+    cycle_time: 100 Myr
+    phases:
+      - {name: warm, number_density: 1e6 m^-3, magnetic_field: 1 nT, alfven_speed: 1 km/s, residence_fraction: 0.6}
+      - {name: cold_neutral, number_density: 1e8 m^-3, magnetic_field: 1 nT, alfven_speed: 1 km/s, residence_fraction: 0.39}
+      - {name: molecular_cloud, number_density: 1e10 m^-3, magnetic_field: 3 nT, alfven_speed: 1 km/s, residence_fraction: 0.01}
+
+outgassing:
+  body: {source: dem}
+  passage:
+    star_mass: 1 M_sun
+    perihelion_distance: 0.2559116 AU
+    eccentricity: 1.201134
+    observation_start: 39.5 d
+    observation_end: 114.5 d
+  inventory: {species: H2O, ice_mass_fraction: 0.5, area: surface, observed_mass_loss: 1.2e6 kg}

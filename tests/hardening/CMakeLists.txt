@@ -1,0 +1,27 @@
+# Hardening (issue 8): hostile scene files, damaged artifacts, full disks, concurrent runs.
+tidalfrag_test(NAME test_artifact_faults
+  SOURCES test_artifact_faults.cpp
+  LIBS tidalfrag_pipeline
+  LABELS unit
+  TIMEOUT 60)
+
+if(TARGET tidalfrag)
+  # tidalfrag validate on hostile input: exit 2, the file (and line) named, no crash or hang.
+  foreach(_case malformed_yaml unclosed_quote tab_indent wrong_type_map wrong_type_list wrong_type_bool
+                huge_number huge_integer huge_in_unit huge_power nan_string yaml_nan inf_string nan_integer
+                deep_nesting deep_maps empty_file only_comments binary_junk nul_bytes scalar_document
+                alias_bomb directory)
+    add_test(NAME cli.bad_scene.${_case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scene.sh $<TARGET_FILE:tidalfrag> ${_case})
+    set_tests_properties(cli.bad_scene.${_case} PROPERTIES LABELS unit TIMEOUT 20)
+  endforeach()
+  # tidalfrag run into an unusable, full or busy output directory.
+  foreach(_case unwritable_output_dir disk_full locked_output_dir concurrent_runs)
+    add_test(NAME cli.run_faults.${_case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_faults.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR} ${_case})
+    set_tests_properties(cli.run_faults.${_case} PROPERTIES LABELS unit TIMEOUT 60)
+  endforeach()
+endif()
+
+# The stability tests (another part of issue 8) plug in here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/stability.cmake OPTIONAL)

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# `tidalfrag run` when the output directory misbehaves (issue 8 part 2):
+#   unwritable_output_dir  output_dir below a regular file: exit 2, clear message
+#   disk_full              a rerun that hits the file-size limit (ulimit -f, SIGXFSZ
+#                          ignored: EFBIG like ENOSPC): exit 1, old artifact byte-identical,
+#                          no temporary file left
+#   locked_output_dir      another process holds the lock: exit 2 at once, naming its PID
+#   concurrent_runs        two real runs into one directory: the second refuses (exit 2),
+#                          the first finishes and its artifact verifies
+#   cli_run_faults.sh TIDALFRAG SOURCE_DIR CASE
+set -u
+tidalfrag=$1
+source_dir=$2
+case_name=$3
+dir=$(mktemp -d "${TMPDIR:-/tmp}/tidalfrag_run_faults.XXXXXX")
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAIL ($case_name): $*"; exit 1; }
+drift_scene=$source_dir/configs/drift_oumuamua.yaml
+slow_scene=$source_dir/tests/hardening/scenes/thermal_few_seconds.yaml
+
+case $case_name in
+  unwritable_output_dir)
+    echo "a regular file" > "$dir/not_a_dir"
+    out=$("$tidalfrag" -q run "$drift_scene" --out "$dir/not_a_dir/out" --no-report 2>&1); rc=$?
+    echo "$out"
+    [ $rc -eq 2 ] || fail "exit code $rc, expected 2"
+    echo "$out" | grep -qF "cannot create output directory $dir/not_a_dir/out" || fail "message"
+    ;;
+  disk_full)
+    "$tidalfrag" -q run "$drift_scene" --out "$dir/out" --no-report > /dev/null 2>&1 || fail "first run failed"
+    sum_before=$(cd "$dir/out" && sha256sum drift.h5 scene.resolved.yaml)
+    size=$(stat -c %s "$dir/out/drift.h5")
+    # A limit below the artifact's size: the rerun cannot finish writing it.
+    limit_kb=$(( size / 2048 ))
+    [ $limit_kb -ge 4 ] || fail "drift.h5 ($size bytes) too small for the test"
+    out=$(bash -c "trap '' XFSZ; ulimit -f $limit_kb; exec \"$tidalfrag\" -q run \"$drift_scene\" --out \"$dir/out\" --no-report --force" 2>&1); rc=$?
+    echo "$out"
+    [ $rc -eq 1 ] || fail "exit code $rc, expected 1 (runtime failure)"
+    echo "$out" | grep -qE "cannot write .*drift.h5.tmp-[0-9]+.*File too large" || fail "message does not name the file and the cause"
+    sum_after=$(cd "$dir/out" && sha256sum drift.h5 scene.resolved.yaml)
+    [ "$sum_before" = "$sum_after" ] || fail "existing files changed: $sum_before / $sum_after"
+    ls -a "$dir/out" | grep -q "tmp" && fail "temporary file left: $(ls -a "$dir/out")"
+    "$tidalfrag" info "$dir/out/drift.h5" > /dev/null || fail "old artifact no longer verifies"
+    ;;
+  locked_output_dir)
+    mkdir -p "$dir/out"
+    # flock(1) takes the same flock(2) lock tidalfrag does, and holds it while sleep runs.
+    # The holder writes its PID (exec keeps it for sleep) as tidalfrag does.
+    flock "$dir/out/.tidalfrag.lock" bash -c "echo \$\$ > $dir/out/.tidalfrag.lock; exec sleep 30" > /dev/null 2>&1 &
+    holder=$!
+    for _ in $(seq 100); do [ -s "$dir/out/.tidalfrag.lock" ] && break; sleep 0.05; done
+    holder_pid=$(cat "$dir/out/.tidalfrag.lock")
+    start=$(date +%s.%N)
+    out=$("$tidalfrag" -q run "$drift_scene" --out "$dir/out" --no-report 2>&1); rc=$?
+    elapsed=$(echo "$(date +%s.%N) - $start" | bc)
+    kill "$holder_pid" 2>/dev/null; wait $holder 2>/dev/null
+    echo "$out (after $elapsed s)"
+    [ $rc -eq 2 ] || fail "exit code $rc, expected 2"
+    echo "$out" | grep -qF "in use by another tidalfrag run (pid $holder_pid)" || fail "message does not name pid $holder_pid"
+    [ -e "$dir/out/drift.h5" ] && fail "the refused run wrote an artifact"
+    (( $(echo "$elapsed < 5" | bc) )) || fail "refusal took $elapsed s, expected at once"
+    ;;
+  concurrent_runs)
+    "$tidalfrag" -q run "$slow_scene" --out "$dir/out" --no-report > "$dir/first.log" 2>&1 &
+    first=$!
+    for _ in $(seq 200); do [ -s "$dir/out/.tidalfrag.lock" ] && break; sleep 0.05; done
+    out=$("$tidalfrag" -q run "$slow_scene" --out "$dir/out" --no-report 2>&1); rc=$?
+    still_running=no; kill -0 $first 2>/dev/null && still_running=yes
+    wait $first; first_rc=$?
+    echo "second run: $out"
+    echo "first run: $(cat "$dir/first.log")"
+    [ $still_running = yes ] || fail "the first run ended before the second started; the scene is too fast for this test"
+    [ $rc -eq 2 ] || fail "second run: exit code $rc, expected 2"
+    echo "$out" | grep -qF "in use by another tidalfrag run (pid $first)" || fail "message does not name pid $first"
+    [ $first_rc -eq 0 ] || fail "first run failed ($first_rc)"
+    "$tidalfrag" info "$dir/out/thermal.h5" > /dev/null || fail "the first run's artifact does not verify"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok ($case_name)"
