@@ -83,6 +83,14 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
   material_ = resolve_material(material, particles_);
   if (options_.time_step > 0.0) {
     dt_ = options_.time_step;
+    // Leapfrog on a spring is stable for dt < 2/omega = (2/pi) t_contact; below two
+    // steps per contact time the contacts are not resolved at all.
+    if (dt_ > 0.5 * material_.contact_time)
+      throw std::invalid_argument(
+          "integration.time_step " + std::to_string(dt_) + " s is more than half the contact time " +
+          std::to_string(material_.contact_time) + " s of the lightest pair (k_N " + std::to_string(material_.k_N) +
+          " N/m): leapfrog is unstable above (2/pi) t_contact; give at most " +
+          std::to_string(0.5 * material_.contact_time) + " s, or leave time_step at 0 (contact_time / steps_per_contact)");
   } else {
     if (!(options_.steps_per_contact > 0.0))
       throw std::invalid_argument("Simulation: steps_per_contact must be > 0");

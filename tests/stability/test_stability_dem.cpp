@@ -172,9 +172,8 @@ TEST(StabilityDem, StiffnessHundredTimesTheDefaultShrinksTheStepTenfoldAndConser
 TEST(StabilityDem, StaleExplicitStepAfterAHundredfoldStiffnessStaysBounded) {
   // A scene that raises k_N 100x but keeps an explicit time_step sized for the old one
   // runs at 3 steps per contact (omega dt = pi/3, inside leapfrog's limit of 2): it
-  // stays finite and returns the energy to a few per cent. Beyond omega dt = 2 the
-  // engine does not refuse an explicit step (docs/limits.md); only the overlap and
-  // NaN checks stop such a run.
+  // stays finite and returns the energy to a few per cent. An explicit step above
+  // half the contact time (omega dt > pi/2, close to leapfrog's limit of 2) is refused.
   Simulation soft = head_on_pair(0.0);
   Simulation stale = head_on_pair(100.0 * soft.material().k_N, soft.time_step());
   EXPECT_NEAR(stale.material().contact_time / stale.time_step(), 3.0, 1e-9);
@@ -183,6 +182,21 @@ TEST(StabilityDem, StaleExplicitStepAfterAHundredfoldStiffnessStaysBounded) {
               c.energy_error, c.worst_energy, c.max_overlap);
   EXPECT_LT(c.energy_error, 0.05);
   EXPECT_LT(c.max_overlap, 0.01);
+}
+
+TEST(StabilityDem, ExplicitStepAboveHalfTheContactTimeIsRefused) {
+  Simulation soft = head_on_pair(0.0);
+  const double k = 100.0 * soft.material().k_N;
+  const double t_c = head_on_pair(k).material().contact_time;
+  EXPECT_NO_THROW(head_on_pair(k, 0.49 * t_c));
+  try {
+    head_on_pair(k, 0.6 * t_c);
+    FAIL() << "a step of 0.6 contact times must be refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("integration.time_step"), std::string::npos) << m;
+    EXPECT_NE(m.find("unstable"), std::string::npos) << m;
+  }
 }
 
 TEST(StabilityDem, SuperEarthAt2e7MetresWithoutNaNAndMomentumChangedByTheTideOnly) {

@@ -61,10 +61,10 @@ TEST(StabilityThermal, ConductivityFrom1e6To10WPerMK) {
   // column; at 1e-6 it stays in the top centimetre.
   const double Teq = equilibrium_temperature(0.5 * constants::M_sun, 3.5e8);
   Case c;
-  c.conductivity = 1e-6;
+  c.material.conductivity = 1e-6;
   const RunResult insulating = run_case(c);
   expect_stable(insulating);
-  c.conductivity = 10.0;
+  c.material.conductivity = 10.0;
   const RunResult conducting = run_case(c);
   expect_stable(conducting);
   const double reference = reference_3a().peak_surface_temperature;

@@ -8,6 +8,7 @@
 #include "core/artifact.hpp"
 #include "core/constants.hpp"
 #include "scene_runner.hpp"
+#include "tests/thermal/figure3a_case.hpp"
 #include "thermal/thermal_run.hpp"
 
 using namespace tidalfrag;
@@ -17,36 +18,8 @@ namespace {
 
 constexpr double day = constants::day;
 
-struct FlybyCase {
-  double star_mass = 0.5 * constants::M_sun;
-  double periastron = 3.5e8;
-  double eccentricity = 1.0;
-  double start = -153000 * day, end = 110000 * day;
-  double first_cell = 1e-5, growth = 1.05, depth = 20.0;
-  double rtol = 1e-6;
-  HeatColumnOptions options;
-};
-
-RunResult run_flyby(const FlybyCase& c) {
-  const KeplerOrbit orbit(constants::G * c.star_mass, c.periastron, c.eccentricity);
-  const StellarOrbitFlux flux(orbit, constants::main_sequence_flux_1AU(c.star_mass));
-  DepthGridSpec gs;
-  gs.depth = c.depth;
-  gs.first_cell = c.first_cell;
-  gs.growth = c.growth;
-  const HeatColumn col(make_depth_grid(gs), ThermalMaterial{}, flux, c.options);
-  RunSpec s;
-  s.start_time = c.start;
-  s.end_time = c.end;
-  s.initial_temperature = 10.0;
-  s.output_times = {c.start, 0.0, c.end};
-  s.probe_depths = {0.01, 0.1, 0.2, 0.5, 1.0};
-  s.species = paper_species();
-  s.breakpoints = {0.0};
-  s.rtol = c.rtol;
-  s.atol = c.rtol;
-  return run_thermal(col, s);
-}
+using FlybyCase = test_cases::Figure3aCase;
+RunResult run_flyby(const FlybyCase& c) { return test_cases::run_figure3a_case(c); }
 
 void expect_finite(const RunResult& r) {
   for (double T : r.final_profile) ASSERT_TRUE(std::isfinite(T));
