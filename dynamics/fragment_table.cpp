@@ -9,7 +9,7 @@ namespace tidalfrag::dynamics {
 
 std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
                                         const FragmentSelection& selection) {
-  ArtifactReader in(dem, "tidalfrag.dem");
+  ArtifactReader in(dem, "tidalfrag.dem", 1);
   const auto mass = in.read_doubles("fragments/mass");
   const auto a = in.read_doubles("fragments/a");
   const auto b = in.read_doubles("fragments/b");

@@ -23,7 +23,7 @@ std::size_t species_column(const ArtifactReader& in, const std::string& run,
 }  // namespace
 
 ThermalDepths read_thermal_depths(const std::filesystem::path& thermal, const std::string& species) {
-  ArtifactReader in(thermal, "tidalfrag.thermal");
+  ArtifactReader in(thermal, "tidalfrag.thermal", 1);
   ThermalDepths d;
   if (in.has("formation")) {
     for (const auto& run : in.list("formation")) {

@@ -130,7 +130,7 @@ class ThermalStage final : public Stage {
           throw std::runtime_error(
               "thermal stage: thermal.formation.source is 'fragments' but no dem.h5 artifact is "
               "available; add the flyby stage to the scene or use 'source: scene'");
-        ArtifactReader dem(it->second, "tidalfrag.dem");
+        ArtifactReader dem(it->second, "tidalfrag.dem", 1);
         const auto mass = dem.read_doubles("fragments/mass");
         const auto escaping = dem.read_ints("fragments/escaping");
         const auto q = dem.read_doubles("fragments/periastron_distance");
