@@ -98,8 +98,9 @@ Plan load_plan(const std::string& scene_file, const std::string& output_override
   }
   root.check_all_used();
 
-  // Every shared section is part of every stage's config (star and orbit set the flux,
-  // the tide and the fragments' orbits); each stage adds its own sections.
+  // A stage's config is the shared sections it depends on (Stage::header_sections:
+  // star and orbit set the flux, the tide and the fragments' orbits; the aggregate
+  // needs only the seed) plus its own sections.
   const YAML::Node resolved = root.resolved();
   for (auto& planned : plan.stages) {
     std::vector<std::string> keys = planned.stage->header_sections();
