@@ -676,22 +676,30 @@ void require_single_value(hid_t attr, const std::filesystem::path& path, const s
     throw ArtifactError(path.string() + ": " + what + " holds " + std::to_string(static_cast<long long>(n)) +
                         " values, expected one");
 }
+
+// Opens a present, single-valued attribute of `file`; `what` names it for messages.
+Handle open_single_attribute(const ArtifactReader& reader, hid_t file, const std::filesystem::path& path,
+                             const std::string& object, const std::string& name, std::string& what) {
+  const std::string o = object.empty() ? "/" : object;
+  if (!reader.has_attribute(o, name))
+    throw ArtifactError(path.string() + ": attribute '" + name + "' of '" + o + "' is missing");
+  what = "attribute '" + name + "' of '" + o + "'";
+  Handle attr(check_read(H5Aopen_by_name(file, o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), path, what),
+              H5Aclose);
+  require_single_value(attr.get(), path, what);
+  return attr;
+}
 }  // namespace
 
+
 std::string ArtifactReader::attribute(const std::string& object, const std::string& name) const {
-  std::string o = object.empty() ? "/" : object;
-  if (!has_attribute(o, name))
-    throw ArtifactError(path_.string() + ": attribute '" + name + "' of '" + o + "' is missing");
-  const std::string what = "attribute '" + name + "' of '" + o + "'";
-  Handle attr(check_read(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                         path_, what),
-              H5Aclose);
-  require_single_value(attr.get(), path_, what);
+  std::string what;
+  Handle attr = open_single_attribute(*this, impl_->file.get(), path_, object, name, what);
   Handle ftype(check_read(H5Aget_type(attr.get()), path_, "the type of " + what), H5Tclose);
   if (H5Tget_class(ftype.get()) != H5T_STRING) {
     std::ostringstream out;
     out.precision(17);
-    out << attribute_double(o, name);
+    out << attribute_double(object, name);
     return out.str();
   }
   if (H5Tis_variable_str(ftype.get()) > 0) {
@@ -712,14 +720,8 @@ std::string ArtifactReader::attribute(const std::string& object, const std::stri
 }
 
 double ArtifactReader::attribute_double(const std::string& object, const std::string& name) const {
-  std::string o = object.empty() ? "/" : object;
-  if (!has_attribute(o, name))
-    throw ArtifactError(path_.string() + ": attribute '" + name + "' of '" + o + "' is missing");
-  const std::string what = "attribute '" + name + "' of '" + o + "'";
-  Handle attr(check_read(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                         path_, what),
-              H5Aclose);
-  require_single_value(attr.get(), path_, what);
+  std::string what;
+  Handle attr = open_single_attribute(*this, impl_->file.get(), path_, object, name, what);
   Handle ftype(check_read(H5Aget_type(attr.get()), path_, "the type of " + what), H5Tclose);
   const H5T_class_t type_class = H5Tget_class(ftype.get());
   if (type_class != H5T_INTEGER && type_class != H5T_FLOAT)
