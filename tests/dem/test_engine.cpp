@@ -12,6 +12,7 @@
 #include "core/config.hpp"
 #include "core/constants.hpp"
 #include "dem/neighbour_list.hpp"
+#include "dem/relax.hpp"
 #include "dem_test_support.hpp"
 
 using namespace tidalfrag;
@@ -232,4 +233,34 @@ TEST(Material, ExpectedMaxSpeedReadsEscapeOrASpeed) {
   EXPECT_DOUBLE_EQ(read("material: {expected_max_speed: 2 km/s}\n"), 2000.0);
   EXPECT_THROW(read("material: {expected_max_speed: -1 m/s}\n"), ConfigError);
   EXPECT_THROW(read("material: {expected_max_speed: fast}\n"), ConfigError);
+}
+
+// dem/relax: a row of spheres squeezed by 1% of their radius (a pile settled with a
+// soft spring, seen by a stiff one) relaxes to overlaps far below the start, ends at
+// rest, and keeps its centre of mass.
+TEST(Relax, SqueezedRowRelaxesToRestAtTheNewSpring) {
+  ParticleArrays p;
+  const double r = 1.0;
+  for (int i = 0; i < 5; ++i) p.add_sphere(i * 1.99 * r, 0.0, 0.0, r, sphere_mass(r, 2000));
+  double c0[3];
+  p.centre_of_mass(c0);
+  MaterialParameters m;
+  m.expected_max_speed = 0.1;
+  SimulationOptions o;
+  o.effects = {"friction"};
+  o.gravity = "none";
+  o.threads = 1;
+  RelaxReport report;
+  const ParticleArrays out = relax_under_contact_law(p, m, o, 200.0, &report);
+  EXPECT_NEAR(report.max_overlap_before, 0.01, 1e-6);
+  EXPECT_LT(report.max_overlap_after, 1e-4);
+  EXPECT_GT(report.steps, 1000u);
+  double c1[3];
+  out.centre_of_mass(c1);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(c1[a], c0[a], 1e-12);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(out.vx[i], 0.0);
+    EXPECT_EQ(out.wz[i], 0.0);
+  }
+  EXPECT_GT(report.radius_change, 0.0);  // the row lengthens as the contacts open
 }
