@@ -1,10 +1,12 @@
 // Simulation checkpoints (HDF5 through core/artifact.hpp): everything needed to continue
 // a run bit for bit - particles, clock, contact history and the cached fast forces.
 #include <stdexcept>
+#include <string>
 
 #include "core/artifact.hpp"
 #include "dem/contact_engine.hpp"
 #include "dem/simulation.hpp"
+#include "dem/spatial_order.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -23,35 +25,37 @@ void split(const Matrix& m, std::vector<double>& a, std::vector<double>& b, std:
 
 }  // namespace
 
-ContactState Simulation::contact_state() const {
-  const NeighbourList& list = contacts_->neighbours();
-  return {list.first, list.second, contacts_->history()};
-}
+ContactState Simulation::contact_state() const { return contacts_->state(ids_, true); }
 
 void Simulation::restore_contact_state(const ContactState& state) {
-  contacts_->restore_history(state.first, state.second, state.history);
+  contacts_->restore_history(state, ids_);
 }
 
 void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   Provenance prov;
   prov.schema_name = kSchema;
   ArtifactWriter w(path, prov);
-  const ParticleArrays& p = particles_;
+  // Everything in the caller's order: a restart sorts its own slots, and no result
+  // depends on that order.
+  const ParticleArrays& p = particles();
   w.write_matrix("particles/position", columns(p.x, p.y, p.z), "m");
   w.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s");
   w.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s");
   w.write("particles/radius", p.radius, "m");
   w.write("particles/mass", p.mass, "kg");
   w.write("particles/inertia", p.inertia, "kg m^2");
-  const NeighbourList& list = contacts_->neighbours();
-  const ContactHistory& h = contacts_->history();
-  w.write("contacts/first", std::vector<std::int64_t>(list.first.begin(), list.first.end()), "1");
-  w.write("contacts/second", std::vector<std::int64_t>(list.second.begin(), list.second.end()), "1");
+  const ContactState c = contact_state();
+  const ContactHistory& h = c.history;
+  w.write("contacts/first", std::vector<std::int64_t>(c.first.begin(), c.first.end()), "1");
+  w.write("contacts/second", std::vector<std::int64_t>(c.second.begin(), c.second.end()), "1");
   w.write_matrix("contacts/tangential_spring", columns(h.sx, h.sy, h.sz), "m");
   w.write_matrix("contacts/rolling_angle", columns(h.rx, h.ry, h.rz), "rad");
   w.write("contacts/twisting_angle", h.twist, "rad");
-  w.write_matrix("forces/fast_acceleration", columns(fax_, fay_, faz_), "m/s^2");
-  w.write_matrix("forces/angular_acceleration", columns(alx_, aly_, alz_), "rad/s^2");
+  std::vector<double> f[6];
+  const std::vector<double>* slotted[6] = {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_};
+  for (int a = 0; a < 6; ++a) to_caller_order(*slotted[a], ids_, f[a]);
+  w.write_matrix("forces/fast_acceleration", columns(f[0], f[1], f[2]), "m/s^2");
+  w.write_matrix("forces/angular_acceleration", columns(f[3], f[4], f[5]), "rad/s^2");
   w.set_attribute("/", "time", time_);
   w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_));
   // The clock's origin: time = clock_origin + (steps - step_origin) dt, the same
@@ -108,9 +112,16 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   sim.restore_contact_state({std::vector<std::uint32_t>(first.begin(), first.end()),
                              std::vector<std::uint32_t>(second.begin(), second.end()), std::move(h)});
   if (r.attribute_double("/", "fast_forces_valid") != 0.0) {
-    split(r.read_matrix("forces/fast_acceleration"), sim.fax_, sim.fay_, sim.faz_, "forces/fast_acceleration");
-    split(r.read_matrix("forces/angular_acceleration"), sim.alx_, sim.aly_, sim.alz_,
-          "forces/angular_acceleration");
+    std::vector<double> f[6];
+    split(r.read_matrix("forces/fast_acceleration"), f[0], f[1], f[2], "forces/fast_acceleration");
+    split(r.read_matrix("forces/angular_acceleration"), f[3], f[4], f[5], "forces/angular_acceleration");
+    std::vector<double>* slotted[6] = {&sim.fax_, &sim.fay_, &sim.faz_, &sim.alx_, &sim.aly_, &sim.alz_};
+    for (int a = 0; a < 6; ++a) {
+      if (f[a].size() != sim.ids_.size())
+        throw std::runtime_error("checkpoint " + path.string() + ": cached forces for " + std::to_string(f[a].size()) +
+                                 " particles, the checkpoint has " + std::to_string(sim.ids_.size()));
+      to_slot_order(f[a], sim.ids_, *slotted[a]);
+    }
     sim.fast_valid_ = true;
   }
   return sim;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 
 namespace tidalfrag::dem {
@@ -254,19 +256,13 @@ void ContactEngine::set_cohesion(double c_p) {
   }
 }
 
-bool ContactEngine::update_neighbours(const ParticleArrays& p, bool force) {
-  if (!force && !list_.needs_rebuild(p, threads_)) return false;
-  const std::vector<std::uint32_t> old_first = std::move(list_.first);
-  const std::vector<std::uint32_t> old_second = std::move(list_.second);
-  ContactHistory old = std::move(history_);
-  list_.build(p, skin_, threads_);
+void ContactEngine::rebuild(const ParticleArrays& p, const std::vector<std::uint32_t>& ids) {
+  list_.build(p, skin_, threads_, ids.data());
   const std::size_t np = list_.pair_count();
   history_.resize(np);
   buffer_.assign(9 * np, 0.0);
   resolve_pair_constants(p);
-  restore_history(old_first, old_second, old);
   ++rebuilds_;
-  return true;
 }
 
 void ContactEngine::resolve_pair_constants(const ParticleArrays& p) {
@@ -301,20 +297,64 @@ void ContactEngine::resolve_pair_constants(const ParticleArrays& p) {
   }
 }
 
-void ContactEngine::restore_history(const std::vector<std::uint32_t>& old_first,
-                                    const std::vector<std::uint32_t>& old_second,
-                                    const ContactHistory& old) {
-  // Merge of two lists sorted by (first, second): history follows its pair.
+ContactState ContactEngine::state(const std::vector<std::uint32_t>& ids, bool sorted) const {
   const std::size_t np = list_.pair_count();
-  std::size_t a = 0;
-  auto old_key = [&](std::size_t q) { return (std::uint64_t{old_first[q]} << 32) | old_second[q]; };
-  for (std::size_t b = 0; b < np && a < old_first.size(); ++b) {
-    const auto key_b = (std::uint64_t{list_.first[b]} << 32) | list_.second[b];
-    while (a < old_first.size() && old_key(a) < key_b) ++a;
-    if (a < old_first.size() && old_key(a) == key_b) {
-      history_.sx[b] = old.sx[a]; history_.sy[b] = old.sy[a]; history_.sz[b] = old.sz[a];
-      history_.rx[b] = old.rx[a]; history_.ry[b] = old.ry[a]; history_.rz[b] = old.rz[a];
-      history_.twist[b] = old.twist[a];
+  std::vector<std::uint32_t> order(np);
+  for (std::size_t k = 0; k < np; ++k) order[k] = static_cast<std::uint32_t>(k);
+  const auto key = [&](std::uint32_t k) {
+    return (std::uint64_t{ids[list_.first[k]]} << 32) | ids[list_.second[k]];
+  };
+  const ContactHistory& g = history_;
+  const auto at_rest = [&](std::uint32_t k) {
+    return g.sx[k] == 0.0 && g.sy[k] == 0.0 && g.sz[k] == 0.0 && g.rx[k] == 0.0 && g.ry[k] == 0.0 &&
+           g.rz[k] == 0.0 && g.twist[k] == 0.0;
+  };
+  order.erase(std::remove_if(order.begin(), order.end(), at_rest), order.end());
+  if (sorted) std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  const std::size_t m = order.size();
+  ContactState out;
+  out.first.resize(m);
+  out.second.resize(m);
+  out.history.resize(m);
+  ContactHistory& h = out.history;
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::uint32_t k = order[q];
+    out.first[q] = ids[list_.first[k]];
+    out.second[q] = ids[list_.second[k]];
+    h.sx[q] = history_.sx[k]; h.sy[q] = history_.sy[k]; h.sz[q] = history_.sz[k];
+    h.rx[q] = history_.rx[k]; h.ry[q] = history_.ry[k]; h.rz[q] = history_.rz[k];
+    h.twist[q] = history_.twist[k];
+  }
+  return out;
+}
+
+void ContactEngine::restore_history(const ContactState& s, const std::vector<std::uint32_t>& ids) {
+  // The carried pairs bucketed by their first id (a counting sort, O(N + pairs)); each
+  // pair of the list then looks for its partner among a handful of entries.
+  const std::size_t n = ids.size(), m = s.first.size();
+  std::vector<std::uint32_t> start(n + 1, 0), entry(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    if (s.first[q] >= s.second[q] || s.second[q] >= n)
+      throw std::invalid_argument("contact history: pair (" + std::to_string(s.first[q]) + ", " +
+                                  std::to_string(s.second[q]) + ") is not (lower id, higher id) of " +
+                                  std::to_string(n) + " particles");
+    ++start[s.first[q] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t q = 0; q < m; ++q) entry[fill[s.first[q]]++] = static_cast<std::uint32_t>(q);
+  const ContactHistory& old = s.history;
+  const std::size_t np = list_.pair_count();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t a = ids[list_.first[k]], b = ids[list_.second[k]];
+    for (std::uint32_t e = start[a]; e < start[a + 1]; ++e) {
+      const std::uint32_t q = entry[e];
+      if (s.second[q] != b) continue;
+      history_.sx[k] = old.sx[q]; history_.sy[k] = old.sy[q]; history_.sz[k] = old.sz[q];
+      history_.rx[k] = old.rx[q]; history_.ry[k] = old.ry[q]; history_.rz[k] = old.rz[q];
+      history_.twist[k] = old.twist[q];
+      break;
     }
   }
 }

@@ -38,7 +38,7 @@ struct ContactHistory {
   void resize(std::size_t n);
 };
 
-// The pairs of a contact list, sorted by (first, second), with their histories.
+// Pairs of a contact list as caller ids (first < second), with their histories.
 struct ContactState {
   std::vector<std::uint32_t> first, second;
   ContactHistory history;
@@ -48,7 +48,7 @@ struct ContactSummary {
   std::size_t contacts = 0;
   double max_overlap_fraction = 0.0;  // overlap / smaller radius
   double sum_overlap_fraction = 0.0;
-  std::uint32_t max_i = 0, max_j = 0;
+  std::uint32_t max_i = 0, max_j = 0;  // slots
   double spring_energy = 0.0;
   double cohesion_energy = 0.0;
 };
@@ -60,9 +60,11 @@ class ContactEngine {
 
   void set_cohesion(double c_p);
   const ContactComponents& components() const { return components_; }
-  // Rebuilds the neighbour list when needed (or when forced), keeping the history of
-  // pairs that stay in the list. Returns true when it rebuilt.
-  bool update_neighbours(const ParticleArrays& p, bool force);
+  // True when some particle moved more than half the skin since the last rebuild.
+  bool needs_rebuild(const ParticleArrays& p) const { return list_.needs_rebuild(p, threads_); }
+  // Rebuilds the neighbour list over the slots of `p` (ids[slot]: the particle's
+  // caller index) with every history at rest; carry history over with restore_history.
+  void rebuild(const ParticleArrays& p, const std::vector<std::uint32_t>& ids);
   // Overwrites a (m/s^2) and alpha (rad/s^2) with the contact accelerations, advancing
   // the spring histories by dt with the current (half-step) velocities; on entry a and
   // alpha hold the previous accelerations, which predict the end-of-step velocities
@@ -72,15 +74,18 @@ class ContactEngine {
                  double* alx, double* aly, double* alz);
   // Overlaps and stored spring energies at the current positions and history.
   ContactSummary summary(const ParticleArrays& p) const;
+  // Slots of the pairs whose spheres overlap now.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> touching_pairs(const ParticleArrays& p) const;
 
-  // Copies the history of pairs (first[k], second[k]), sorted by (first, second), onto
-  // the matching pairs of the current list (checkpoint restart).
-  void restore_history(const std::vector<std::uint32_t>& first,
-                       const std::vector<std::uint32_t>& second, const ContactHistory& h);
+  // The list's pairs that hold a history (a spring not at rest), as caller ids
+  // (first < second) with their histories; sorted by (first, second) when asked
+  // (checkpoints), else in list order.
+  ContactState state(const std::vector<std::uint32_t>& ids, bool sorted) const;
+  // Copies the history of the pairs of `s` (caller ids, first < second, any order) onto
+  // the matching pairs of the current list; pairs it does not hold keep theirs.
+  void restore_history(const ContactState& s, const std::vector<std::uint32_t>& ids);
   const NeighbourList& neighbours() const { return list_; }
   const ContactHistory& history() const { return history_; }
-  ContactHistory& mutable_history() { return history_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
 
   // The contact pieces (dem/contact/), resolved from the material.

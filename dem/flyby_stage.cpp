@@ -656,7 +656,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
     }
     if (cfg.initial_spin) {
       // After the settle, so the pile starts rigidly rotating with its contacts intact.
-      set_rigid_rotation(sim->mutable_particles(), *cfg.initial_spin);
+      sim->edit_particles([&](ParticleArrays& p) { set_rigid_rotation(p, *cfg.initial_spin); });
       const auto& w = *cfg.initial_spin;
       log::info("flyby: initial rigid spin (" + fmt(w[0]) + ", " + fmt(w[1]) + ", " + fmt(w[2]) +
                 ") rad/s, period " + fmt(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) /

@@ -21,7 +21,7 @@ std::uint64_t cell_key(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 
 }  // namespace
 
-void NeighbourList::build(const ParticleArrays& p, double skin, int threads) {
+void NeighbourList::build(const ParticleArrays& p, double skin, int threads, const std::uint32_t* ids) {
   const std::size_t n = p.size();
   if (n >= second_flag) throw std::invalid_argument("NeighbourList: at most 2^31 - 1 particles");
   skin_ = skin;
@@ -107,9 +107,11 @@ void NeighbourList::build(const ParticleArrays& p, double skin, int threads) {
             }
           }
       std::sort(found.begin(), found.end());
+      const auto id_of = [ids](std::uint32_t k) { return ids ? ids[k] : k; };
       for (std::uint32_t j : found) {
-        f.push_back(static_cast<std::uint32_t>(i));
-        s.push_back(j);
+        const bool keep = id_of(static_cast<std::uint32_t>(i)) < id_of(j);
+        f.push_back(keep ? static_cast<std::uint32_t>(i) : j);
+        s.push_back(keep ? j : static_cast<std::uint32_t>(i));
       }
     }
   }
@@ -132,6 +134,28 @@ void NeighbourList::build(const ParticleArrays& p, double skin, int threads) {
   for (std::size_t k = 0; k < total; ++k) {
     incident[fill[first[k]]++] = static_cast<std::uint32_t>(k);
     incident[fill[second[k]]++] = static_cast<std::uint32_t>(k) | second_flag;
+  }
+  // By increasing partner id (a fixed summation order for each particle's forces).
+  const auto partner_id = [&](std::uint32_t entry) {
+    const std::uint32_t k = entry & ~second_flag;
+    const std::uint32_t other = (entry & second_flag) ? first[k] : second[k];
+    return ids ? ids[other] : other;
+  };
+#pragma omp parallel for num_threads(nthreads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    auto* b = incident.data() + offset[i];
+    auto* e = incident.data() + offset[i + 1];
+    // Insertion sort: a handful of entries, mostly in order already.
+    for (auto* a = b + 1; a < e; ++a) {
+      const std::uint32_t v = *a;
+      const std::uint32_t key = partner_id(v);
+      auto* c = a;
+      while (c > b && partner_id(*(c - 1)) > key) {
+        *c = *(c - 1);
+        --c;
+      }
+      *c = v;
+    }
   }
 }
 

@@ -4,6 +4,11 @@
 // wider) finds every pair; the list holds every pair within r_i + r_j + skin and is
 // rebuilt when some particle has moved more than skin/2 since the last build, so no
 // contact can start between rebuilds.
+//
+// Indices are the engine's slots (dem/spatial_order.hpp); `ids` names the particle in
+// each slot. A pair is oriented by ids (first = the lower id) and each particle's
+// incident pairs are listed by increasing partner id, so the forces and their per-particle
+// sums come out bit for bit the same whatever order the slots are in.
 #include <cstdint>
 #include <vector>
 
@@ -13,16 +18,17 @@ namespace tidalfrag::dem {
 
 class NeighbourList {
  public:
-  // Builds the list; pairs (i < j) come out sorted by (i, j), whatever the thread count.
-  void build(const ParticleArrays& p, double skin, int threads);
+  // Builds the list; the pairs come out in slot order (by the lower slot, then the
+  // higher), whatever the thread count. ids == nullptr: slot k holds particle k.
+  void build(const ParticleArrays& p, double skin, int threads, const std::uint32_t* ids = nullptr);
   // True when a particle has moved more than skin/2 since the last build (or none yet).
   bool needs_rebuild(const ParticleArrays& p, int threads) const;
 
   std::size_t pair_count() const { return first.size(); }
   double skin() const { return skin_; }
 
-  std::vector<std::uint32_t> first, second;  // pair k = (first[k], second[k]), first < second
-  // Per-particle incidence in CSR form, in increasing pair order: entries
+  std::vector<std::uint32_t> first, second;  // pair k = (first[k], second[k]), ids[first] < ids[second]
+  // Per-particle incidence in CSR form, by increasing partner id: entries
   // [offset[i], offset[i+1]) of `incident` are pair indices, with bit 31 set when i is
   // the pair's second particle.
   std::vector<std::uint32_t> offset, incident;

@@ -10,6 +10,7 @@
 #include "core/log.hpp"
 #include "dem/contact_engine.hpp"
 #include "dem/gravity/gravity.hpp"
+#include "dem/spatial_order.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -23,8 +24,9 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-GravitySources sources_of(const ParticleArrays& p) {
+GravitySources sources_of(const ParticleArrays& p, const std::vector<std::uint32_t>& ids) {
   GravitySources s;
+  s.id = ids.data();
   s.n = p.size();
   s.x = p.x.data();
   s.y = p.y.data();
@@ -121,9 +123,40 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
   }
   const std::size_t n = particles_.size();
   for (auto* v : {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_, &gax_, &gay_, &gaz_}) v->assign(n, 0.0);
+  ids_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) ids_[k] = static_cast<std::uint32_t>(k);
   const auto t0 = Clock::now();
-  contacts_->update_neighbours(particles_, true);
+  rebuild_neighbours();
   timings_.neighbours += seconds_since(t0);
+}
+
+void Simulation::sort_slots() {
+  // Cells of one large sphere's diameter: about one sphere per cell, so the curve
+  // visits neighbours in turn.
+  const std::vector<std::uint32_t> order = morton_order(particles_, 2.0 * material_.largest_radius);
+  if (is_identity(order)) return;
+  apply_order(particles_, order);
+  for (auto* v : {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_, &gax_, &gay_, &gaz_}) apply_order(*v, order);
+  apply_order(ids_, order);
+  slots_in_caller_order_ = is_identity(ids_);
+  caller_view_valid_ = false;
+}
+
+void Simulation::rebuild_neighbours() {
+  // The histories travel by caller ids, so they survive the re-sort of the slots.
+  const ContactState carried = contacts_->state(ids_, false);
+  if (options_.spatial_order) sort_slots();
+  contacts_->rebuild(particles_, ids_);
+  contacts_->restore_history(carried, ids_);
+}
+
+const ParticleArrays& Simulation::particles() const {
+  if (slots_in_caller_order_) return particles_;
+  if (!caller_view_valid_) {
+    to_caller_order(particles_, ids_, caller_view_);
+    caller_view_valid_ = true;
+  }
+  return caller_view_;
 }
 
 Simulation::~Simulation() = default;
@@ -149,6 +182,7 @@ void Simulation::set_cohesion(double c_p) {
 }
 
 void Simulation::damp_velocities(double factor) {
+  caller_view_valid_ = false;
   ParticleArrays& p = particles_;
   const std::size_t n = p.size();
 #pragma omp parallel for num_threads(threads_) schedule(static)
@@ -162,16 +196,23 @@ void Simulation::damp_velocities(double factor) {
   }
 }
 
-ParticleArrays& Simulation::mutable_particles() {
+void Simulation::edit_particles(const std::function<void(ParticleArrays&)>& edit) {
+  ParticleArrays p = particles();
+  const std::size_t n = p.size();
+  edit(p);
+  if (p.size() != n) throw std::invalid_argument("Simulation::edit_particles: the particle count must stay " + std::to_string(n));
+  p.validate();
+  if (slots_in_caller_order_) particles_ = std::move(p);
+  else to_slot_order(p, ids_, particles_);
+  caller_view_valid_ = false;
   fast_valid_ = false;
   gravity_valid_ = false;
   rebuild_pending_ = true;  // positions may jump: rebuild at the next force evaluation
-  return particles_;
 }
 
 void Simulation::compute_fast_forces(double history_dt) {
   auto t0 = Clock::now();
-  contacts_->update_neighbours(particles_, rebuild_pending_);
+  if (rebuild_pending_ || contacts_->needs_rebuild(particles_)) rebuild_neighbours();
   rebuild_pending_ = false;
   timings_.neighbours += seconds_since(t0);
   t0 = Clock::now();
@@ -182,7 +223,7 @@ void Simulation::compute_fast_forces(double history_dt) {
     const ContactSummary s = contacts_->summary(particles_);
     std::ostringstream msg;
     msg << "DEM: overlap " << 100.0 * s.max_overlap_fraction << "% of the smaller radius between particles "
-        << s.max_i << " and " << s.max_j << " at t = " << time_ << " s (step " << steps_ << ")";
+        << id_of(s.max_i) << " and " << id_of(s.max_j) << " at t = " << time_ << " s (step " << steps_ << ")";
     if (!(worst <= options_.overlap_abort))
       throw SimulationError(msg.str() + ", above the abort limit " +
                             std::to_string(100.0 * options_.overlap_abort) +
@@ -193,7 +234,7 @@ void Simulation::compute_fast_forces(double history_dt) {
   }
   if (!fields_.empty()) {
     t0 = Clock::now();
-    for (const auto& f : fields_) f->add_accelerations(time_, particles_, fax_.data(), fay_.data(), faz_.data());
+    for (const auto& f : fields_) f->add_accelerations(time_, particles_, ids_.data(), fax_.data(), fay_.data(), faz_.data());
     timings_.external += seconds_since(t0);
   }
   fast_valid_ = true;
@@ -201,7 +242,7 @@ void Simulation::compute_fast_forces(double history_dt) {
 
 void Simulation::compute_gravity() {
   const auto t0 = Clock::now();
-  gravity_->accelerations(sources_of(particles_), gax_.data(), gay_.data(), gaz_.data());
+  gravity_->accelerations(sources_of(particles_, ids_), gax_.data(), gay_.data(), gaz_.data());
   ++gravity_evaluations_;
   gravity_valid_ = true;
   timings_.gravity += seconds_since(t0);
@@ -264,13 +305,14 @@ void Simulation::step() {
     if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.wx[i] + p.wy[i] + p.wz[i])) bad = 1;
   }
   ++steps_;
+  caller_view_valid_ = false;
   time_ = clock_origin_ + static_cast<double>(steps_ - step_origin_) * dt_;
   gravity_valid_ = false;
   timings_.integration += seconds_since(t0);
   if (bad) {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.wx[i] + p.wy[i] + p.wz[i]))
-        throw SimulationError("DEM: particle " + std::to_string(i) +
+        throw SimulationError("DEM: particle " + std::to_string(id_of(static_cast<std::uint32_t>(i))) +
                               " has a non-finite position or spin at t = " + std::to_string(time_) +
                               " s (step " + std::to_string(steps_) +
                               "); the time step is probably too large for k_N");
@@ -297,7 +339,14 @@ void Simulation::advance_to(double t, const std::function<void(const Simulation&
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::contacts() const {
-  return contacts_->touching_pairs(particles_);
+  auto pairs = contacts_->touching_pairs(particles_);
+  for (auto& [a, b] : pairs) {
+    a = id_of(a);
+    b = id_of(b);
+    if (a > b) std::swap(a, b);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
 }
 
 Diagnostics Simulation::quick_diagnostics() const {
@@ -308,8 +357,8 @@ Diagnostics Simulation::quick_diagnostics() const {
   d.contact_count = s.contacts;
   d.max_overlap_fraction = s.max_overlap_fraction;
   d.mean_overlap_fraction = s.contacts ? s.sum_overlap_fraction / static_cast<double>(s.contacts) : 0.0;
-  d.max_overlap_i = s.max_i;
-  d.max_overlap_j = s.max_j;
+  d.max_overlap_i = std::min(id_of(s.max_i), id_of(s.max_j));
+  d.max_overlap_j = std::max(id_of(s.max_i), id_of(s.max_j));
   d.spring_energy = s.spring_energy;
   d.cohesion_energy = s.cohesion_energy;
   d.neighbour_pairs = contacts_->neighbours().pair_count();
@@ -321,7 +370,7 @@ Diagnostics Simulation::quick_diagnostics() const {
 
 Diagnostics Simulation::diagnostics() const {
   Diagnostics d = quick_diagnostics();
-  const ParticleArrays& p = particles_;
+  const ParticleArrays& p = particles();  // sums in the caller's order
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double m = p.mass[i];
     d.kinetic_energy += 0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
@@ -335,10 +384,10 @@ Diagnostics Simulation::diagnostics() const {
   }
   if (gravity_) {
     const auto t0 = Clock::now();
-    d.gravitational_energy = gravity_->potential_energy(sources_of(p));
+    d.gravitational_energy = gravity_->potential_energy(sources_of(particles_, ids_));
     timings_.gravity += seconds_since(t0);
   }
-  for (const auto& f : fields_) d.external_energy += f->potential_energy(time_, p);
+  for (const auto& f : fields_) d.external_energy += f->potential_energy(time_, particles_);
   return d;
 }
 

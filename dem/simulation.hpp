@@ -3,6 +3,10 @@
 // self-gravity (gravity/), external fields (e.g. the stellar tide), kick-drift-kick
 // leapfrog with multi-rate gravity, OpenMP with results independent of the thread
 // schedule (pair forces go to per-pair buffers, gathered per particle in a fixed order).
+//
+// Internally the particles sit in slots sorted along a space-filling curve, re-sorted
+// at neighbour rebuilds (dem/spatial_order.hpp); every result is the same bit for bit
+// as with the caller's order, and everything the engine shows is in the caller's order.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -27,8 +31,10 @@ class ExternalField {
  public:
   virtual ~ExternalField() = default;
   // Adds accelerations at simulation time t (s, the clock of Simulation::time()).
-  virtual void add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay,
-                                 double* az) const = 0;
+  // `p` and the outputs are in the engine's slot order: ids[k] is the caller's index
+  // of the particle in slot k (a field that treats particles alike can ignore it).
+  virtual void add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* ids,
+                                 double* ax, double* ay, double* az) const = 0;
   // Potential energy (J) of the particles in the field, for the energy diagnostic.
   virtual double potential_energy(double /*t*/, const ParticleArrays& /*p*/) const { return 0.0; }
 };
@@ -56,6 +62,9 @@ struct SimulationOptions {
   double skin_fraction = 0.5;
   double overlap_warning = 0.03;   // of the pair's smaller radius: warn (once per run)
   double overlap_abort = 0.25;     // of the pair's smaller radius: throw SimulationError
+  // Keep the particles sorted along a Morton curve (re-sorted at neighbour rebuilds).
+  // Changes speed only, never a result; off is for the tests that show that.
+  bool spatial_order = true;
 };
 
 // Reads a scene's integration section (docs/scene_dem.md): time_step, steps_per_contact,
@@ -132,16 +141,22 @@ class Simulation {
   double time() const { return time_; }
   double time_step() const { return dt_; }
   std::uint64_t step_count() const { return steps_; }
-  const ParticleArrays& particles() const { return particles_; }
-  // Direct access (e.g. to change frame or remove velocity); invalidates cached forces
-  // and forces a neighbour rebuild, keeping the contact history of surviving pairs.
-  ParticleArrays& mutable_particles();
+  // The particles in the caller's order (a copy kept until the next step when the
+  // slots are not in that order).
+  const ParticleArrays& particles() const;
+  // Edits the particles (caller's order, e.g. a frame change or a spin-up); the count
+  // must stay. Invalidates cached forces and forces a neighbour rebuild, keeping the
+  // contact history of surviving pairs.
+  void edit_particles(const std::function<void(ParticleArrays&)>& edit);
   // The contact list's pairs and their spring histories (dem/contact_engine.hpp), and
   // the history of a state carried onto the pairs of this simulation's current list
   // (pairs it does not have start from rest): how a settled pile hands its contacts to
   // the next run, as a checkpoint restart does.
   ContactState contact_state() const;
   void restore_contact_state(const ContactState& state);
+  // ids[slot]: the caller's index of the particle in each internal slot (for tests and
+  // benchmarks that check the space-filling-curve order).
+  const std::vector<std::uint32_t>& slot_ids() const { return ids_; }
   const ResolvedMaterial& material() const { return material_; }
   const SimulationOptions& options() const { return options_; }
   bool has_effect(const std::string& name) const;
@@ -173,8 +188,15 @@ class Simulation {
   void kick(double dt_half);
   void kick_gravity(double dt_half);
   void check_state() const;
+  void rebuild_neighbours();
+  void sort_slots();
+  std::uint32_t id_of(std::uint32_t slot) const { return slot < ids_.size() ? ids_[slot] : slot; }
 
-  ParticleArrays particles_;
+  ParticleArrays particles_;             // in slot order
+  std::vector<std::uint32_t> ids_;       // ids_[slot] = the caller's index
+  bool slots_in_caller_order_ = true;
+  mutable ParticleArrays caller_view_;   // particles_ in the caller's order
+  mutable bool caller_view_valid_ = false;
   ResolvedMaterial material_;
   SimulationOptions options_;
   double dt_ = 0.0;

@@ -62,8 +62,8 @@ StellarTide::StellarTide(double star_mass, KeplerOrbit reference_orbit)
                                 std::to_string(star_mass));
 }
 
-void StellarTide::add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay,
-                                    double* az) const {
+void StellarTide::add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* /*ids*/,
+                                    double* ax, double* ay, double* az) const {
   const Eigen::Vector3d R = orbit_.state_at(t).position;
   const std::size_t n = p.size();
   // Serial on purpose: ~20 ns per particle is far below the contact cost, and an

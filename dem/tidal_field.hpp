@@ -57,8 +57,8 @@ class StellarTide : public ExternalField {
  public:
   StellarTide(double star_mass, KeplerOrbit reference_orbit);
 
-  void add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay,
-                         double* az) const override;
+  void add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* ids, double* ax,
+                         double* ay, double* az) const override;
   // Sum of m_i phi(x_i); with the reference orbit's kinetic terms this makes the
   // offset-frame energy whose rate is the (explicit) time dependence of the tide.
   double potential_energy(double t, const ParticleArrays& p) const override;

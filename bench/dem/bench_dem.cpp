@@ -135,7 +135,7 @@ double mean_gravity_strength(const ParticleArrays& p) {
 class LinearCentralField : public ExternalField {
  public:
   explicit LinearCentralField(double s) : s_(s) {}
-  void add_accelerations(double, const ParticleArrays& p, double* ax, double* ay, double* az) const override {
+  void add_accelerations(double, const ParticleArrays& p, const std::uint32_t*, double* ax, double* ay, double* az) const override {
     for (std::size_t i = 0; i < p.size(); ++i) {
       ax[i] -= s_ * p.x[i];
       ay[i] -= s_ * p.y[i];

@@ -32,7 +32,7 @@ class CentralField : public dem::ExternalField {
  public:
   explicit CentralField(double s) : s_(s) {}
   void set_strength(double s) { s_ = s; }
-  void add_accelerations(double, const ParticleArrays& p, double* ax, double* ay, double* az) const override {
+  void add_accelerations(double, const ParticleArrays& p, const std::uint32_t*, double* ax, double* ay, double* az) const override {
     for (std::size_t i = 0; i < p.size(); ++i) {
       ax[i] -= s_ * p.x[i];
       ay[i] -= s_ * p.y[i];

@@ -83,12 +83,13 @@ Shape shape_of(const ParticleArrays& p) {
 
 void spin_up_by(Simulation& sim, double d_omega) {
   const Shape s = shape_of(sim.particles());
-  ParticleArrays& p = sim.mutable_particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.vx[i] += -d_omega * (p.y[i] - s.centre[1]);
-    p.vy[i] += d_omega * (p.x[i] - s.centre[0]);
-    p.wz[i] += d_omega;
-  }
+  sim.edit_particles([&](ParticleArrays& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.vx[i] += -d_omega * (p.y[i] - s.centre[1]);
+      p.vy[i] += d_omega * (p.x[i] - s.centre[0]);
+      p.wz[i] += d_omega;
+    }
+  });
 }
 
 double dp_limit_W(double phi_deg, double k_over_S) {

@@ -1,6 +1,8 @@
 // Direct O(N^2) summation: the reference the tree is measured against.
-// Each target sums over all sources in index order (no reductions across threads),
-// so the result does not depend on the thread count or the schedule.
+// Each target sums over all sources in index order, or id order when the sources have
+// ids (no reductions across threads), so the result does not depend on the thread
+// count, the schedule or, with ids, the order of the sources.
+#include <cstdint>
 #include <vector>
 
 #include "dem/gravity/gravity.hpp"
@@ -20,11 +22,13 @@ class DirectGravity final : public GravitySolver {
     detail::check_gravity_sources(s, "direct");
     const long n = static_cast<long>(s.n);
     const double G = options_.G;
+    const std::uint32_t* by_id = source_order(s);
 #pragma omp parallel for schedule(dynamic, 32) num_threads(detail::gravity_threads(options_))
     for (long i = 0; i < n; ++i) {
       const double xi = s.x[i], yi = s.y[i], zi = s.z[i], ri = s.radius[i];
       double sx = 0.0, sy = 0.0, sz = 0.0;
-      for (long j = 0; j < n; ++j) {
+      for (long q = 0; q < n; ++q) {
+        const long j = by_id[q];
         if (j == i) continue;
         const double dx = xi - s.x[j], dy = yi - s.y[j], dz = zi - s.z[j];
         const double k = s.mass[j] * kernel::force_factor(dx * dx + dy * dy + dz * dz,
@@ -45,11 +49,13 @@ class DirectGravity final : public GravitySolver {
     // phi_i per target, then a serial sum: a parallel reduction would make the last
     // bits depend on how the threads split the work.
     phi_.assign(s.n, 0.0);
+    const std::uint32_t* by_id = source_order(s);
 #pragma omp parallel for schedule(dynamic, 32) num_threads(detail::gravity_threads(options_))
     for (long i = 0; i < n; ++i) {
       const double xi = s.x[i], yi = s.y[i], zi = s.z[i], ri = s.radius[i];
       double p = 0.0;
-      for (long j = 0; j < n; ++j) {
+      for (long q = 0; q < n; ++q) {
+        const long j = by_id[q];
         if (j == i) continue;
         const double dx = xi - s.x[j], dy = yi - s.y[j], dz = zi - s.z[j];
         p += s.mass[j] * kernel::potential_factor(dx * dx + dy * dy + dz * dz,
@@ -58,15 +64,23 @@ class DirectGravity final : public GravitySolver {
       phi_[i] = p;
     }
     double u = 0.0;
-    for (long i = 0; i < n; ++i) u += s.mass[i] * phi_[i];
+    for (long q = 0; q < n; ++q) u += s.mass[by_id[q]] * phi_[by_id[q]];
     return -0.5 * options_.G * u;
   }
 
   std::string name() const override { return "direct"; }
 
  private:
+  // The sources' indices in summation order: by id when given, else 0 .. n-1.
+  const std::uint32_t* source_order(const GravitySources& s) {
+    by_id_.resize(s.n);
+    for (std::size_t k = 0; k < s.n; ++k) by_id_[s.id ? s.id[k] : k] = static_cast<std::uint32_t>(k);
+    return by_id_.data();
+  }
+
   GravityOptions options_;
   std::vector<double> phi_;
+  std::vector<std::uint32_t> by_id_;
 };
 
 }  // namespace

@@ -29,6 +29,7 @@
 // Every input radius must be > 0 and every mass >= 0 (checked; throws
 // std::invalid_argument otherwise).
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -44,6 +45,10 @@ struct GravitySources {
   const double* z = nullptr;
   const double* mass = nullptr;
   const double* radius = nullptr;
+  // Optional: a distinct name for each source (the DEM engine's caller ids). Given,
+  // every result is the same bit for bit whatever order the sources come in: the
+  // direct sum runs in id order and the tree breaks ties between equal Morton keys by id.
+  const std::uint32_t* id = nullptr;
 };
 
 struct GravityOptions {

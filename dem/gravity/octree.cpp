@@ -91,6 +91,19 @@ void Octree::sort_by_morton_key(const GravitySources& s) {
     order_.swap(order_tmp_);
   }
 
+  // Equal keys (sources closer than a 2^-21 cell of the box) in id order, so the layout
+  // does not depend on the order the sources came in.
+  if (s.id) {
+    for (std::size_t a = 0; a < n;) {
+      std::size_t b = a + 1;
+      while (b < n && keys_[b] == keys_[a]) ++b;
+      if (b - a > 1)
+        std::sort(order_.begin() + a, order_.begin() + b,
+                  [&](std::uint32_t u, std::uint32_t v) { return s.id[u] < s.id[v]; });
+      a = b;
+    }
+  }
+
   x_.resize(n); y_.resize(n); z_.resize(n); m_.resize(n); r_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t j = order_[i];

@@ -15,6 +15,10 @@ void check_gravity_sources(const GravitySources& s, const std::string& solver) {
                                 " but a null x/y/z/mass/radius pointer; all five are required");
   }
   for (std::size_t i = 0; i < s.n; ++i) {
+    if (s.id && s.id[i] >= s.n)
+      throw std::invalid_argument(solver + " gravity: source " + std::to_string(i) + " has id " +
+                                  std::to_string(s.id[i]) + ", not below the source count " +
+                                  std::to_string(s.n));
     // The softened kernel divides by r_i + r_j, so radii must be positive.
     if (!(s.radius[i] > 0.0) || !std::isfinite(s.radius[i])) {
       throw std::invalid_argument(solver + " gravity: particle " + std::to_string(i) +

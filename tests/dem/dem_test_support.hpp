@@ -10,13 +10,29 @@
 
 namespace tidalfrag::dem::testing {
 
-// Per-particle acceleration given by a callback (uniform pulls, a bed's gravity).
+// Per-particle acceleration given by a callback (uniform pulls, a bed's gravity). The
+// callback sees the particles and accelerations in the caller's order (particle k is
+// the k-th given to the Simulation), whatever order the engine keeps its slots in.
 class LambdaField : public ExternalField {
  public:
   using Fn = std::function<void(double t, const ParticleArrays&, double*, double*, double*)>;
   explicit LambdaField(Fn f) : f_(std::move(f)) {}
-  void add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay, double* az) const override {
-    f_(t, p, ax, ay, az);
+  void add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* ids, double* ax, double* ay,
+                         double* az) const override {
+    const std::size_t n = p.size();
+    ParticleArrays q = p;
+    std::vector<double> bx(n, 0.0), by(n, 0.0), bz(n, 0.0);
+    const std::pair<const std::vector<double>*, std::vector<double>*> arrays[] = {
+        {&p.x, &q.x}, {&p.y, &q.y}, {&p.z, &q.z}, {&p.vx, &q.vx}, {&p.vy, &q.vy},
+        {&p.vz, &q.vz}, {&p.radius, &q.radius}, {&p.mass, &q.mass}};
+    for (const auto& [from, to] : arrays)
+      for (std::size_t k = 0; k < n; ++k) (*to)[ids[k]] = (*from)[k];
+    f_(t, q, bx.data(), by.data(), bz.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      ax[k] += bx[ids[k]];
+      ay[k] += by[ids[k]];
+      az[k] += bz[ids[k]];
+    }
   }
 
  private:

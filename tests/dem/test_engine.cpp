@@ -11,8 +11,10 @@
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
+#include "dem/contact_engine.hpp"
 #include "dem/neighbour_list.hpp"
 #include "dem/relax.hpp"
+#include "dem/spatial_order.hpp"
 #include "dem_test_support.hpp"
 
 using namespace tidalfrag;
@@ -63,6 +65,32 @@ Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
   return Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
 }
 }  // namespace
+
+TEST(SpatialOrder, MortonOrderIsAPermutationThatGroupsCells) {
+  const ParticleArrays p = random_cloud(400, 10.0, 0.5, 2000.0, 3);
+  const auto order = morton_order(p, 2.0);
+  std::vector<std::uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+  EXPECT_FALSE(is_identity(order));
+  // Consecutive slots along the curve are close: the mean step is a few cells, against
+  // about the cloud's radius for the random input order (3.2 m against 10.6 m here).
+  const auto mean_step = [&](const std::vector<std::uint32_t>& o) {
+    double sum = 0.0;
+    for (std::size_t k = 1; k < o.size(); ++k)
+      sum += std::hypot(p.x[o[k]] - p.x[o[k - 1]], p.y[o[k]] - p.y[o[k - 1]], p.z[o[k]] - p.z[o[k - 1]]);
+    return sum / static_cast<double>(o.size() - 1);
+  };
+  std::vector<std::uint32_t> input(p.size());
+  for (std::size_t k = 0; k < input.size(); ++k) input[k] = static_cast<std::uint32_t>(k);
+  EXPECT_LT(mean_step(order), 0.4 * mean_step(input));
+  ParticleArrays q = p;
+  apply_order(q, order);
+  ParticleArrays back;
+  to_caller_order(q, order, back);
+  EXPECT_EQ(back.x, p.x);
+  EXPECT_EQ(back.inertia, p.inertia);
+}
 
 TEST(Simulation, BitwiseIdenticalAcrossThreadCounts) {
   Simulation a = busy_cloud(1), b = busy_cloud(2);
@@ -118,6 +146,50 @@ TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
     ASSERT_EQ(p.x[i], q.x[i]) << i;
     ASSERT_EQ(p.wz[i], q.wz[i]) << i;
   }
+}
+
+TEST(Simulation, SpaceFillingCurveOrderChangesNoBit) {
+  // The same cloud with the slots sorted along a Morton curve at every rebuild (a thin
+  // skin rebuilds often) and with the caller's order kept: every bit must agree.
+  Simulation a = busy_cloud(2, 0.005);
+  SimulationOptions o = a.options();
+  o.spatial_order = false;
+  MaterialParameters m;
+  m.expected_max_speed = 5e-3;
+  m.cohesion = 2.0;
+  Simulation b(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+  for (int s = 0; s < 1500; ++s) {
+    a.step();
+    b.step();
+  }
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < a.slot_ids().size(); ++k) moved += a.slot_ids()[k] != k;
+  EXPECT_GT(moved, 250u) << "the slots were not re-sorted";
+  for (std::size_t k = 0; k < b.slot_ids().size(); ++k) ASSERT_EQ(b.slot_ids()[k], k);
+  EXPECT_GT(a.quick_diagnostics().neighbour_rebuilds, 20u);
+  EXPECT_GT(a.quick_diagnostics().contact_count, 10u);
+  const auto &p = a.particles(), &q = b.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.x[i], q.x[i]) << i;
+    ASSERT_EQ(p.vy[i], q.vy[i]) << i;
+    ASSERT_EQ(p.wz[i], q.wz[i]) << i;
+  }
+  EXPECT_EQ(a.contacts(), b.contacts());
+  const ContactState ca = a.contact_state(), cb = b.contact_state();
+  EXPECT_EQ(ca.first, cb.first);
+  EXPECT_EQ(ca.second, cb.second);
+  EXPECT_EQ(ca.history.sx, cb.history.sx);
+  EXPECT_EQ(ca.history.twist, cb.history.twist);
+}
+
+TEST(Simulation, EditParticlesWorksInTheCallersOrder) {
+  Simulation a = busy_cloud(1);
+  for (int s = 0; s < 50; ++s) a.step();
+  const double x7 = a.particles().x[7];
+  a.edit_particles([](ParticleArrays& p) { p.vx[7] = 1e-3; });
+  EXPECT_EQ(a.particles().vx[7], 1e-3);
+  EXPECT_EQ(a.particles().x[7], x7);
+  EXPECT_THROW(a.edit_particles([](ParticleArrays& p) { p.resize(3); }), std::invalid_argument);
 }
 
 TEST(Simulation, AbortsOnExcessiveOverlapWithIds) {

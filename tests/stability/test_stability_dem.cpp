@@ -84,12 +84,13 @@ Collision collide(Simulation& sim) {
 class MeteredField : public ExternalField {
  public:
   MeteredField(std::shared_ptr<const ExternalField> inner, double dt) : inner_(std::move(inner)), dt_(dt) {}
-  void add_accelerations(double t, const ParticleArrays& p, double* ax, double* ay, double* az) const override {
+  void add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* ids, double* ax, double* ay,
+                         double* az) const override {
     const std::size_t n = p.size();
     bx_.assign(n, 0.0);
     by_.assign(n, 0.0);
     bz_.assign(n, 0.0);
-    inner_->add_accelerations(t, p, bx_.data(), by_.data(), bz_.data());
+    inner_->add_accelerations(t, p, ids, bx_.data(), by_.data(), bz_.data());
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < n; ++i) {
       ax[i] += bx_[i];

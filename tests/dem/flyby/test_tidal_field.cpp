@@ -143,7 +143,7 @@ TEST(StellarTide, FieldAddsToAccelerationsAtReferencePosition) {
   p.add_sphere(0.0, -50.0, 20.0, 5.0, 1e6);
   std::vector<double> ax{1.0, 2.0}, ay{0.0, 0.0}, az{0.0, 0.0};
   const double t = 5000.0;
-  tide.add_accelerations(t, p, ax.data(), ay.data(), az.data());
+  tide.add_accelerations(t, p, nullptr, ax.data(), ay.data(), az.data());
   const Vec R = orbit.state_at(t).position;
   const Vec a0 = differential_point_mass_acceleration(kStarGM, R, Vec(100, 0, 0));
   const Vec a1 = differential_point_mass_acceleration(kStarGM, R, Vec(0, -50, 20));

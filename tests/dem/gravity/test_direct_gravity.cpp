@@ -131,6 +131,13 @@ TEST(DirectGravity, BitwiseDeterministicAcrossRunsAndThreadCounts) {
             make_direct_gravity(one)->potential_energy(c.sources()));
 }
 
+TEST(DirectGravity, SourceIdsMakeTheResultIndependentOfTheSourceOrder) {
+  SphereCloudSpec spec;
+  spec.count = 600;
+  spec.body_radius = 30.0;
+  EXPECT_EQ(testing::differences_under_shuffle(*make_direct_gravity(), make_uniform_sphere_cloud(spec), 600), 0u);
+}
+
 TEST(DirectGravity, RejectsNonPositiveRadiusAndUnknownSolver) {
   SphereCloud c = two_spheres(5.0, 1.0, 1.0);
   c.radius[1] = 0.0;

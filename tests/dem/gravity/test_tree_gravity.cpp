@@ -142,6 +142,12 @@ TEST(TreeGravity, BitwiseDeterministicAcrossRunsAndThreadCounts) {
             make_tree_gravity(one)->potential_energy(packed_sphere().sources()));
 }
 
+TEST(TreeGravity, SourceIdsMakeTheResultIndependentOfTheSourceOrder) {
+  // The DEM engine hands its particles over in its own (re-sorted) slot order; with
+  // ids the tree breaks Morton-key ties by id, so nothing depends on that order.
+  EXPECT_EQ(testing::differences_under_shuffle(*make_tree_gravity(tree_options(0.5)), packed_sphere(), 3000), 0u);
+}
+
 TEST(TreeGravity, RejectsBadOptions) {
   EXPECT_THROW(make_tree_gravity(tree_options(0.0)), std::invalid_argument);
   EXPECT_THROW(make_tree_gravity(tree_options(2.0)), std::invalid_argument);
