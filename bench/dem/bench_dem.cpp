@@ -102,8 +102,11 @@ ParticleArrays replicate(const ParticleArrays& pile, int copies) {
   return out;
 }
 
+double g_skin_fraction = 0.5;  // --skin
+
 SimulationOptions engine_options(int k, double theta, const std::string& gravity, int threads) {
   SimulationOptions o;
+  o.skin_fraction = g_skin_fraction;
   o.effects = engine_effect_names();
   o.gravity = gravity;
   o.opening_angle = theta;
@@ -312,13 +315,16 @@ void accuracy(const ParticleArrays& pile, int threads) {
 
 void usage() {
   std::printf(
-      "bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..] [AGGREGATE.h5 ...]\n"
+      "bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..]\n"
+      "          [--modes tree1,tree20,tree50,field] [--no-confined] [--skin F] [AGGREGATE.h5 ...]\n"
       "  DEM throughput (particle-steps/s, per-contact and per-particle cost, time per phase,\n"
       "  memory) on jammed piles of 2,000 and 20,000 spheres (prepared once, cached in DIR,\n"
       "  default out/bench) and on settled piles from the aggregate stage (default:\n"
       "  out/aggregate_small/aggregate.h5, out/aggregate_paper/aggregate.h5), and the accuracy\n"
       "  each setting costs. --large adds a jammed pile of 100,000 and five copies of the largest\n"
-      "  settled pile; --no-settled skips the settled piles.\n");
+      "  settled pile; --no-settled skips the settled piles. --modes picks the jammed rows (treeK:\n"
+      "  Barnes-Hut every K steps, field: contacts and a fixed field), --no-confined drops the\n"
+      "  confined rows, --skin sets the Verlet skin as a fraction of the smallest radius (0.5).\n");
 }
 
 }  // namespace
@@ -330,6 +336,8 @@ int main(int argc, char** argv) {
   double relax_contact_times = 200.0;
   fs::path cache = "out/bench";
   std::vector<std::size_t> dense_sizes = {2000, 20000};
+  std::vector<Mode> jammed_modes = {{"tree", 1}, {"tree", 20}, {"tree", 50}, {"field", 1}};
+  bool confined_rows = true;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--large") large = true;
@@ -346,6 +354,19 @@ int main(int argc, char** argv) {
         list = comma == std::string::npos ? "" : list.substr(comma + 1);
       }
     }
+    else if (arg == "--modes" && a + 1 < argc) {
+      jammed_modes.clear();
+      for (std::string list = argv[++a]; !list.empty();) {
+        const auto comma = list.find(',');
+        const std::string m = list.substr(0, comma);
+        if (m == "field") jammed_modes.push_back({"field", 1});
+        else if (m.rfind("tree", 0) == 0 && m.size() > 4) jammed_modes.push_back({"tree", std::atoi(m.c_str() + 4)});
+        else { usage(); return 2; }
+        list = comma == std::string::npos ? "" : list.substr(comma + 1);
+      }
+    }
+    else if (arg == "--no-confined") confined_rows = false;
+    else if (arg == "--skin" && a + 1 < argc) g_skin_fraction = std::atof(argv[++a]);
     else if (arg == "-h" || arg == "--help") { usage(); return 0; }
     else if (!arg.empty() && arg[0] == '-') { usage(); return 2; }
     else files.emplace_back(arg);
@@ -390,9 +411,10 @@ int main(int argc, char** argv) {
 
   print_header(threads);
   for (const auto& pile : dense) {
-    for (const Mode& mode : {Mode{"tree", 1}, Mode{"tree", 20}, Mode{"field", 1}})
+    for (const Mode& mode : jammed_modes)
       print_row("jammed", pile.released.size(), mode, measure(pile.released, mode, threads), threads);
-    for (const Mode& mode : {Mode{"tree", 20}, Mode{"field", 1}})
+    if (confined_rows)
+      for (const Mode& mode : {Mode{"tree", 20}, Mode{"field", 1}})
       print_row("confined", pile.confined.size(), mode, measure(pile.confined, mode, threads, pile.confining_strength),
                 threads);
   }
