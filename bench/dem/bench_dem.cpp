@@ -306,7 +306,7 @@ void accuracy(const ParticleArrays& pile, int threads) {
   Simulation sim(start, flyby_material(), engine_options(1, 0.5, "direct", threads));
   const Field at0 = gravity_of(sim.particles(), "direct", 0.0);
   int done = 0;
-  for (int k : {5, 20, 100, 500}) {
+  for (int k : {5, 20, 50, 100, 500}) {
     for (; done < k; ++done) sim.step();
     const Field now = gravity_of(sim.particles(), "direct", 0.0);
     std::printf("  k = %3d: %.3e\n", k, rms_relative(at0.x, at0.y, at0.z, now.x, now.y, now.z));
