@@ -16,13 +16,12 @@ flyby:
   effects: [self_gravity, friction, rolling, twisting, stellar_tide, sintering]
   # Settings chosen by evidence (docs/scene_flyby.md, "Step, refresh and end"): the run
   # ends once the fragment table has not changed for 4 h after the last separation (at
-  # most 1 d after periastron); 5% overlap at the escape speed (the paper: 1%; set
+  # most 2 d after periastron); 5% overlap at the escape speed (the paper: 1%; set
   # material.max_overlap_fraction: 0.01 for its contact law) stayed inside the noise
-  # floor at N = 300 and 2,000 at 5x fewer steps; gravity every 50 contact steps (a
+  # floor at N = 300 (docs/scene_flyby.md) at 5x fewer steps; gravity every 50 steps (a
   # 50-step-old field is off by ~3e-4 RMS, less than the tree's own 5e-4 at theta
   # 0.5); the Verlet skin changes speed only, never a result.
   end_time: converged   # start: default, where the tide is 1% of the surface gravity
-  convergence: {max_time: 1 d}
   material: {preset: phi35, max_overlap_fraction: 0.05}
   integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 50, skin_fraction: 0.25}
   fragments: {link_fraction: 0.02, merge_bound: false}
