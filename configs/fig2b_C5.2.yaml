@@ -19,8 +19,8 @@ flyby:
   # most 2 d after periastron); 5% overlap at the escape speed (the paper: 1%; set
   # material.max_overlap_fraction: 0.01 for its contact law) stayed inside the noise
   # floor at N = 300 (docs/scene_flyby.md) at 5x fewer steps; gravity every 50 steps (a
-  # 50-step-old field is off by ~3e-4 RMS, less than the tree's own 5e-4 at theta
-  # 0.5); the Verlet skin changes speed only, never a result.
+  # 50-step-old field is off by 2.9e-4 RMS, less than the tree's own 3.8e-4 at theta
+  # 0.5, docs/performance.md); the Verlet skin changes speed only, never a result.
   end_time: converged   # start: default, where the tide is 1% of the surface gravity
   material: {preset: phi35, max_overlap_fraction: 0.05}
   integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 50, skin_fraction: 0.25}

@@ -2,7 +2,10 @@
 # The flyby's physics checks and the accuracy-versus-time study at modest N.
 #
 #   bash scripts/flyby_study.sh [N] [END_TIME] [JOBS]     (defaults: 300, "12 h", 2)
+#   ONLY="base seed2 k50" bash scripts/flyby_study.sh ...  (just these runs)
 #
+# Every run starts from the paper's contact law (1% overlap), gravity every 4 steps and
+# a fixed END_TIME, whatever the Figure scenes now default to; each row changes one thing.
 # One settled aggregate of N spheres (R_p = 100 m) is built once and shared by every run
 # (scene key inputs.aggregate); scaled copies (R_p = 1e5 m and the 2e7 m super-Earth,
 # same packing, same density) test the scale-free claim. Runs go JOBS at a time, one
@@ -48,7 +51,8 @@ scaled 1000 "$ROOT/agg_n${N}_R1e5"
 scaled 200000 "$ROOT/agg_n${N}_R2e7"
 
 common=(--set "stages=[flyby]" --set "flyby.end_time=$END" --set threads=1 --set flyby.checkpoint.enabled=false
-        --set "flyby.snapshots.times=[]")
+        --set "flyby.snapshots.times=[]" --set flyby.material.max_overlap_fraction=0.01
+        --set flyby.integration.gravity_interval=4)
 # name | scene | extra --set overrides (space separated)
 runs=(
   "base|configs/fig1_dp3.5e8.yaml|"
@@ -65,7 +69,14 @@ runs=(
   "theta0.3|configs/fig1_dp3.5e8.yaml|flyby.integration.opening_angle=0.3"
   "theta0.8|configs/fig1_dp3.5e8.yaml|flyby.integration.opening_angle=0.8"
   "k20|configs/fig1_dp3.5e8.yaml|flyby.integration.gravity_interval=20"
+  "k50|configs/fig1_dp3.5e8.yaml|flyby.integration.gravity_interval=50"
+  "k100|configs/fig1_dp3.5e8.yaml|flyby.integration.gravity_interval=100"
 )
+if [ -n "${ONLY:-}" ]; then
+  picked=()
+  for r in "${runs[@]}"; do for o in $ONLY; do [ "${r%%|*}" = "$o" ] && picked+=("$r"); done; done
+  runs=("${picked[@]}")
+fi
 run_one() {
   IFS='|' read -r name scene extra <<< "$1"
   local out=$ROOT/n${N}_$name
