@@ -1,4 +1,5 @@
 #include "core/config.hpp"
+#include "core/number_format.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -25,6 +26,11 @@ std::string format_location(const std::string& file, int line, int column) {
     if (column > 0) out << ':' << column;
   }
   return out.str();
+}
+
+// " m", " kg/m^3", or nothing for a pure number (not " 1").
+std::string unit_suffix(const Dimension& d) {
+  return d == dim::dimensionless ? std::string() : " " + d.si_unit();
 }
 
 std::string format_number(double v) {
@@ -327,10 +333,11 @@ double ConfigNode::quantity(const std::string& key, const Dimension& dimension,
     }
   }
   if (!range.contains(value))
-    fail(key, "value " + format_number(value) + " " + dimension.si_unit() + " is out of range; allowed: " +
-                  range.to_string() + " " + dimension.si_unit() +
+    fail(key, "value " + format_number(value) + unit_suffix(dimension) + " is out of range; allowed: " +
+                  range.to_string() + unit_suffix(dimension) +
                   (dimension == dim::angle ? " (write angles with a unit, e.g. '35 deg')" : ""));
-  record(key, YAML::Node(value));
+  // Shortest round-trip text, so scene.resolved.yaml shows 0.95, not 0.94999999999999996.
+  record(key, YAML::Node(shortest_number(value)));
   return value;
 }
 
@@ -363,10 +370,10 @@ std::vector<double> ConfigNode::quantity_list(const std::string& key, const Dime
   }
   for (std::size_t i = 0; i < values.size(); ++i)
     if (!range.contains(values[i]))
-      fail(key, "element " + std::to_string(i) + " = " + format_number(values[i]) + " " +
-                    dimension.si_unit() + " is out of range; allowed: " + range.to_string());
+      fail(key, "element " + std::to_string(i) + " = " + format_number(values[i]) + unit_suffix(dimension) +
+                    " is out of range; allowed: " + range.to_string() + unit_suffix(dimension));
   YAML::Node out(YAML::NodeType::Sequence);
-  for (double x : values) out.push_back(x);
+  for (double x : values) out.push_back(shortest_number(x));
   record(key, out);
   return values;
 }

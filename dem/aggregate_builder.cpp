@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/constants.hpp"
+#include "core/number_format.hpp"
 #include "core/log.hpp"
 
 namespace tidalfrag::dem {
@@ -152,15 +153,16 @@ struct SettleOutcome {
 
 // Gravity plus a velocity drag exp(-dt/tau) until K < tolerance |U| at two checks in
 // a row with the largest overlap steady.
-SettleOutcome settle(ParticleArrays p, const MaterialParameters& material, const SimulationOptions& options,
-                     double drag_time, double time_limit, double tolerance, double potential_scale) {
+SettleOutcome settle(const std::string& phase, ParticleArrays p, const MaterialParameters& material,
+                     const SimulationOptions& options, double drag_time, double time_limit, double tolerance,
+                     double potential_scale) {
   Simulation sim(std::move(p), material, options);
   const double factor = std::exp(-sim.time_step() / drag_time);
   const std::uint64_t check_every = 50;
   int quiet_checks = 0;
   double last_overlap = -1.0;
   SettleOutcome out;
-  ProgressReporter progress("aggregate settling", 10.0);
+  ProgressReporter progress("aggregate " + phase, 10.0);
   while (sim.time() - options.start_time < time_limit) {
     sim.step();
     sim.damp_velocities(factor);
@@ -171,7 +173,7 @@ SettleOutcome settle(ParticleArrays p, const MaterialParameters& material, const
     quiet_checks = (ratio < tolerance && steady) ? quiet_checks + 1 : 0;
     last_overlap = overlap;
     progress.update((sim.time() - options.start_time) / time_limit,
-                    "K/|U|=" + std::to_string(ratio) + " max overlap=" + std::to_string(100 * overlap) + "%");
+                    "K/|U|=" + readable_number(ratio) + " max overlap=" + readable_number(100 * overlap) + "%");
     out.ratio = ratio;
     if (quiet_checks >= 2) {
       out.settled = true;
@@ -289,12 +291,12 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   const double potential = 0.6 * constants::G * mass * mass / R;  // |U| of a uniform sphere
 
   if (derive_k) material.k_N = settling_stiffness(p);
-  log::info("aggregate: " + std::to_string(spec.count) + " spheres, r " + std::to_string(radii.back()) + " .. " +
-            std::to_string(radii.front()) + " m, free-fall time " + std::to_string(t_ff) + " s, k_N " +
-            std::to_string(material.k_N) + " N/m");
+  log::info("aggregate: " + std::to_string(spec.count) + " spheres, r " + readable_number(radii.back()) + " .. " +
+            readable_number(radii.front()) + " m, free-fall time " + readable_number(t_ff) + " s, k_N " +
+            readable_number(material.k_N) + " N/m");
   SimulationOptions collapse = options;
   collapse.gravity_interval = std::max(options.gravity_interval, spec.collapse_gravity_interval);
-  SettleOutcome first = settle(std::move(p), material, collapse, spec.drag_time * t_ff, spec.time_limit * t_ff,
+  SettleOutcome first = settle("collapse", std::move(p), material, collapse, spec.drag_time * t_ff, spec.time_limit * t_ff,
                                std::max(spec.collapse_rest_tolerance, spec.rest_tolerance), potential);
 
   // Scale lengths to R_p (overlap fractions are unchanged) and the density to rho_p,
@@ -308,7 +310,7 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   set_density(q, particle_density);
   if (derive_k) material.k_N = settling_stiffness(q);
   options.start_time = 0.0;
-  SettleOutcome second = settle(std::move(q), material, options, spec.drag_time * t_ff,
+  SettleOutcome second = settle("rest", std::move(q), material, options, spec.drag_time * t_ff,
                                 std::max(3.0, 0.2 * spec.time_limit) * t_ff, spec.rest_tolerance, potential);
 
   AggregateResult out;
@@ -333,10 +335,10 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   out.settle_time = first.time + second.time;
   out.steps = first.steps + second.steps;
   out.settled = first.settled && second.settled;
-  log::info("aggregate: collapse " + std::to_string(first.time / t_ff) + " t_ff, rest " +
-            std::to_string(second.time / t_ff) + " t_ff, " + std::to_string(out.steps) + " steps");
+  log::info("aggregate: collapse " + readable_number(first.time / t_ff) + " t_ff, rest " +
+            readable_number(second.time / t_ff) + " t_ff, " + std::to_string(out.steps) + " steps");
   if (!out.settled)
-    log::warn("aggregate: not at rest within the time limit (K/|U| = " + std::to_string(second.ratio) +
+    log::warn("aggregate: not at rest within the time limit (K/|U| = " + readable_number(second.ratio) +
               "); raise time_limit or drag");
   return out;
 }

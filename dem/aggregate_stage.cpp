@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/log.hpp"
+#include "core/number_format.hpp"
 #include "dem/aggregate_builder.hpp"
 
 namespace tidalfrag::dem {
@@ -99,9 +100,9 @@ class AggregateStage : public Stage {
     out.set_attribute("/", "settle_time", r.settle_time);
     out.set_attribute("/", "settle_steps", static_cast<std::int64_t>(r.steps));
     out.set_attribute("/", "settled", static_cast<std::int64_t>(r.settled ? 1 : 0));
-    log::info("aggregate: N " + std::to_string(p.size()) + ", R " + std::to_string(r.body_radius) + " m, bulk " +
-              std::to_string(r.bulk_density) + " kg/m^3, max overlap " +
-              std::to_string(100 * r.max_overlap_fraction) + "%");
+    log::info("aggregate: N " + std::to_string(p.size()) + ", R " + readable_number(r.body_radius) + " m, bulk " +
+              readable_number(r.bulk_density) + " kg/m^3, max overlap " +
+              readable_number(100 * r.max_overlap_fraction) + "%");
   }
 
  private:

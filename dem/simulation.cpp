@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/log.hpp"
+#include "core/number_format.hpp"
 #include "dem/contact_engine.hpp"
 #include "dem/gravity/gravity.hpp"
 #include "dem/spatial_order.hpp"
@@ -57,7 +58,7 @@ SimulationOptions read_integration(ConfigNode node, const std::vector<std::strin
   o.overlap_abort = node.quantity("overlap_abort", none, 0.25, Range{0.0, 1.0, false, true});
   if (o.overlap_abort <= o.overlap_warning)
     node.fail("overlap_abort", "must exceed overlap_warning (" +
-                                   std::to_string(o.overlap_warning) + ")");
+                                   readable_number(o.overlap_warning) + ")");
   o.effects.clear();
   for (const auto& e : effects)
     if (contains(engine_effect_names(), e)) o.effects.push_back(e);
@@ -89,10 +90,10 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
     // steps per contact time the contacts are not resolved at all.
     if (dt_ > 0.5 * material_.contact_time)
       throw std::invalid_argument(
-          "integration.time_step " + std::to_string(dt_) + " s is more than half the contact time " +
-          std::to_string(material_.contact_time) + " s of the lightest pair (k_N " + std::to_string(material_.k_N) +
+          "integration.time_step " + readable_number(dt_) + " s is more than half the contact time " +
+          readable_number(material_.contact_time) + " s of the lightest pair (k_N " + readable_number(material_.k_N) +
           " N/m): leapfrog is unstable above (2/pi) t_contact; give at most " +
-          std::to_string(0.5 * material_.contact_time) + " s, or leave time_step at 0 (contact_time / steps_per_contact)");
+          readable_number(0.5 * material_.contact_time) + " s, or leave time_step at 0 (contact_time / steps_per_contact)");
   } else {
     if (!(options_.steps_per_contact > 0.0))
       throw std::invalid_argument("Simulation: steps_per_contact must be > 0");
@@ -106,7 +107,7 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
   c.twisting = has_effect("twisting");
   c.cohesion = has_effect("cohesion");
   if (!c.cohesion && material_.input.cohesion > 0.0)
-    log::warn("DEM: material cohesion " + std::to_string(material_.input.cohesion) +
+    log::warn("DEM: material cohesion " + readable_number(material_.input.cohesion) +
               " Pa is ignored because the effect 'cohesion' is not listed");
   if (!c.friction && (c.rolling || c.twisting))
     log::info("DEM: rolling/twisting without friction; their caps still scale with |F_N|");
@@ -226,10 +227,10 @@ void Simulation::compute_fast_forces(double history_dt) {
         << id_of(s.max_i) << " and " << id_of(s.max_j) << " at t = " << time_ << " s (step " << steps_ << ")";
     if (!(worst <= options_.overlap_abort))
       throw SimulationError(msg.str() + ", above the abort limit " +
-                            std::to_string(100.0 * options_.overlap_abort) +
+                            readable_number(100.0 * options_.overlap_abort) +
                             "%: raise k_N (or expected_max_speed) or lower the time step");
     log::warn(msg.str() + ", above the warning level " +
-              std::to_string(100.0 * options_.overlap_warning) + "% (warned once)");
+              readable_number(100.0 * options_.overlap_warning) + "% (warned once)");
     overlap_warned_ = true;
   }
   if (!fields_.empty()) {
@@ -313,7 +314,7 @@ void Simulation::step() {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + p.wx[i] + p.wy[i] + p.wz[i]))
         throw SimulationError("DEM: particle " + std::to_string(id_of(static_cast<std::uint32_t>(i))) +
-                              " has a non-finite position or spin at t = " + std::to_string(time_) +
+                              " has a non-finite position or spin at t = " + readable_number(time_) +
                               " s (step " + std::to_string(steps_) +
                               "); the time step is probably too large for k_N");
   }

@@ -5,6 +5,7 @@
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
+#include "core/number_format.hpp"
 #include "core/scene.hpp"
 
 using namespace tidalfrag;
@@ -44,7 +45,28 @@ TEST(Config, ReadsAValidHeader) {
   // Resolved YAML holds SI numbers and defaults.
   std::string resolved = root.resolved_yaml();
   EXPECT_NE(resolved.find("impact_allowed: false"), std::string::npos);
-  EXPECT_NE(resolved.find("350000000"), std::string::npos);
+  EXPECT_NE(resolved.find("periastron_distance: 3.5e+08"), std::string::npos) << resolved;
+}
+
+TEST(Config, ResolvedNumbersReadBackExactlyInTheirShortestForm) {
+  ConfigNode root = ConfigNode::load_string("f: 0.95\ng: 1e-10\nd: 2.5 km\n", "scene.yaml");
+  EXPECT_EQ(root.quantity("f", dim::dimensionless, 0.0), 0.95);
+  root.quantity("g", dim::dimensionless, 0.0);
+  root.quantity("d", dim::length, 0.0);
+  const std::string resolved = root.resolved_yaml();
+  EXPECT_NE(resolved.find("f: 0.95\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("g: 1e-10\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("d: 2500"), std::string::npos) << resolved;
+  EXPECT_EQ(ConfigNode::load_string(resolved, "resolved.yaml").quantity("f", dim::dimensionless, 0.0), 0.95);
+}
+
+TEST(NumberFormat, ShortestAndReadable) {
+  EXPECT_EQ(shortest_number(0.95), "0.95");
+  EXPECT_EQ(shortest_number(0.1 + 0.2), "0.30000000000000004");  // not 0.3: it must read back exactly
+  EXPECT_EQ(readable_number(3.2e-11), "3.2e-11");
+  EXPECT_EQ(readable_number(100.0), "100");
+  EXPECT_EQ(readable_number(1485.397590), "1485");
+  EXPECT_EQ(readable_number(0.973641, 3), "0.974");
 }
 
 TEST(Config, TypoIsReportedWithLineAndSuggestion) {
@@ -88,9 +110,10 @@ TEST(Config, UnknownStageAndMissingKeys) {
 
 TEST(Config, RangesAndTypes) {
   auto get = [](const std::string& yaml, const std::function<void(ConfigNode&)>& f) { return error_of(yaml, f); };
-  EXPECT_NE(get("albedo: 1.0\n", [](ConfigNode& r) { r.quantity("albedo", dim::dimensionless, 0.0, Range::half_open(0, 1)); })
-                .find("[0, 1)"),
-            std::string::npos);
+  const std::string albedo =
+      get("albedo: 1.5\n", [](ConfigNode& r) { r.quantity("albedo", dim::dimensionless, 0.0, Range::half_open(0, 1)); });
+  EXPECT_NE(albedo.find("value 1.5 is out of range; allowed: [0, 1)"), std::string::npos) << albedo;
+  EXPECT_EQ(albedo.find("[0, 1) 1"), std::string::npos) << albedo;  // no unit "1" for a pure number
   EXPECT_NE(get("n: 2.5\n", [](ConfigNode& r) { r.integer("n", 1); }).find("integer"), std::string::npos);
   EXPECT_EQ(get("n: 2e4\n", [](ConfigNode& r) { EXPECT_EQ(r.integer("n", 1), 20000); }), "");
   EXPECT_NE(get("flag: maybe\n", [](ConfigNode& r) { r.boolean("flag", false); }).find("true or false"),
