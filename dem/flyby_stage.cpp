@@ -755,6 +755,13 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const std::uint64_t first_step = sim->step_count();
   const auto interval = static_cast<std::uint64_t>(std::max(1, options.gravity_interval));
   std::string detail;
+  const auto progress_detail = [&](double t) {
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    const double rate = wall > 0 ? static_cast<double>(sim->step_count() - first_step) / wall : 0.0;
+    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) +
+           " m  contacts=" + std::to_string(sim->quick_diagnostics().contact_count) + "  " + fmt(rate, 3) +
+           " steps/s";
+  };
 
   while (sim->time() + 0.5 * sim->time_step() < end) {
     sim->step();
@@ -785,18 +792,14 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
     if ((sim->step_count() & 63u) == 0) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
-        const double wall = std::chrono::duration<double>(now - wall_start).count();
-        const double rate = wall > 0 ? static_cast<double>(sim->step_count() - first_step) / wall : 0.0;
-        detail = "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) +
-                 " m  contacts=" + std::to_string(sim->quick_diagnostics().contact_count) + "  " +
-                 fmt(rate, 3) + " steps/s";
+        detail = progress_detail(t);
         last_detail_wall = now;
       }
       progress.update((t - start) / (end - start), detail);
     }
   }
   const double wall_total = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  progress.finish(detail);
+  progress.finish(progress_detail(sim->time()));  // at the final time, not the last update's
 
   // Fragments at the end time.
   const double t_end = sim->time();
