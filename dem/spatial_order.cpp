@@ -51,22 +51,26 @@ void apply_order(ParticleArrays& p, const std::vector<std::uint32_t>& order) {
   for_each_array(p, [&](std::vector<double>& v) { apply_order(v, order); });
 }
 
-void to_caller_order(const ParticleArrays& slotted, const std::vector<std::uint32_t>& ids, ParticleArrays& out) {
-  out.resize(slotted.size());
-  const ParticleArrays* in = &slotted;
+namespace {
+
+// out.<array> = f(in.<array>) for every array, in one fixed order.
+template <typename F>
+void map_arrays(const ParticleArrays& in, ParticleArrays& out, F f) {
+  out.resize(in.size());
+  const std::vector<double>* src[] = {&in.x, &in.y, &in.z, &in.vx, &in.vy, &in.vz,
+                                      &in.wx, &in.wy, &in.wz, &in.radius, &in.mass, &in.inertia};
   std::size_t a = 0;
-  const std::vector<double>* src[] = {&in->x, &in->y, &in->z, &in->vx, &in->vy, &in->vz,
-                                      &in->wx, &in->wy, &in->wz, &in->radius, &in->mass, &in->inertia};
-  for_each_array(out, [&](std::vector<double>& v) { to_caller_order(*src[a++], ids, v); });
+  for_each_array(out, [&](std::vector<double>& v) { f(*src[a++], v); });
+}
+
+}  // namespace
+
+void to_caller_order(const ParticleArrays& slotted, const std::vector<std::uint32_t>& ids, ParticleArrays& out) {
+  map_arrays(slotted, out, [&](const std::vector<double>& in, std::vector<double>& v) { to_caller_order(in, ids, v); });
 }
 
 void to_slot_order(const ParticleArrays& caller, const std::vector<std::uint32_t>& ids, ParticleArrays& out) {
-  out.resize(caller.size());
-  const ParticleArrays* in = &caller;
-  std::size_t a = 0;
-  const std::vector<double>* src[] = {&in->x, &in->y, &in->z, &in->vx, &in->vy, &in->vz,
-                                      &in->wx, &in->wy, &in->wz, &in->radius, &in->mass, &in->inertia};
-  for_each_array(out, [&](std::vector<double>& v) { to_slot_order(*src[a++], ids, v); });
+  map_arrays(caller, out, [&](const std::vector<double>& in, std::vector<double>& v) { to_slot_order(in, ids, v); });
 }
 
 }  // namespace tidalfrag::dem
