@@ -41,4 +41,28 @@ TEST(Summary, DemHeadlineLeavesSingleSpheresOut) {
       << one;
 }
 
+fs::path outgassing_file(const std::string& name, const std::vector<std::string>& verdicts) {
+  const fs::path dir = fs::path(TIDALFRAG_BINARY_DIR) / "test-out" / "summary";
+  fs::create_directories(dir);
+  Provenance p;
+  p.schema_name = "tidalfrag.outgassing";
+  const fs::path path = dir / (name + ".h5");
+  ArtifactWriter w(path, p);
+  w.write_strings("bodies/verdict", verdicts, "verdict");
+  w.commit();
+  return path;
+}
+
+TEST(Summary, OutgassingVerdictThatDiffersFromThePaperSaysWhy) {
+  const std::string agree = pipeline::physics_summary(outgassing_file("agree", {"sufficient: Q_max/Q_req = 2"}));
+  EXPECT_EQ(agree.find("paper:"), std::string::npos) << agree;
+  const std::string short_ice = pipeline::physics_summary(
+      outgassing_file("ice", {"sufficient: ok", "insufficient: Q_max/Q_req = 2 ...; margin 0.1 [inventory too small]"}));
+  EXPECT_NE(short_ice.find("1 of 2 bodies sufficient"), std::string::npos) << short_ice;
+  EXPECT_NE(short_ice.find("paper: sufficient"), std::string::npos) << short_ice;
+  EXPECT_NE(short_ice.find("the ice within reach holds less than the outgassed mass"), std::string::npos) << short_ice;
+  const std::string slow = pipeline::physics_summary(outgassing_file("rate", {"insufficient: ... [rate too low]"}));
+  EXPECT_NE(slow.find("the sublimation-limited rate falls short"), std::string::npos) << slow;
+}
+
 }  // namespace
