@@ -148,10 +148,11 @@ class Simulation {
   // must stay. Invalidates cached forces and forces a neighbour rebuild, keeping the
   // contact history of surviving pairs.
   void edit_particles(const std::function<void(ParticleArrays&)>& edit);
-  // The contact list's pairs and their spring histories (dem/contact_engine.hpp), and
-  // the history of a state carried onto the pairs of this simulation's current list
-  // (pairs it does not have start from rest): how a settled pile hands its contacts to
-  // the next run, as a checkpoint restart does.
+  // The pairs that hold a spring history (caller ids, first < second, sorted) with
+  // their histories (dem/contact_engine.hpp), and the history of such a state carried
+  // onto the pairs of this simulation's current list (pairs it does not have start
+  // from rest): how a settled pile hands its contacts to the next run, as a checkpoint
+  // restart does.
   ContactState contact_state() const;
   void restore_contact_state(const ContactState& state);
   // ids[slot]: the caller's index of the particle in each internal slot (for tests and
