@@ -99,8 +99,8 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
   solver.atol[HeatColumn::kLedger] =
       spec.atol * column.material().volumetric_heat_capacity() * grid.depth();
 
-  ThermalSystem system(column, probes, spec.species, spec.locate_crossings && P * S > 0);
-  CvodeIntegrator integrator(system, spec.start_time, y0, solver);
+  ThermalSystem thermal_system(column, probes, spec.species, spec.locate_crossings && P * S > 0);
+  CvodeIntegrator integrator(thermal_system, spec.start_time, y0, solver);
 
   RunResult r;
   r.time.reserve(spec.output_times.size());

@@ -10,6 +10,7 @@
 #include "core/scene.hpp"
 #include "dem/aggregate_builder.hpp"
 #include "dem/aggregate_stage.hpp"
+#include "tests/support/stage_artifact.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;
@@ -75,17 +76,7 @@ std::filesystem::path run_aggregate_stage(ConfigNode& root, const std::filesyste
   auto stage = make_aggregate_stage();
   stage->configure(root, header);
   root.check_all_used();
-  Provenance prov;
-  prov.schema_name = stage->schema_name();
-  const auto path = dir / "aggregate.h5";
-  ArtifactWriter w(path, prov);
-  StageContext ctx;
-  ctx.scene = &header;
-  ctx.output_dir = dir;
-  ctx.threads = 1;
-  stage->run(ctx, w);
-  w.commit();
-  return path;
+  return stage_testing::write_stage_artifact(*stage, header, root, dir);
 }
 }  // namespace
 

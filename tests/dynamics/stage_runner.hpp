@@ -11,6 +11,7 @@
 #include "core/config.hpp"
 #include "core/scene.hpp"
 #include "core/stage.hpp"
+#include "tests/support/stage_artifact.hpp"
 
 namespace dyntest {
 
@@ -36,20 +37,8 @@ inline std::filesystem::path run_stage(tidalfrag::Stage& stage, const std::strin
                                        std::map<std::string, std::filesystem::path> inputs = {},
                                        int threads = 1) {
   auto root = tidalfrag::ConfigNode::load_string(yaml, "test_scene.yaml");
-  auto header = configure_scene(stage, root);
-  tidalfrag::StageContext ctx;
-  ctx.scene = &header;
-  ctx.output_dir = dir;
-  ctx.inputs = std::move(inputs);
-  ctx.threads = threads;
-  tidalfrag::Provenance p;
-  p.schema_name = stage.schema_name();
-  p.resolved_scene_yaml = root.resolved_yaml();
-  const auto path = dir / (stage.artifact() + ".h5");
-  tidalfrag::ArtifactWriter w(path, p);
-  stage.run(ctx, w);
-  w.commit();
-  return path;
+  const auto header = configure_scene(stage, root);
+  return tidalfrag::stage_testing::write_stage_artifact(stage, header, root, dir, std::move(inputs), threads);
 }
 
 inline const char* kSceneHeader = R"(

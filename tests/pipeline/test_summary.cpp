@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "core/artifact.hpp"
 #include "pipeline/summary.hpp"
@@ -12,22 +13,30 @@ namespace {
 using namespace tidalfrag;
 namespace fs = std::filesystem;
 
-fs::path dem_file(const std::string& name, std::int64_t min_spheres) {
+// An artifact of `schema` at test-out/summary/NAME.h5, its content written by `fill`.
+fs::path summary_file(const std::string& name, const std::string& schema,
+                      const std::function<void(ArtifactWriter&)>& fill) {
   const fs::path dir = fs::path(TIDALFRAG_BINARY_DIR) / "test-out" / "summary";
   fs::create_directories(dir);
   Provenance p;
-  p.schema_name = "tidalfrag.dem";
+  p.schema_name = schema;
   const fs::path path = dir / (name + ".h5");
   ArtifactWriter w(path, p);
-  w.set_attribute("/", "fragment_min_spheres", min_spheres);
-  // a 100-sphere body, two single spheres (one escaping) and a 3-sphere escaping fragment
-  w.write("fragments/mass", std::vector<double>{1e9, 2e7, 1e7, 5e6}, "kg");
-  w.write("fragments/count", std::vector<std::int64_t>{100, 1, 1, 3}, "1");
-  w.write("fragments/escaping", std::vector<std::int64_t>{0, 1, 0, 1}, "1");
-  w.write("fragments/c_over_a", std::vector<double>{0.8, 1.0, 1.0, 0.25}, "1");
-  w.write("fragments/effective_spin_period", std::vector<double>{3600.0, 7200.0, 7200.0, 1800.0}, "s");
+  fill(w);
   w.commit();
   return path;
+}
+
+fs::path dem_file(const std::string& name, std::int64_t min_spheres) {
+  return summary_file(name, "tidalfrag.dem", [&](ArtifactWriter& w) {
+    w.set_attribute("/", "fragment_min_spheres", min_spheres);
+    // a 100-sphere body, two single spheres (one escaping) and a 3-sphere escaping fragment
+    w.write("fragments/mass", std::vector<double>{1e9, 2e7, 1e7, 5e6}, "kg");
+    w.write("fragments/count", std::vector<std::int64_t>{100, 1, 1, 3}, "1");
+    w.write("fragments/escaping", std::vector<std::int64_t>{0, 1, 0, 1}, "1");
+    w.write("fragments/c_over_a", std::vector<double>{0.8, 1.0, 1.0, 0.25}, "1");
+    w.write("fragments/effective_spin_period", std::vector<double>{3600.0, 7200.0, 7200.0, 1800.0}, "s");
+  });
 }
 
 TEST(Summary, DemHeadlineLeavesSingleSpheresOut) {
@@ -42,15 +51,8 @@ TEST(Summary, DemHeadlineLeavesSingleSpheresOut) {
 }
 
 fs::path outgassing_file(const std::string& name, const std::vector<std::string>& verdicts) {
-  const fs::path dir = fs::path(TIDALFRAG_BINARY_DIR) / "test-out" / "summary";
-  fs::create_directories(dir);
-  Provenance p;
-  p.schema_name = "tidalfrag.outgassing";
-  const fs::path path = dir / (name + ".h5");
-  ArtifactWriter w(path, p);
-  w.write_strings("bodies/verdict", verdicts, "verdict");
-  w.commit();
-  return path;
+  return summary_file(name, "tidalfrag.outgassing",
+                      [&](ArtifactWriter& w) { w.write_strings("bodies/verdict", verdicts, "verdict"); });
 }
 
 TEST(Summary, OutgassingVerdictThatDiffersFromThePaperSaysWhy) {

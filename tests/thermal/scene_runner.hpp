@@ -8,6 +8,7 @@
 #include "core/config.hpp"
 #include "core/scene.hpp"
 #include "core/stage.hpp"
+#include "tests/support/stage_artifact.hpp"
 #include "thermal/thermal_stage.hpp"
 
 namespace tidalfrag::thermal::test_support {
@@ -21,18 +22,7 @@ inline std::filesystem::path run_thermal_scene(ConfigNode root, const std::strin
   root.check_all_used();
   const auto dir = std::filesystem::path(TIDALFRAG_BINARY_DIR) / "test-out" / "thermal" / tag;
   std::filesystem::create_directories(dir);
-  const auto path = dir / "thermal.h5";
-  Provenance p;
-  p.schema_name = stage->schema_name();
-  p.resolved_scene_yaml = root.resolved_yaml();
-  ArtifactWriter w(path, p);
-  StageContext ctx;
-  ctx.scene = &header;
-  ctx.output_dir = dir;
-  ctx.threads = 1;
-  stage->run(ctx, w);
-  w.commit();
-  return path;
+  return tidalfrag::stage_testing::write_stage_artifact(*stage, header, root, dir);
 }
 
 inline std::filesystem::path run_scene_file(const std::string& relative, const std::string& tag) {
