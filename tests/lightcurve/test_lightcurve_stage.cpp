@@ -10,6 +10,7 @@
 #include "core/scene.hpp"
 #include "lightcurve/comparison.hpp"
 #include "lightcurve/lightcurve_stage.hpp"
+#include "tests/support/stage_artifact.hpp"
 
 using namespace tidalfrag;
 
@@ -37,19 +38,7 @@ std::filesystem::path run(const std::string& section, const std::filesystem::pat
   auto header = read_scene_header(root, {"lightcurve"});
   stage->configure(root, header);
   root.check_all_used();
-  StageContext ctx;
-  ctx.scene = &header;
-  ctx.output_dir = dir;
-  ctx.inputs = std::move(inputs);
-  ctx.threads = threads;
-  Provenance p;
-  p.schema_name = stage->schema_name();
-  p.resolved_scene_yaml = root.resolved_yaml();
-  const auto path = dir / "lightcurve.h5";
-  ArtifactWriter w(path, p);
-  stage->run(ctx, w);
-  w.commit();
-  return path;
+  return stage_testing::write_stage_artifact(*stage, header, root, dir, std::move(inputs), threads);
 }
 
 void expect_config_error(const std::string& section, const std::string& key) {
