@@ -54,7 +54,13 @@ ProgressReporter::~ProgressReporter() {
   if (!finished_ && terminal_) std::cerr << std::endl;
 }
 
+double estimate_remaining(double elapsed, double first_fraction, double fraction) {
+  const double done = fraction - first_fraction;
+  return done > 1e-9 ? elapsed * (1.0 - fraction) / done : NAN;
+}
+
 void ProgressReporter::update(double fraction, const std::string& detail) {
+  if (first_fraction_ < 0.0) first_fraction_ = std::max(0.0, fraction);
   if (log::level() > log::Level::info) return;
   auto now = std::chrono::steady_clock::now();
   double since_last = std::chrono::duration<double>(now - last_).count();
@@ -62,7 +68,7 @@ void ProgressReporter::update(double fraction, const std::string& detail) {
   if (since_last < min_interval) return;
   last_ = now;
   double elapsed = std::chrono::duration<double>(now - start_).count();
-  double eta = fraction > 1e-9 ? elapsed * (1.0 - fraction) / fraction : NAN;
+  double eta = estimate_remaining(elapsed, first_fraction_, fraction);
   char head[128];
   std::snprintf(head, sizeof head, "%s %5.1f%%  elapsed %s  ETA %s  ", label_.c_str(),
                 100.0 * std::min(1.0, std::max(0.0, fraction)), format_duration(elapsed).c_str(),

@@ -18,7 +18,9 @@ void error(const std::string& message);
 namespace tidalfrag {
 
 // On a terminal: one line rewritten in place (\r). Otherwise: a plain log line at
-// most every `interval` seconds. update() is cheap to call every step.
+// most every `interval` seconds. update() is cheap to call every step. The ETA counts
+// only the progress made since the first update, so a run resumed from a checkpoint at
+// 40% estimates from its own speed, not from the 40% it did not do.
 class ProgressReporter {
  public:
   explicit ProgressReporter(std::string label, double interval_seconds = 10.0);
@@ -32,9 +34,14 @@ class ProgressReporter {
   double interval_;
   bool terminal_;
   bool finished_ = false;
+  double first_fraction_ = -1.0;  // fraction at the first update (< 0: none yet)
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
 };
+
+// Seconds still to go when `elapsed` seconds took the run from `first_fraction` to
+// `fraction` of its work; NaN before any progress.
+double estimate_remaining(double elapsed, double first_fraction, double fraction);
 
 // Formats seconds as "1h23m", "45.2 s".
 std::string format_duration(double seconds);

@@ -1,10 +1,12 @@
 // Scene loader: errors must name file, line, key and what is allowed.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
+#include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "core/scene.hpp"
 
@@ -58,6 +60,15 @@ TEST(Config, ResolvedNumbersReadBackExactlyInTheirShortestForm) {
   EXPECT_NE(resolved.find("g: 1e-10\n"), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("d: 2500"), std::string::npos) << resolved;
   EXPECT_EQ(ConfigNode::load_string(resolved, "resolved.yaml").quantity("f", dim::dimensionless, 0.0), 0.95);
+}
+
+TEST(Progress, EtaCountsOnlyTheWorkDoneSinceTheFirstUpdate) {
+  // A fresh run: 10% in 60 s leaves 540 s.
+  EXPECT_NEAR(estimate_remaining(60.0, 0.0, 0.1), 540.0, 1e-9);
+  // Resumed at 40%: 10% more in 60 s leaves 300 s, not the 60 * 0.5 / 0.5 = 60 s a
+  // fraction counted from zero would claim.
+  EXPECT_NEAR(estimate_remaining(60.0, 0.4, 0.5), 300.0, 1e-9);
+  EXPECT_TRUE(std::isnan(estimate_remaining(5.0, 0.4, 0.4)));
 }
 
 TEST(NumberFormat, ShortestAndReadable) {
