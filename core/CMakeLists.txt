@@ -7,6 +7,7 @@ add_library(tidalfrag_core
   tidal.cpp
   rigid_body.cpp
   log.cpp
+  json.cpp
   hash.cpp
   safe_file.cpp
   subprocess.cpp

@@ -385,7 +385,7 @@ ArtifactWriter::ArtifactWriter(const std::filesystem::path& final_path, const Pr
   set_attribute("/", "git_commit", kGitCommit);
   set_attribute("/", "created", now_iso8601());
   set_attribute("/", "schema_name", provenance.schema_name);
-  set_attribute("/", "schema_version", static_cast<std::int64_t>(provenance.schema_version));
+  set_attribute("/", "schema_version", static_cast<std::int64_t>(provenance.schema_version), "1");
   set_attribute("/", "resolved_scene", provenance.resolved_scene_yaml);
   set_attribute("/", "config_hash", provenance.config_hash);
   std::string inputs;
@@ -415,25 +415,34 @@ void write_dataset(hid_t file, hid_t lcpl, const std::string& name, hid_t mem_ty
   for (hsize_t d : dims) empty = empty || d == 0;
   if (!empty)
     check_write(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, "dataset '" + name + "'");
-  if (!units.empty()) write_string_attribute(ds.get(), "units", units);
-  if (!description.empty()) write_string_attribute(ds.get(), "description", description);
+  write_string_attribute(ds.get(), "units", units);
+  write_string_attribute(ds.get(), "description", description);
+}
+
+// A dataset without a description is a programming error, caught by any test that
+// writes it (docs/artifacts.md: every dataset has units and a description).
+void require_description(const std::string& name, const std::string& description) {
+  if (description.empty()) throw std::logic_error("artifact dataset '" + name + "' written without a description");
 }
 }  // namespace
 
 void ArtifactWriter::write(const std::string& name, const std::vector<double>& values,
                            const std::string& units, const std::string& description) {
+  require_description(name, description);
   write_dataset(impl_->file.get(), impl_->link_plist.get(), name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                 {values.size()}, values.data(), units.empty() ? "1" : units, description);
 }
 
 void ArtifactWriter::write(const std::string& name, const std::vector<std::int64_t>& values,
                            const std::string& units, const std::string& description) {
+  require_description(name, description);
   write_dataset(impl_->file.get(), impl_->link_plist.get(), name, H5T_NATIVE_INT64, H5T_STD_I64LE,
                 {values.size()}, values.data(), units.empty() ? "1" : units, description);
 }
 
 void ArtifactWriter::write_matrix(const std::string& name, const Matrix& m, const std::string& units,
                                   const std::string& description) {
+  require_description(name, description);
   if (m.data.size() != m.rows * m.cols) throw ArtifactError("write_matrix '" + name + "': size mismatch");
   write_dataset(impl_->file.get(), impl_->link_plist.get(), name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE,
                 {m.rows, m.cols}, m.data.data(), units.empty() ? "1" : units, description);
@@ -442,6 +451,7 @@ void ArtifactWriter::write_matrix(const std::string& name, const Matrix& m, cons
 void ArtifactWriter::write_int_matrix(const std::string& name, const std::vector<std::int64_t>& data,
                                       std::size_t rows, std::size_t cols, const std::string& units,
                                       const std::string& description) {
+  require_description(name, description);
   if (data.size() != rows * cols) throw ArtifactError("write_int_matrix '" + name + "': size mismatch");
   write_dataset(impl_->file.get(), impl_->link_plist.get(), name, H5T_NATIVE_INT64, H5T_STD_I64LE,
                 {rows, cols}, data.data(), units.empty() ? "1" : units, description);
@@ -449,6 +459,7 @@ void ArtifactWriter::write_int_matrix(const std::string& name, const std::vector
 
 void ArtifactWriter::write_strings(const std::string& name, const std::vector<std::string>& values,
                                    const std::string& description) {
+  require_description(name, description);
   std::vector<const char*> ptrs;
   for (const auto& s : values) ptrs.push_back(s.c_str());
   Handle type = vl_string_type();
@@ -458,6 +469,7 @@ void ArtifactWriter::write_strings(const std::string& name, const std::vector<st
 
 void ArtifactWriter::write_scalar(const std::string& name, double value, const std::string& units,
                                   const std::string& description) {
+  require_description(name, description);
   Handle space(check(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
   Handle ds(check_write(H5Dcreate2(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, space.get(),
                                    impl_->link_plist.get(), H5P_DEFAULT, H5P_DEFAULT),
@@ -466,7 +478,7 @@ void ArtifactWriter::write_scalar(const std::string& name, double value, const s
   check_write(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), impl_->file.get(),
               "dataset '" + name + "'");
   write_string_attribute(ds.get(), "units", units.empty() ? "1" : units);
-  if (!description.empty()) write_string_attribute(ds.get(), "description", description);
+  write_string_attribute(ds.get(), "description", description);
 }
 
 namespace {
@@ -487,14 +499,18 @@ void ArtifactWriter::set_attribute(const std::string& object, const std::string&
   write_string_attribute(obj.get(), name, value);
 }
 
-void ArtifactWriter::set_attribute(const std::string& object, const std::string& name, double value) {
+void ArtifactWriter::set_attribute(const std::string& object, const std::string& name, double value,
+                                   const std::string& units) {
   Handle obj = object_for_attribute(impl_->file.get(), impl_->link_plist.get(), object);
   write_numeric_attribute(obj.get(), name, H5T_NATIVE_DOUBLE, value);
+  write_string_attribute(obj.get(), name + kAttributeUnitsSuffix, units.empty() ? "1" : units);
 }
 
-void ArtifactWriter::set_attribute(const std::string& object, const std::string& name, std::int64_t value) {
+void ArtifactWriter::set_attribute(const std::string& object, const std::string& name, std::int64_t value,
+                                   const std::string& units) {
   Handle obj = object_for_attribute(impl_->file.get(), impl_->link_plist.get(), object);
   write_numeric_attribute(obj.get(), name, H5T_NATIVE_INT64, value);
+  write_string_attribute(obj.get(), name + kAttributeUnitsSuffix, units.empty() ? "1" : units);
 }
 
 void ArtifactWriter::commit() {
@@ -696,6 +712,37 @@ bool ArtifactReader::has_attribute(const std::string& object, const std::string&
 }
 
 namespace {
+// An object with more attributes than this is not one a tidalfrag stage wrote.
+herr_t names_limit(std::size_t count) { return count > 10000 ? 1 : 0; }
+}  // namespace
+
+std::vector<std::string> ArtifactReader::attribute_names(const std::string& object) const {
+  const std::string o = object.empty() ? "/" : object;
+  std::vector<std::string> names;
+  if (!path_exists(impl_->file.get(), o)) return names;
+  Handle obj = open_object(impl_->file.get(), o);
+  auto collect = [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
+    static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+    return names_limit(static_cast<std::vector<std::string>*>(data)->size());
+  };
+  hsize_t index = 0;
+  check_read(H5Aiterate2(obj.get(), H5_INDEX_NAME, H5_ITER_INC, &index, collect, &names), path_,
+             "the attributes of '" + o + "'");
+  return names;
+}
+
+bool ArtifactReader::attribute_is_numeric(const std::string& object, const std::string& name) const {
+  const std::string o = object.empty() ? "/" : object;
+  if (!has_attribute(o, name)) return false;
+  Handle attr(check_read(H5Aopen_by_name(impl_->file.get(), o.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                         path_, "attribute '" + name + "' of '" + o + "'"),
+              H5Aclose);
+  Handle type(check_read(H5Aget_type(attr.get()), path_, "the type of attribute '" + name + "'"), H5Tclose);
+  const H5T_class_t c = H5Tget_class(type.get());
+  return c == H5T_INTEGER || c == H5T_FLOAT;
+}
+
+namespace {
 // Attributes are read into one value; a damaged (or foreign) file may hold an array.
 void require_single_value(hid_t attr, const std::filesystem::path& path, const std::string& what) {
   Handle space(check_read(H5Aget_space(attr), path, "the shape of " + what), H5Sclose);
@@ -745,6 +792,11 @@ std::string ArtifactReader::attribute(const std::string& object, const std::stri
   check_read(H5Aread(attr.get(), ftype.get(), s.data()), path_, what);
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
+}
+
+std::string ArtifactReader::attribute_units(const std::string& object, const std::string& name) const {
+  const std::string companion = name + kAttributeUnitsSuffix;
+  return has_attribute(object, companion) ? attribute(object, companion) : std::string();
 }
 
 double ArtifactReader::attribute_double(const std::string& object, const std::string& name) const {

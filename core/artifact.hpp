@@ -26,6 +26,9 @@ class ArtifactWriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Suffix of the string attribute that holds a numeric attribute's unit.
+inline constexpr const char* kAttributeUnitsSuffix = "_units";
+
 // Provenance attributes every artifact root carries (docs/artifacts.md).
 struct Provenance {
   std::string schema_name;
@@ -62,25 +65,31 @@ class ArtifactWriter {
   ArtifactWriter(const ArtifactWriter&) = delete;
   ArtifactWriter& operator=(const ArtifactWriter&) = delete;
 
-  // Dataset names may contain '/', intermediate groups are created.
+  // Dataset names may contain '/', intermediate groups are created. Every dataset
+  // carries `units` ("1" for pure numbers and counts) and a non-empty `description`
+  // (std::logic_error otherwise): an artifact explains itself to h5dump and h5py.
   void write(const std::string& name, const std::vector<double>& values, const std::string& units,
-             const std::string& description = "");
+             const std::string& description);
   void write(const std::string& name, const std::vector<std::int64_t>& values,
-             const std::string& units = "1", const std::string& description = "");
+             const std::string& units, const std::string& description);
   void write_matrix(const std::string& name, const Matrix& m, const std::string& units,
-                    const std::string& description = "");
+                    const std::string& description);
   void write_int_matrix(const std::string& name, const std::vector<std::int64_t>& data,
-                        std::size_t rows, std::size_t cols, const std::string& units = "1",
-                        const std::string& description = "");
+                        std::size_t rows, std::size_t cols, const std::string& units,
+                        const std::string& description);
   void write_strings(const std::string& name, const std::vector<std::string>& values,
-                     const std::string& description = "");
+                     const std::string& description);
   void write_scalar(const std::string& name, double value, const std::string& units,
-                    const std::string& description = "");
+                    const std::string& description);
 
-  // Attributes on the root ("" or "/"), a group or a dataset.
+  // Attributes on the root ("" or "/"), a group or a dataset. A numeric attribute
+  // carries its unit in a companion string attribute `<name>_units` ("1" for pure
+  // numbers and counts), since HDF5 attributes cannot have attributes of their own.
   void set_attribute(const std::string& object, const std::string& name, const std::string& value);
-  void set_attribute(const std::string& object, const std::string& name, double value);
-  void set_attribute(const std::string& object, const std::string& name, std::int64_t value);
+  void set_attribute(const std::string& object, const std::string& name, double value,
+                     const std::string& units);
+  void set_attribute(const std::string& object, const std::string& name, std::int64_t value,
+                     const std::string& units);
 
   const std::filesystem::path& final_path() const { return final_path_; }
   const std::filesystem::path& temporary_path() const { return temp_path_; }
@@ -118,8 +127,15 @@ class ArtifactReader {
   std::vector<std::size_t> shape(const std::string& name) const;
 
   bool has_attribute(const std::string& object, const std::string& name) const;
+  // The attribute names of `object`, in name order (at most 10,000).
+  std::vector<std::string> attribute_names(const std::string& object) const;
+  // True for an integer or floating-point attribute, false for a string or a missing one.
+  bool attribute_is_numeric(const std::string& object, const std::string& name) const;
   std::string attribute(const std::string& object, const std::string& name) const;
   double attribute_double(const std::string& object, const std::string& name) const;
+  // The unit of a numeric attribute (its `<name>_units` companion); "" when it has none
+  // (files written before units were recorded).
+  std::string attribute_units(const std::string& object, const std::string& name) const;
 
   std::string schema_name() const { return attribute("/", "schema_name"); }
   // What the bytes of the file are, for the cache: "v1:<checksum>:<length>" from its

@@ -34,7 +34,8 @@ class AggregateStage : public Stage {
     spec_.size_index = a.quantity("size_index", none, -3.0, Range::closed(-10.0, 0.0));
     // Read only when given, so that scenes without the key keep their aggregate's cache hash.
     if (a.has("size_distribution"))
-      spec_.size_law = size_law_from_string(a.string("size_distribution", std::nullopt, {"differential", "cumulative"}));
+      spec_.size_law = size_law_from_string(a.string("size_distribution", std::nullopt, {"differential",
+          "cumulative"}));
     if (spec_.size_law == SizeLaw::cumulative && !(spec_.size_index < 0.0))
       a.fail("size_index", "must be < 0 with size_distribution: cumulative (N(>r) falls with r)");
     spec_.body_radius = a.quantity("body_radius", dim::length, 100.0, Range::positive());
@@ -84,22 +85,23 @@ class AggregateStage : public Stage {
     options.threads = context.threads > 0 ? context.threads : threads_;
     const AggregateResult r = build_aggregate(spec_, material_, options);
     const ParticleArrays& p = r.particles;
-    out.write_matrix("particles/position", columns(p.x, p.y, p.z), "m", "sphere centres, centre of mass at the origin");
+    out.write_matrix("particles/position", columns(p.x, p.y, p.z), "m",
+        "sphere centres, centre of mass at the origin");
     out.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s", "zero: the pile is at rest");
     out.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s", "zero: the pile is at rest");
     out.write("particles/radius", p.radius, "m",
               spec_.size_law == SizeLaw::cumulative ? "sphere radii, N(>r) ~ r^size_index"
                                                     : "sphere radii, dN/dr ~ r^size_index");
-    out.set_attribute("/", "size_index", spec_.size_index);
+    out.set_attribute("/", "size_index", spec_.size_index, "1");
     out.set_attribute("/", "size_distribution", to_string(spec_.size_law));
     out.write("particles/mass", p.mass, "kg", "sphere masses at particle_density");
-    out.set_attribute("/", "bulk_density", r.bulk_density);
-    out.set_attribute("/", "body_radius", r.body_radius);
-    out.set_attribute("/", "particle_density", r.particle_density);
-    out.set_attribute("/", "max_overlap_fraction", r.max_overlap_fraction);
-    out.set_attribute("/", "settle_time", r.settle_time);
-    out.set_attribute("/", "settle_steps", static_cast<std::int64_t>(r.steps));
-    out.set_attribute("/", "settled", static_cast<std::int64_t>(r.settled ? 1 : 0));
+    out.set_attribute("/", "bulk_density", r.bulk_density, "kg/m^3");
+    out.set_attribute("/", "body_radius", r.body_radius, "m");
+    out.set_attribute("/", "particle_density", r.particle_density, "kg/m^3");
+    out.set_attribute("/", "max_overlap_fraction", r.max_overlap_fraction, "1");
+    out.set_attribute("/", "settle_time", r.settle_time, "s");
+    out.set_attribute("/", "settle_steps", static_cast<std::int64_t>(r.steps), "1");
+    out.set_attribute("/", "settled", static_cast<std::int64_t>(r.settled ? 1 : 0), "1");
     log::info("aggregate: N " + std::to_string(p.size()) + ", R " + readable_number(r.body_radius) + " m, bulk " +
               readable_number(r.bulk_density) + " kg/m^3, max overlap " +
               readable_number(100 * r.max_overlap_fraction) + "%");

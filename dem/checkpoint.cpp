@@ -38,35 +38,41 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   // Everything in the caller's order: a restart sorts its own slots, and no result
   // depends on that order.
   const ParticleArrays& p = particles();
-  w.write_matrix("particles/position", columns(p.x, p.y, p.z), "m");
-  w.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s");
-  w.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s");
-  w.write("particles/radius", p.radius, "m");
-  w.write("particles/mass", p.mass, "kg");
-  w.write("particles/inertia", p.inertia, "kg m^2");
+  w.write_matrix("particles/position", columns(p.x, p.y, p.z), "m", "sphere centres (N x 3)");
+  w.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s", "sphere velocities (N x 3)");
+  w.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s", "sphere angular velocities (N x 3)");
+  w.write("particles/radius", p.radius, "m", "sphere radius");
+  w.write("particles/mass", p.mass, "kg", "sphere mass");
+  w.write("particles/inertia", p.inertia, "kg m^2", "sphere moment of inertia");
   const ContactState c = contact_state();
   const ContactHistory& h = c.history;
-  w.write("contacts/first", std::vector<std::int64_t>(c.first.begin(), c.first.end()), "1");
-  w.write("contacts/second", std::vector<std::int64_t>(c.second.begin(), c.second.end()), "1");
-  w.write_matrix("contacts/tangential_spring", columns(h.sx, h.sy, h.sz), "m");
-  w.write_matrix("contacts/rolling_angle", columns(h.rx, h.ry, h.rz), "rad");
-  w.write("contacts/twisting_angle", h.twist, "rad");
+  w.write("contacts/first", std::vector<std::int64_t>(c.first.begin(), c.first.end()), "1",
+      "first sphere of each contact with a history (caller index)");
+  w.write("contacts/second", std::vector<std::int64_t>(c.second.begin(), c.second.end()), "1",
+      "second sphere of each contact with a history (caller index)");
+  w.write_matrix("contacts/tangential_spring", columns(h.sx, h.sy, h.sz), "m",
+      "tangential spring displacement (pairs x 3)");
+  w.write_matrix("contacts/rolling_angle", columns(h.rx, h.ry, h.rz), "rad",
+      "rolling spring angle (pairs x 3)");
+  w.write("contacts/twisting_angle", h.twist, "rad", "twisting spring angle");
   std::vector<double> f[6];
   const std::vector<double>* slotted[6] = {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_};
   for (int a = 0; a < 6; ++a) to_caller_order(*slotted[a], ids_, f[a]);
-  w.write_matrix("forces/fast_acceleration", columns(f[0], f[1], f[2]), "m/s^2");
-  w.write_matrix("forces/angular_acceleration", columns(f[3], f[4], f[5]), "rad/s^2");
-  w.set_attribute("/", "time", time_);
-  w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_));
+  w.write_matrix("forces/fast_acceleration", columns(f[0], f[1], f[2]), "m/s^2",
+      "contact and field acceleration of the last step (N x 3)");
+  w.write_matrix("forces/angular_acceleration", columns(f[3], f[4], f[5]), "rad/s^2",
+      "angular acceleration of the last step (N x 3)");
+  w.set_attribute("/", "time", time_, "s");
+  w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_), "1");
   // The clock's origin: time = clock_origin + (steps - step_origin) dt, the same
   // expression before and after a resume.
-  w.set_attribute("/", "clock_origin", clock_origin_);
-  w.set_attribute("/", "step_origin", static_cast<std::int64_t>(step_origin_));
-  w.set_attribute("/", "time_step", dt_);
-  w.set_attribute("/", "k_N", material_.k_N);
-  w.set_attribute("/", "k_S", material_.k_S);
-  w.set_attribute("/", "cohesion", material_.input.cohesion);
-  w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0));
+  w.set_attribute("/", "clock_origin", clock_origin_, "s");
+  w.set_attribute("/", "step_origin", static_cast<std::int64_t>(step_origin_), "1");
+  w.set_attribute("/", "time_step", dt_, "s");
+  w.set_attribute("/", "k_N", material_.k_N, "N/m");
+  w.set_attribute("/", "k_S", material_.k_S, "N/m");
+  w.set_attribute("/", "cohesion", material_.input.cohesion, "Pa");
+  w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0), "1");
   w.commit();
 }
 

@@ -23,6 +23,7 @@
 #include "core/version.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/flyby_convergence.hpp"
+#include "dem/flyby_record.hpp"
 #include "dem/fragments.hpp"
 #include "dem/initial_spin.hpp"
 #include "dem/material.hpp"
@@ -220,8 +221,8 @@ void write_particles(ArtifactWriter& w, const std::string& group, const Particle
   w.write_matrix(group + "/velocity", columns(p.vx, p.vy, p.vz), "m/s",
                  "velocity relative to the reference orbit (N x 3)");
   w.write_matrix(group + "/spin", columns(p.wx, p.wy, p.wz), "rad/s", "angular velocity (N x 3)");
-  w.write(group + "/radius", p.radius, "m");
-  w.write(group + "/mass", p.mass, "kg");
+  w.write(group + "/radius", p.radius, "m", "sphere radius");
+  w.write(group + "/mass", p.mass, "kg", "sphere mass");
 }
 
 // --- run-time records (kept in the checkpoint state so a resume is exact) -----------
@@ -230,82 +231,34 @@ struct RunRecord {
   std::vector<double> exposure;  // per particle: first time on a surface (NaN: not yet)
   double next_exposure = 0.0;
   double next_diagnostic = 0.0;
-  std::map<std::string, std::vector<double>> series;  // diagnostics time series
-  std::map<std::string, double> start;  // the settled start (start_record), kept for dem.h5
+  SeriesColumns series;                 // diagnostics time series (dem/flyby_record.hpp)
+  std::map<std::string, double> start;  // the settled start (start_values), kept for dem.h5
   std::string relax_stop_reason;        // "levelled", "cap", or empty without a relax
   std::vector<double> convergence;      // ConvergenceTracker::state() (end_time: converged)
 };
 
-// What dem.h5 records of the settled start (docs/artifacts.md).
-void start_record(const StartReport& s, RunRecord& rec) {
-  rec.start = {{"start_coordination", s.coordination},
-               {"start_previous_coordination", s.previous_coordination},
-               {"start_stored_coordination", s.stored_coordination},
-               {"start_max_overlap", s.max_overlap},
-               {"start_mean_overlap", s.mean_overlap},
-               {"start_kinetic_to_potential", s.kinetic_to_potential},
-               {"start_contact_histories", static_cast<double>(s.histories)},
-               {"relax_duration", s.duration},
-               {"relax_contact_times", s.contact_times},
-               {"relax_steps", static_cast<double>(s.steps)},
-               {"relax_radius_change", s.radius_change}};
-  rec.relax_stop_reason = s.stop_reason;
-}
-
 void write_start_record(ArtifactWriter& w, const RunRecord& rec) {
-  for (const auto& [name, value] : rec.start) w.set_attribute("/", name, value);
+  write_start_values(w, rec.start);
   if (!rec.relax_stop_reason.empty()) w.set_attribute("/", "relax_stop_reason", rec.relax_stop_reason);
 }
 
 void write_convergence_state(ArtifactWriter& w, const RunRecord& rec) {
-  if (!rec.convergence.empty()) w.write("convergence_state", rec.convergence, "1");
+  if (!rec.convergence.empty())
+    w.write("convergence_state", rec.convergence, "1",
+        "ConvergenceTracker state (resumes end_time: converged)");
 }
 
 void read_start_record(const ArtifactReader& r, RunRecord& rec) {
-  RunRecord names;
-  start_record(StartReport{}, names);
-  for (const auto& entry : names.start) {
-    const std::string& name = entry.first;
-    if (r.has_attribute("/", name)) rec.start[name] = r.attribute_double("/", name);
-  }
+  rec.start = read_start_values(r);
   if (r.has_attribute("/", "relax_stop_reason")) rec.relax_stop_reason = r.attribute("/", "relax_stop_reason");
-}
-
-const std::map<std::string, std::string>& series_units() {
-  static const std::map<std::string, std::string> u = {
-      {"time", "s"}, {"distance", "m"}, {"kinetic_energy", "J"}, {"rotational_energy", "J"},
-      {"gravitational_energy", "J"}, {"spring_energy", "J"}, {"cohesion_energy", "J"},
-      {"external_energy", "J"}, {"total_energy", "J"}, {"momentum_x", "kg m/s"},
-      {"momentum_y", "kg m/s"}, {"momentum_z", "kg m/s"}, {"angular_momentum_x", "kg m^2/s"},
-      {"angular_momentum_y", "kg m^2/s"}, {"angular_momentum_z", "kg m^2/s"},
-      {"max_overlap_fraction", "1"}, {"contact_count", "1"}, {"touching_groups", "1"}};
-  return u;
 }
 
 void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
                         RunRecord& rec) {
   const Diagnostics d = sim.diagnostics();
-  auto& s = rec.series;
-  s["time"].push_back(sim.time());
-  s["distance"].push_back(orbit.distance_at(sim.time()));
-  s["kinetic_energy"].push_back(d.kinetic_energy);
-  s["rotational_energy"].push_back(d.rotational_energy);
-  s["gravitational_energy"].push_back(d.gravitational_energy);
-  s["spring_energy"].push_back(d.spring_energy);
-  s["cohesion_energy"].push_back(d.cohesion_energy);
-  s["external_energy"].push_back(d.external_energy);
-  s["total_energy"].push_back(d.total_energy());
-  s["momentum_x"].push_back(d.linear_momentum[0]);
-  s["momentum_y"].push_back(d.linear_momentum[1]);
-  s["momentum_z"].push_back(d.linear_momentum[2]);
-  s["angular_momentum_x"].push_back(d.angular_momentum[0]);
-  s["angular_momentum_y"].push_back(d.angular_momentum[1]);
-  s["angular_momentum_z"].push_back(d.angular_momentum[2]);
-  s["max_overlap_fraction"].push_back(d.max_overlap_fraction);
-  s["contact_count"].push_back(static_cast<double>(d.contact_count));
   const auto labels = touching_groups(sim.particles(), link_fraction);
   const auto groups = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
-  s["touching_groups"].push_back(static_cast<double>(groups));
+  append_sample(DiagnosticSample{d, orbit.distance_at(sim.time()), static_cast<double>(groups)}, rec.series);
 }
 
 void sample_exposure(const ParticleArrays& p, const std::vector<std::int64_t>& labels, double t,
@@ -347,12 +300,12 @@ void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::st
   prov.schema_name = kStateSchema;
   ArtifactWriter w(files.state, prov);
   w.set_attribute("/", "run_key", key);
-  w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()));
-  w.set_attribute("/", "time", sim.time());
-  w.set_attribute("/", "next_exposure", rec.next_exposure);
-  w.set_attribute("/", "next_diagnostic", rec.next_diagnostic);
-  w.write("exposure", rec.exposure, "s");
-  for (const auto& [name, values] : rec.series) w.write("series/" + name, values, series_units().at(name));
+  w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
+  w.set_attribute("/", "time", sim.time(), "s");
+  w.set_attribute("/", "next_exposure", rec.next_exposure, "s");
+  w.set_attribute("/", "next_diagnostic", rec.next_diagnostic, "s");
+  w.write("exposure", rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
+  write_series(w, "series", rec.series);
   write_start_record(w, rec);
   write_convergence_state(w, rec);
   w.commit();
@@ -375,8 +328,7 @@ std::optional<RunRecord> read_checkpoint_state(const CheckpointFiles& files, con
     rec.next_exposure = r.attribute_double("/", "next_exposure");
     rec.next_diagnostic = r.attribute_double("/", "next_diagnostic");
     rec.exposure = r.read_doubles("exposure");
-    for (const auto& [name, unit] : series_units())
-      if (r.has("series/" + name)) rec.series[name] = r.read_doubles("series/" + name);
+    rec.series = read_series(r, "series");
     read_start_record(r, rec);
     if (r.has("convergence_state")) rec.convergence = r.read_doubles("convergence_state");
     return rec;
@@ -402,7 +354,7 @@ void write_snapshot(const fs::path& path, const ParticleArrays& p,
   ArtifactWriter w(path, prov);
   write_particles(w, "particles", p);
   w.write("particles/fragment", labels, "1", "touching group (friends-of-friends, no merging)");
-  w.set_attribute("/", "time", t);
+  w.set_attribute("/", "time", t, "s");
   w.commit();
 }
 
@@ -642,7 +594,8 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
       const SettledStart settled =
           settle_for_flyby(std::move(agg.particles), material, options, cfg.relax_criterion);
       const StartReport& s = settled.report;
-      start_record(s, rec);
+      rec.start = start_values(s);
+      rec.relax_stop_reason = s.stop_reason;
       log::info("flyby: settled the pile at k_N = " + fmt(settled.k_N) + " N/m for " + fmt(s.duration) +
                 " s (" + fmt(s.contact_times, 4) + " contact times, " + std::to_string(s.steps) + " steps, " +
                 s.stop_reason + "): coordination " + fmt(s.stored_coordination) + " -> " + fmt(s.coordination) +
@@ -828,39 +781,38 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
             "1: the fragment's surface was already on the parent's surface at the flyby start "
             "(exposed since before the encounter; thermal exposure 'fragment' starts it at "
             "formation.start_time), 0: freshly exposed at exposure_time");
-  for (const auto& [name, values] : rec.series)
-    out.write("diagnostics/" + name, values, series_units().at(name));
-  out.set_attribute("/", "star_mass", star_mass);
-  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance);
-  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity);
-  out.set_attribute("/", "end_time", t_end);
+  write_series(out, "diagnostics", rec.series);
+  out.set_attribute("/", "star_mass", star_mass, "kg");
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  out.set_attribute("/", "end_time", t_end, "s");
   out.set_attribute("/", "stop_reason", stop_reason);
   if (cfg.end_converged) {
-    out.set_attribute("/", "convergence_last_change", convergence.last_change());
-    out.set_attribute("/", "convergence_window", cfg.convergence.window);
-    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time);
-    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(convergence.checks()));
+    out.set_attribute("/", "convergence_last_change", convergence.last_change(), "s");
+    out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
+    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
+    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(convergence.checks()), "1");
   }
-  out.set_attribute("/", "start_time", start);
-  out.set_attribute("/", "reference_energy", frame.reference_energy);
-  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter);
-  out.set_attribute("/", "body_mass", body_mass);
-  out.set_attribute("/", "body_radius", agg.body_radius);
-  out.set_attribute("/", "bulk_density", agg.bulk_density);
-  out.set_attribute("/", "time_step", sim->time_step());
-  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim->step_count()));
-  out.set_attribute("/", "k_N", sim->material().k_N);
-  out.set_attribute("/", "impact_speed", sim->material().impact_speed);
+  out.set_attribute("/", "start_time", start, "s");
+  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter, "m^3/s^2");
+  out.set_attribute("/", "body_mass", body_mass, "kg");
+  out.set_attribute("/", "body_radius", agg.body_radius, "m");
+  out.set_attribute("/", "bulk_density", agg.bulk_density, "kg/m^3");
+  out.set_attribute("/", "time_step", sim->time_step(), "s");
+  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim->step_count()), "1");
+  out.set_attribute("/", "k_N", sim->material().k_N, "N/m");
+  out.set_attribute("/", "impact_speed", sim->material().impact_speed, "m/s");
   write_start_record(out, rec);
   if (cfg.initial_spin)
     out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
               "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
-  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction);
-  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres);
-  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN);
-  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0);
-  out.set_attribute("/", "resumed", static_cast<std::int64_t>(resumed ? 1 : 0));
-  out.set_attribute("/", "wall_time", wall_total);
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
+  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
+  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
+  out.set_attribute("/", "resumed", static_cast<std::int64_t>(resumed ? 1 : 0), "1");
+  out.set_attribute("/", "wall_time", wall_total, "s");
 
   if (!snapshots.empty() || !cfg.snapshot_times.empty()) {
     snapshots.push_back({t_end, "dem.h5", n});  // the final state, once dem.h5 is committed

@@ -162,7 +162,7 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
   out.set_attribute("/", "ism_history", to_string(s.history));
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
   out.set_attribute("/", "stepper", s.integrator.stepper);
-  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(total_steps));
+  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(total_steps), "1");
   out.write_scalar("age", s.age, "s", "time integrated since ejection");
   out.write_scalar("stellar_dispersion_speed", s.heating.dispersion_speed, "m/s", "v_d0");
   out.write_scalar("heating_time", s.heating.heating_time, "s", "tau_d0");
@@ -181,10 +181,10 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
     frac.push_back(p.residence_fraction);
   }
   out.write_strings("phases/name", names, "ISM phase names");
-  out.write("phases/number_density", n_ism, "m^-3");
-  out.write("phases/magnetic_field", B, "T");
-  out.write("phases/alfven_speed", vA, "m/s");
-  out.write("phases/residence_fraction", frac, "1");
+  out.write("phases/number_density", n_ism, "m^-3", "hydrogen number density of each phase");
+  out.write("phases/magnetic_field", B, "T", "magnetic field strength of each phase");
+  out.write("phases/alfven_speed", vA, "m/s", "Alfven speed of each phase");
+  out.write("phases/residence_fraction", frac, "1", "fraction of the time spent in each phase");
   if (!history_of_first.empty() && np > 0) {
     std::vector<double> start, end;
     Ints phase;
@@ -194,49 +194,58 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
       phase.push_back(seg.phase);
     }
     out.write("history/start", start, "s", "segments of the first body's ISM history");
-    out.write("history/end", end, "s");
+    out.write("history/end", end, "s", "end of each segment, since ejection");
     out.write("history/phase", phase, "1", "index into phases/, -1: averaged medium");
-    out.write("history/realised_fraction", realised_fractions(history_of_first, np), "1");
+    out.write("history/realised_fraction", realised_fractions(history_of_first, np), "1",
+        "fraction of the history each phase actually took");
   }
 
   out.write("time", times, "s", "output times since ejection");
   out.write_matrix("bodies/speed", speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
   out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
-  out.write("bodies/a", a, "m");
-  out.write("bodies/b", b, "m");
-  out.write("bodies/c", c, "m");
-  out.write("bodies/density", rho, "kg/m^3");
+  out.write("bodies/a", a, "m", "longest semi-axis");
+  out.write("bodies/b", b, "m", "intermediate semi-axis");
+  out.write("bodies/c", c, "m", "shortest semi-axis");
+  out.write("bodies/density", rho, "kg/m^3", "bulk density");
   out.write("bodies/drift_mass", mass, "kg", "pi rho a c^2 (the paper's normalisation)");
-  out.write("bodies/initial_speed", v0, "m/s");
-  out.write("bodies/final_speed", vfin, "m/s");
+  out.write("bodies/initial_speed", v0, "m/s", "speed relative to the LSR at ejection");
+  out.write("bodies/final_speed", vfin, "m/s", "speed relative to the LSR at the age");
   out.write("bodies/terminal_speed", vterm, "m/s",
             "combined terminal speed of the residence-averaged medium, active effects");
   out.write("bodies/time_to_terminal", ttterm, "s",
             "time after which |v/v_term - 1| stays within terminal_tolerance; NaN if never");
   out.write("bodies/terminal_speed_gas_drag", vdrag, "m/s", "closed form, averaged medium");
   out.write("bodies/terminal_speed_alfven", valf, "m/s", "closed form, averaged medium");
-  out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", vdrag_phase, "m/s");
-  out.write_matrix("bodies/terminal_speed_alfven_by_phase", valf_phase, "m/s");
-  out.write("bodies/spin_period", period, "s");
+  out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", vdrag_phase, "m/s",
+      "closed-form gas-drag terminal speed in each phase, n_bodies x n_phases");
+  out.write_matrix("bodies/terminal_speed_alfven_by_phase", valf_phase, "m/s",
+      "closed-form Alfven-wing terminal speed in each phase, n_bodies x n_phases");
+  out.write("bodies/spin_period", period, "s", "spin period used for the spin-down times");
   out.write("bodies/harris_damping_time", harris, "s", "Harris (1994) tumbling damping");
   out.write("bodies/alfven_spin_down_time", spin_down, "s",
             "residence-weighted Alfven-wing spin-down time tau_omega");
-  out.write_matrix("bodies/alfven_spin_down_time_by_phase", spin_phase, "s");
+  out.write_matrix("bodies/alfven_spin_down_time_by_phase", spin_phase, "s",
+      "Alfven-wing spin-down time in each phase, n_bodies x n_phases");
 
   if (s.population.count > 0) {
     const auto pop = run_population(s, seed_, context.threads);
-    out.write("population/c", pop.semi_minor_axis, "m");
-    out.write("population/a", pop.semi_major_axis, "m");
-    out.write("population/final_speed", pop.final_speed, "m/s");
-    out.write("population/terminal_speed", pop.terminal_speed, "m/s");
+    out.write("population/c", pop.semi_minor_axis, "m", "shortest semi-axis of each drawn body");
+    out.write("population/a", pop.semi_major_axis, "m", "longest semi-axis of each drawn body");
+    out.write("population/final_speed", pop.final_speed, "m/s", "speed relative to the LSR at the age");
+    out.write("population/terminal_speed", pop.terminal_speed, "m/s",
+        "combined terminal speed of the averaged medium");
     out.write("population/bin_edges", pop.bin_edges, "m", "logarithmic bins in c");
-    out.write("population/bin_median_speed", pop.bin_median, "m/s");
-    out.write("population/bin_p16_speed", pop.bin_p16, "m/s");
-    out.write("population/bin_p84_speed", pop.bin_p84, "m/s");
-    out.write("population/bin_count", pop.bin_count, "1");
-    out.write("population/bin_fraction_below_reference", pop.bin_fraction_below_reference, "1");
-    out.write_scalar("population/age", s.population.age, "s");
-    out.write_scalar("population/stellar_dispersion_at_age", pop.stellar_dispersion, "m/s");
+    out.write("population/bin_median_speed", pop.bin_median, "m/s", "median final speed in each c bin");
+    out.write("population/bin_p16_speed", pop.bin_p16, "m/s",
+        "16th percentile of the final speed in each c bin");
+    out.write("population/bin_p84_speed", pop.bin_p84, "m/s",
+        "84th percentile of the final speed in each c bin");
+    out.write("population/bin_count", pop.bin_count, "1", "bodies in each c bin");
+    out.write("population/bin_fraction_below_reference", pop.bin_fraction_below_reference, "1",
+        "fraction of each bin slower than reference_speed");
+    out.write_scalar("population/age", s.population.age, "s", "time integrated since ejection");
+    out.write_scalar("population/stellar_dispersion_at_age", pop.stellar_dispersion, "m/s",
+        "v_d(age) = v_d0 (age/tau_d0)^(1/2)");
     out.write_scalar("population/reference_speed", s.population.reference_speed, "m/s",
                      "'Oumuamua's speed relative to the LSR");
   }

@@ -83,7 +83,8 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
       inv.quantity("ice_mass_fraction", dim::dimensionless, 0.5, Range::closed(0.0, 1.0));
   in.inventory_area = area_choice_from_string(
       inv.string("area", "matched", {"matched", "projected", "orientation_averaged", "surface"}));
-  in.inventory_layer = inventory_layer_from_string(inv.string("layer", "in_span", {"in_span", "since_formation"}));
+  in.inventory_layer = inventory_layer_from_string(inv.string("layer", "in_span", {"in_span",
+      "since_formation"}));
   if (inv.has("span_start_depth"))
     s.span_start_depth = inv.quantity("span_start_depth", dim::length, std::nullopt, Range::nonnegative());
   if (inv.has("mean_illumination"))
@@ -270,7 +271,8 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
                    "depth at T_sub by the start of the observation span (NaN: unknown)");
   out.write_scalar("mean_illumination", base.mean_illumination, "1",
                    "time-mean mu of the thermal column the depths come from");
-  out.write_scalar("ice_mass_fraction", base.ice_mass_fraction, "1");
+  out.write_scalar("ice_mass_fraction", base.ice_mass_fraction, "1",
+      "mass fraction of H2O ice below the dry layer");
   out.write_scalar("reached_depth", base.reached_depth, "m",
                    "depth at T_sub by the end of the observation span");
   out.write_scalar("observed_mass_loss", s.observed_mass_loss, "kg",
@@ -280,10 +282,10 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write_matrix("span/required_rate", req, "kg/s", "Q_req(t), n_bodies x n_time");
   out.write_matrix("span/maximum_rate", qmax, "kg/s", "Q_max(t) with the rate area");
   out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
-  out.write("bodies/a", a, "m");
-  out.write("bodies/b", b, "m");
-  out.write("bodies/c", cc, "m");
-  out.write("bodies/density", rho, "kg/m^3");
+  out.write("bodies/a", a, "m", "longest semi-axis");
+  out.write("bodies/b", b, "m", "intermediate semi-axis");
+  out.write("bodies/c", cc, "m", "shortest semi-axis");
+  out.write("bodies/density", rho, "kg/m^3", "bulk density");
   out.write("bodies/mass", mass, "kg", "4/3 pi a b c rho");
   out.write("bodies/projected_area", area_p, "m^2", "pi a b");
   out.write("bodies/orientation_averaged_area", area_avg, "m^2", "surface area / 4");
@@ -312,8 +314,8 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write_strings("bodies/inventory_deciding_choice", deciding,
                     "which choice flips the inventory verdict: layer, area, layer and area, both together, none");
   out.write("bodies/break_even_ice_fraction", break_even, "1", "ice fraction for margin 1");
-  out.write("bodies/rate_sufficient", rate_ok, "1");
-  out.write("bodies/inventory_sufficient", inv_ok, "1");
+  out.write("bodies/rate_sufficient", rate_ok, "1", "1: Q_max >= Q_req over the whole span");
+  out.write("bodies/inventory_sufficient", inv_ok, "1", "1: inventory >= required_mass_span");
   out.write_strings("bodies/verdict", verdicts, "verdict with the numbers that decided it");
 }
 

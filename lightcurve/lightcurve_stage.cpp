@@ -285,8 +285,8 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write_scalar("period_max", s.comparison.period_max, "s", "dominant-period band, high end");
   out.write("geometry/time", g.time, "s", "since the span start");
   out.write("geometry/julian_date", g.julian_date, "d", "Julian date (0 for a fixed geometry)");
-  out.write("geometry/heliocentric_distance", g.heliocentric_distance, "m");
-  out.write("geometry/geocentric_distance", g.geocentric_distance, "m");
+  out.write("geometry/heliocentric_distance", g.heliocentric_distance, "m", "body-Sun distance");
+  out.write("geometry/geocentric_distance", g.geocentric_distance, "m", "body-Earth distance");
   out.write("geometry/phase_angle", g.phase_angle, "rad", "Sun-body-observer angle");
   std::vector<double> sx, sy, sz, ox, oy, oz;
   for (std::size_t i = 0; i < nt; ++i) {
@@ -305,8 +305,8 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write_strings("bodies/source", sources, "dem or ideal");
   out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1 for ideal bodies");
   out.write("bodies/a", a, "m", "semi-axes along the principal axes (ideal bodies: a = 1)");
-  out.write("bodies/b", b, "m");
-  out.write("bodies/c", cc, "m");
+  out.write("bodies/b", b, "m", "intermediate semi-axis");
+  out.write("bodies/c", cc, "m", "shortest semi-axis");
   out.write_strings("bodies/rotation_mode", modes, "principal, short_axis, long_axis or isotropic");
   out.write("bodies/rotation_index", lambda, "1", "Scheeres lambda of the rotation used");
   out.write("bodies/rotation_period", p_psi, "s", "P_psi = 4 K(k) / lambda_rate");
@@ -314,10 +314,10 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write("bodies/fraction_amplitude", f_amp, "1", "draws with amplitude >= threshold");
   out.write("bodies/fraction_period", f_per, "1", "draws with dominant period in the band");
   out.write("bodies/fraction_match", f_match, "1", "draws with both");
-  out.write("bodies/amplitude_p16", p16, "mag");
-  out.write("bodies/amplitude_p50", p50, "mag");
-  out.write("bodies/amplitude_p84", p84, "mag");
-  out.write("bodies/amplitude_max", pmax, "mag");
+  out.write("bodies/amplitude_p16", p16, "mag", "16th percentile of the amplitude over the draws");
+  out.write("bodies/amplitude_p50", p50, "mag", "median amplitude over the draws");
+  out.write("bodies/amplitude_p84", p84, "mag", "84th percentile of the amplitude over the draws");
+  out.write("bodies/amplitude_max", pmax, "mag", "largest amplitude over the draws");
   out.write_matrix("draws/amplitude", amp, "mag", "peak-to-peak amplitude, n_bodies x n_draws");
   out.write_matrix("draws/dominant_period", per, "s",
                    "2 / f of the highest periodogram peak, n_bodies x n_draws");

@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
   info->add_option("artifact", artifact, "Artifact file")->required()->check(CLI::ExistingFile);
+  bool info_json = false;
+  info->add_flag("--json", info_json,
+                 "Print JSON: attributes (numbers with their units), the summary lines and every dataset");
 
   auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
 
@@ -183,7 +186,8 @@ int main(int argc, char** argv) {
       if (print_resolved) std::cout << plan.resolved_scene_yaml << "\n";
     } else if (*info) {
       verify_artifact(artifact);  // wrong schema or version: exit 2 with what was found
-      std::cout << describe_artifact(artifact);
+      if (info_json) std::cout << artifact_json(artifact, true).dump() << "\n";
+      else std::cout << describe_artifact(artifact);
     } else if (*stages) {
       for (const auto& s : make_available_stages()) {
         std::cout << s->name() << "  -> " << s->artifact() << ".h5\n    " << s->description() << "\n";

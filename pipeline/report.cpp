@@ -1,5 +1,7 @@
 #include "pipeline/report.hpp"
 
+#include "core/json.hpp"
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +13,7 @@
 #include <sstream>
 
 #include "core/artifact.hpp"
+#include "core/json.hpp"
 #include "core/safe_file.hpp"
 #include "pipeline/runner.hpp"
 #include "core/subprocess.hpp"
@@ -104,6 +107,12 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
   const fs::path plots_dir = output_dir / "plots";
   if (make_plots) create_directories_no_symlinks(output_dir, "plots");
   std::ostringstream md;
+  // summary.json: the same, for programs (docs/artifacts.md "summary.json").
+  Json summary_json = Json::object();
+  summary_json["output_dir"] = output_dir.string();
+  summary_json["report"] = "report.md";
+  Json& artifacts_json = summary_json["artifacts"];
+  artifacts_json = Json::object();
   md << "# tidalfrag report: " << output_dir.filename().string() << "\n\n";
   for (const std::string artifact : kArtifacts) {
     fs::path path = output_dir / (artifact + ".h5");
@@ -115,6 +124,7 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
        << (reader.has_attribute("/", "git_commit") ? reader.attribute("/", "git_commit") : "?") << "\n\n";
     std::string summary = physics_summary(path);
     if (!summary.empty()) md << "```\n" << summary << "```\n\n";
+    artifacts_json[artifact] = artifact_json(path, false, false);  // the scene: scene.resolved.yaml
     auto script = plot_scripts().find(artifact);
     if (make_plots && script != plot_scripts().end()) {
       const fs::path script_path = scripts_dir / script->second;
@@ -169,6 +179,11 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
   }
   result.markdown = output_dir / "report.md";
   replace_file_atomically(result.markdown, md.str());  // never through a planted symlink
+  Json plots = Json::array();
+  for (const auto& png : result.plots) plots.push_back(fs::relative(png, output_dir).string());
+  summary_json["plots"] = plots;
+  result.json = output_dir / "summary.json";
+  replace_file_atomically(result.json, summary_json.dump() + "\n");
   return result;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // `tidalfrag report OUTDIR`: a Markdown summary of every artifact in a scene's
-// output directory and the plots of every stage that ran.
+// output directory and the plots of every stage that ran, and the same summary as
+// JSON (summary.json) for programs.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@ namespace tidalfrag::pipeline {
 
 struct ReportResult {
   std::filesystem::path markdown;
+  std::filesystem::path json;  // summary.json: each artifact's attributes and summary lines
   std::vector<std::filesystem::path> plots;
   std::size_t plots_reused = 0;       // of `plots`, drawn by an earlier report of the same artifacts
   std::vector<std::string> warnings;  // plot scripts that failed or were not found, with their message

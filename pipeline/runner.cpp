@@ -172,9 +172,11 @@ void verify_artifact(const std::filesystem::path& path) {
                           ? static_cast<int>(reader.attribute_double("/", "schema_version"))
                           : -1;
   // The stages' artifacts, and the flyby's own checkpoint files (dem/checkpoint.cpp,
-  // dem/flyby_stage.cpp), which `tidalfrag info` may be pointed at too.
+  // dem/flyby_stage.cpp) and snapshots, which `tidalfrag info` may be pointed at too.
   std::map<std::string, std::pair<int, std::string>> known = {
-      {"tidalfrag.dem_checkpoint", {1, "flyby"}}, {"tidalfrag.flyby_checkpoint_state", {1, "flyby"}}};
+      {"tidalfrag.dem_checkpoint", {1, "flyby"}},
+      {"tidalfrag.flyby_checkpoint_state", {1, "flyby"}},
+      {"tidalfrag.dem_snapshot", {1, "flyby"}}};
   for (const auto& stage : make_available_stages())
     known[stage->schema_name()] = {stage->schema_version(), stage->name()};
   auto it = known.find(schema);
@@ -196,6 +198,7 @@ void verify_artifact(const std::filesystem::path& path) {
                          "fragments/periastron_distance", "fragments/eccentricity", "fragments/exposure_time"}},
       {"tidalfrag.drift", {"time", "bodies/speed"}},
       {"tidalfrag.outgassing", {"bodies/verdict"}},
+      {"tidalfrag.dem_snapshot", {"particles/position", "particles/radius", "particles/mass", "particles/fragment"}},
   };
   auto needed = required.find(schema);
   if (needed != required.end())

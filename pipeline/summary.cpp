@@ -9,6 +9,7 @@
 #include "core/artifact.hpp"
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
+#include "core/json.hpp"
 
 namespace tidalfrag::pipeline {
 
@@ -198,6 +199,39 @@ std::string outgassing_summary(const ArtifactReader& r) {
   return out.str();
 }
 
+// A flyby snapshot (dem_snapshots/, docs/artifacts.md): the time and the touching groups.
+std::string snapshot_summary(const ArtifactReader& r) {
+  if (!r.has("particles/fragment") || !r.has_attribute("/", "time")) return "";
+  const auto group = r.read_ints("particles/fragment");
+  const auto mass = maybe(r, "particles/mass");
+  std::vector<double> group_mass;
+  std::vector<std::size_t> group_count;
+  double total = 0;
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    if (group[i] < 0) continue;
+    const auto g = static_cast<std::size_t>(group[i]);
+    if (g >= group_mass.size()) group_mass.resize(g + 1, 0.0), group_count.resize(g + 1, 0);
+    const double m = i < mass.size() ? mass[i] : 1.0;
+    group_mass[g] += m;
+    ++group_count[g];
+    total += m;
+  }
+  std::size_t largest = 0, multi = 0;
+  for (std::size_t g = 0; g < group_mass.size(); ++g) {
+    if (group_mass[g] > group_mass[largest]) largest = g;
+    if (group_count[g] >= 2) ++multi;
+  }
+  std::ostringstream out;
+  out << "snapshot at t = " << fmt(r.attribute_double("/", "time") / 3600.0, "%.4g") << " h since periastron: "
+      << group.size() << " spheres in " << group_mass.size() << " touching groups (" << multi
+      << " of >= 2 spheres)";
+  if (!group_mass.empty() && total > 0)
+    out << "; largest group " << group_count[largest] << " spheres, " << fmt(100 * group_mass[largest] / total, "%.1f")
+        << "% of the mass";
+  out << "\n";
+  return out.str();
+}
+
 std::string lightcurve_summary(const ArtifactReader& r) {
   std::ostringstream out;
   if (!r.has("bodies/fraction_match")) return "";
@@ -236,6 +270,87 @@ std::string describe_artifact(const std::filesystem::path& path) {
   return out.str();
 }
 
+namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// An object's attributes: strings as strings, numbers as {"value", "units"}; the
+// `<name>_units` companions are folded into the number they belong to.
+Json attributes_json(const ArtifactReader& r, const std::string& object, bool with_scene) {
+  Json out = Json::object();
+  for (const auto& name : r.attribute_names(object)) {
+    if (!with_scene && (name == "resolved_scene" || name == "stage_config")) continue;
+    if (ends_with(name, kAttributeUnitsSuffix) &&
+        r.attribute_is_numeric(object, name.substr(0, name.size() - std::string(kAttributeUnitsSuffix).size())))
+      continue;
+    if (!r.attribute_is_numeric(object, name)) {
+      out[name] = r.attribute(object, name);
+      continue;
+    }
+    Json number = Json::object();
+    number["value"] = r.attribute_double(object, name);
+    const std::string units = r.attribute_units(object, name);
+    number["units"] = units.empty() ? Json() : Json(units);
+    out[name] = number;
+  }
+  return out;
+}
+
+void datasets_json(const ArtifactReader& r, const std::string& group, Json& list) {
+  for (const auto& child : r.list(group)) {
+    const std::string name = group == "/" ? child : group + "/" + child;
+    if (!is_dataset(r, name)) {
+      datasets_json(r, name, list);
+      continue;
+    }
+    Json d = Json::object();
+    d["name"] = name;
+    Json shape = Json::array();
+    std::size_t count = 1;
+    for (auto n : r.shape(name)) shape.push_back(n), count *= n;
+    d["shape"] = shape;
+    d["units"] = r.has_attribute(name, "units") ? Json(r.attribute(name, "units")) : Json();
+    d["description"] = r.has_attribute(name, "description") ? Json(r.attribute(name, "description")) : Json();
+    if (count <= 6) {
+      try {
+        d["values"] = Json(r.read_doubles(name));
+      } catch (const ArtifactError&) {
+        try {
+          d["values"] = Json(r.read_strings(name));
+        } catch (const ArtifactError&) {
+        }
+      }
+    }
+    list.push_back(d);
+  }
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+Json artifact_json(const std::filesystem::path& path, bool with_datasets, bool with_scene) {
+  ArtifactReader r(path);
+  Json out = Json::object();
+  out["path"] = path.string();
+  out["attributes"] = attributes_json(r, "/", with_scene);
+  out["summary"] = Json(lines_of(physics_summary(path)));
+  if (with_datasets) {
+    Json list = Json::array();
+    datasets_json(r, "/", list);
+    out["datasets"] = list;
+  }
+  return out;
+}
+
 std::string physics_summary(const std::filesystem::path& path) {
   ArtifactReader r(path);
   std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
@@ -245,6 +360,7 @@ std::string physics_summary(const std::filesystem::path& path) {
     if (schema == "tidalfrag.drift") return drift_summary(r);
     if (schema == "tidalfrag.outgassing") return outgassing_summary(r);
     if (schema == "tidalfrag.lightcurve") return lightcurve_summary(r);
+    if (schema == "tidalfrag.dem_snapshot") return snapshot_summary(r);
     if (schema == "tidalfrag.aggregate" && r.has("particles/radius"))
       return "aggregate of " + std::to_string(r.shape("particles/radius")[0]) + " particles\n";
   } catch (const ArtifactError& e) {

@@ -71,6 +71,8 @@ class PackageTest(unittest.TestCase):
         self.assertTrue(np.all(table.c_over_a <= 1.0 + 1e-12))
         # the total fragment mass is the pile's mass
         self.assertAlmostEqual(table.mass.sum() / art["particles/mass"].sum(), 1.0, places=9)
+        self.assertEqual(art.attribute_units("k_N"), "N/m")
+        self.assertEqual(art.attribute_units("time_step"), "s")
         self.assertEqual(art.units("fragments/mass"), "kg")
 
     def test_bad_input_raises_with_exit_code_2_and_the_message(self):

@@ -121,6 +121,15 @@ class Artifact:
         self[name]
         return self._descriptions[name.strip("/")]
 
+    def attribute_units(self, name, group=""):
+        """The unit of a numeric attribute (its ``<name>_units`` companion), e.g.
+        ``art.attribute_units("k_N") == "N/m"``; "" for files written before units
+        were recorded."""
+        attrs = self.group_attrs(group)
+        if name not in attrs:
+            raise KeyError(f"{self.path}: no attribute '{name}' on '{group or '/'}'")
+        return attrs.get(name + "_units", "")
+
     def group(self, path):
         """A view of one group (e.g. a thermal run, 'formation/run_000'): ``g[name]`` is
         the dataset ``path/name``, ``g.attrs`` the group's attributes."""

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -40,12 +41,12 @@ TEST(Artifact, RoundTripAndProvenance) {
   {
     ArtifactWriter w(path, prov());
     w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg", "fragment mass");
-    w.write("fragments/count", std::vector<std::int64_t>{3, 4});
-    w.write_matrix("state/position", Matrix{{1, 2, 3, 4, 5, 6}, 2, 3}, "m");
-    w.write_strings("species", {"H2O", "CO2"});
-    w.write_scalar("peak", 1700.0, "K");
+    w.write("fragments/count", std::vector<std::int64_t>{3, 4}, "1", "test data");
+    w.write_matrix("state/position", Matrix{{1, 2, 3, 4, 5, 6}, 2, 3}, "m", "test data");
+    w.write_strings("species", {"H2O", "CO2"}, "test data");
+    w.write_scalar("peak", 1700.0, "K", "test data");
     w.set_attribute("fragments", "note", "sorted by mass");
-    w.set_attribute("/", "star_mass", 1e30);
+    w.set_attribute("/", "star_mass", 1e30, "kg");
     EXPECT_FALSE(fs::exists(path));  // nothing at the final name before commit
     w.commit();
   }
@@ -71,12 +72,37 @@ TEST(Artifact, RoundTripAndProvenance) {
   EXPECT_FALSE(r.has("fragments/spin"));
 }
 
+TEST(Artifact, EveryDatasetHasADescriptionAndEveryNumericAttributeItsUnit) {
+  fs::path path = scratch("described.h5");
+  {
+    ArtifactWriter w(path, prov());
+    EXPECT_THROW(w.write("x", std::vector<double>{1.0}, "m", ""), std::logic_error);
+    EXPECT_THROW(w.write_strings("s", {"a"}, ""), std::logic_error);
+    w.write("x", std::vector<double>{1.0}, "m", "a length");
+    w.set_attribute("/", "k_N", 2e7, "N/m");
+    w.set_attribute("run", "steps", std::int64_t{12}, "1");
+    w.set_attribute("/", "stop_reason", "cap");
+    w.commit();
+  }
+  ArtifactReader r(path);
+  EXPECT_EQ(r.attribute("x", "description"), "a length");
+  EXPECT_EQ(r.attribute_units("/", "k_N"), "N/m");
+  EXPECT_EQ(r.attribute_units("run", "steps"), "1");
+  EXPECT_EQ(r.attribute_units("/", "stop_reason"), "");  // strings carry no unit
+  EXPECT_TRUE(r.attribute_is_numeric("/", "k_N"));
+  EXPECT_FALSE(r.attribute_is_numeric("/", "stop_reason"));
+  const auto names = r.attribute_names("/");
+  for (const std::string expected : {"k_N", "k_N_units", "stop_reason", "schema_version", "schema_version_units"})
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+}
+
 TEST(Artifact, UncommittedWriterLeavesNothing) {
   fs::path path = scratch("b.h5");
   fs::path temp;
   {
     ArtifactWriter w(path, prov());
-    w.write("x", std::vector<double>{1}, "m");
+    w.write("x", std::vector<double>{1}, "m", "test data");
     temp = w.temporary_path();
     EXPECT_TRUE(fs::exists(temp));
   }
@@ -88,7 +114,7 @@ TEST(Artifact, ClearErrors) {
   fs::path path = scratch("c.h5");
   {
     ArtifactWriter w(path, prov());
-    w.write("x", std::vector<double>{1}, "m");
+    w.write("x", std::vector<double>{1}, "m", "test data");
     w.commit();
   }
   try {
@@ -113,7 +139,7 @@ TEST(Artifact, ReadableByH5dumpAndH5py) {
   fs::path path = scratch("d.h5");
   {
     ArtifactWriter w(path, prov());
-    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg");
+    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg", "test data");
     w.commit();
   }
   const auto dump = capture_program({"/usr/bin/h5dump", "-H", path.string()});
@@ -141,7 +167,7 @@ TEST(Artifact, PlainHdf5FromH5pyIsReadUnverified) {
   fs::path sealed = scratch("sealed_then_edited.h5");
   {
     ArtifactWriter w(sealed, prov());
-    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg");
+    w.write("fragments/mass", std::vector<double>{1.0, 2.5}, "kg", "test data");
     w.commit();
   }
   const auto edit = python("import sys, h5py; f = h5py.File(sys.argv[1], 'r+'); f['fragments/mass'][0] = 7.0",

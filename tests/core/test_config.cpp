@@ -6,6 +6,7 @@
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
+#include "core/json.hpp"
 #include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "core/scene.hpp"
@@ -69,6 +70,24 @@ TEST(Progress, EtaCountsOnlyTheWorkDoneSinceTheFirstUpdate) {
   // fraction counted from zero would claim.
   EXPECT_NEAR(estimate_remaining(60.0, 0.4, 0.5), 300.0, 1e-9);
   EXPECT_TRUE(std::isnan(estimate_remaining(5.0, 0.4, 0.4)));
+}
+
+TEST(Json, PrintsValuesEscapesStringsAndNullsNonFiniteNumbers) {
+  Json j = Json::object();
+  j["name"] = "a \"quoted\"\nline";
+  j["k_N"] = Json::object();
+  j["k_N"]["value"] = 2e7;
+  j["k_N"]["units"] = "N/m";
+  j["shape"] = Json(std::vector<double>{3, 0.95});
+  j["nan"] = std::nan("");
+  j["count"] = std::int64_t{20000};
+  j["ok"] = true;
+  j["name"] = "replaced";  // a key keeps its place
+  EXPECT_EQ(j.dump(-1),
+            "{\"name\": \"replaced\", \"k_N\": {\"value\": 2e+07, \"units\": \"N/m\"}, "
+            "\"shape\": [3, 0.95], \"nan\": null, \"count\": 20000, \"ok\": true}");
+  EXPECT_EQ(json_quote("tab\there \x01"), "\"tab\\there \\u0001\"");
+  EXPECT_EQ(Json::array().dump(), "[]");
 }
 
 TEST(NumberFormat, ShortestAndReadable) {

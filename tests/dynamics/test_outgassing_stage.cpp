@@ -20,15 +20,15 @@ void write_thermal(const std::filesystem::path& path, std::optional<double> mean
   ArtifactWriter w(path, p);
   for (auto [run, idx, h2o] : {std::tuple{"formation/run_000", -1, 0.2},
                                std::tuple{"formation/run_001", 0, 0.1}}) {
-    w.write_strings(std::string(run) + "/species_names", {"CO", "CO2", "H2O"});
-    w.write(std::string(run) + "/deepest_front_depth", D{3.0, 0.5, h2o}, "m");
-    w.set_attribute(run, "fragment_index", static_cast<std::int64_t>(idx));
+    w.write_strings(std::string(run) + "/species_names", {"CO", "CO2", "H2O"}, "test data");
+    w.write(std::string(run) + "/deepest_front_depth", D{3.0, 0.5, h2o}, "m", "test data");
+    w.set_attribute(run, "fragment_index", static_cast<std::int64_t>(idx), "1");
   }
-  w.write_strings("passage/run_000/species_names", {"CO", "CO2", "H2O"});
-  w.write("passage/run_000/observation_front_depth", D{4.0, 0.5, 0.4}, "m");
-  w.write("passage/run_000/observation_start_front_depth", D{3.5, 0.45, 0.3}, "m");
-  w.write("passage/run_000/observation_span", D{39.5 * c::day, 114.5 * c::day}, "s");
-  if (mean_illumination) w.set_attribute("/", "mean_illumination", *mean_illumination);
+  w.write_strings("passage/run_000/species_names", {"CO", "CO2", "H2O"}, "test data");
+  w.write("passage/run_000/observation_front_depth", D{4.0, 0.5, 0.4}, "m", "test data");
+  w.write("passage/run_000/observation_start_front_depth", D{3.5, 0.45, 0.3}, "m", "test data");
+  w.write("passage/run_000/observation_span", D{39.5 * c::day, 114.5 * c::day}, "s", "test data");
+  if (mean_illumination) w.set_attribute("/", "mean_illumination", *mean_illumination, "1");
   w.commit();
 }
 }  // namespace

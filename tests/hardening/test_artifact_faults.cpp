@@ -52,9 +52,10 @@ void write_artifact(const fs::path& path, const Provenance& p = provenance(), bo
   std::vector<double> time(samples);
   for (std::size_t i = 0; i < samples; ++i) time[i] = 1e13 * static_cast<double>(i);
   w.write("time", time, "s", "sample times");
-  if (with_speed) w.write_matrix("bodies/speed", Matrix{std::vector<double>(2 * 50, 3e3), 2, 50}, "m/s");
-  w.write_scalar("age", 1.5e17, "s");
-  w.write_strings("phases/name", {"warm", "cold_neutral"});
+  if (with_speed) w.write_matrix("bodies/speed", Matrix{std::vector<double>(2 * 50, 3e3), 2, 50}, "m/s",
+      "test data");
+  w.write_scalar("age", 1.5e17, "s", "test data");
+  w.write_strings("phases/name", {"warm", "cold_neutral"}, "test data");
   w.commit();
 }
 

@@ -109,14 +109,14 @@ TEST(LightcurveStage, ReadsFragmentsFromDem) {
     Matrix moments{{I[0], I[1], I[2]}, 1, 3}, axes{std::vector<double>(9), 1, 9}, Lm{{L[0], L[1], L[2]}, 1, 3};
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 3; ++k) axes.data[3 * i + k] = R(i, k);
-    w.write_matrix("fragments/principal_moments", moments, "kg m^2");
-    w.write_matrix("fragments/principal_axes", axes, "1");
-    w.write_matrix("fragments/angular_momentum", Lm, "kg m^2/s");
-    w.write("fragments/a", std::vector<double>{30}, "m");
-    w.write("fragments/b", std::vector<double>{20}, "m");
-    w.write("fragments/c", std::vector<double>{10}, "m");
-    w.write("fragments/count", std::vector<std::int64_t>{500});
-    w.write("fragments/escaping", std::vector<std::int64_t>{1});
+    w.write_matrix("fragments/principal_moments", moments, "kg m^2", "test data");
+    w.write_matrix("fragments/principal_axes", axes, "1", "test data");
+    w.write_matrix("fragments/angular_momentum", Lm, "kg m^2/s", "test data");
+    w.write("fragments/a", std::vector<double>{30}, "m", "test data");
+    w.write("fragments/b", std::vector<double>{20}, "m", "test data");
+    w.write("fragments/c", std::vector<double>{10}, "m", "test data");
+    w.write("fragments/count", std::vector<std::int64_t>{500}, "1", "test data");
+    w.write("fragments/escaping", std::vector<std::int64_t>{1}, "1", "test data");
     w.commit();
   }
   const auto path = run(R"(

@@ -13,23 +13,49 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 "$tf" -q run "$src/configs/quickstart.yaml" "${small[@]}" > "$out/run1.txt"
 cat "$out/run1.txt"
-for a in aggregate dem thermal drift outgassing; do
+for a in aggregate dem thermal drift outgassing lightcurve; do
   [ -f "$out/$a.h5" ] || fail "$a.h5 was not written"
 done
 [ -f "$out/report.md" ] || fail "report.md was not written"
+[ -f "$out/summary.json" ] || fail "summary.json was not written"
 
-/usr/bin/python3 - "$out" <<'PY'
-import sys, h5py
-out = sys.argv[1]
-for name in ["aggregate", "dem", "thermal", "drift", "outgassing"]:
+/usr/bin/python3 - "$out" "$src/docs/artifacts.md" <<'PY'
+import json, re, sys, h5py
+out, doc_path = sys.argv[1], sys.argv[2]
+documented = set(re.findall(r"`([A-Za-z0-9_/|]+)`", open(doc_path).read()))
+problems = []
+for name in ["aggregate", "dem", "thermal", "drift", "outgassing", "lightcurve"]:
     with h5py.File(f"{out}/{name}.h5", "r") as f:
         assert f.attrs["schema_name"] == f"tidalfrag.{name}", (name, f.attrs["schema_name"])
         assert f.attrs["artifact_hash"], name
-        missing = []
-        f.visititems(lambda k, v: missing.append(k) if isinstance(v, h5py.Dataset) and "units" not in v.attrs else None)
-        assert not missing, f"{name}.h5 datasets without units: {missing[:5]}"
-print("h5py: all five artifacts open, carry provenance and units")
+        def check(key, obj):
+            if isinstance(obj, h5py.Dataset):
+                for attr in ("units", "description"):
+                    if not obj.attrs.get(attr, ""):
+                        problems.append(f"{name}.h5 {key}: no {attr}")
+            for attr, value in obj.attrs.items():  # numeric attributes carry <name>_units
+                if not isinstance(value, (str, bytes)) and f"{attr}_units" not in obj.attrs:
+                    problems.append(f"{name}.h5 {key}: attribute {attr} has no {attr}_units")
+        check("/", f)
+        f.visititems(check)
+        for attr in f.attrs:  # every root attribute is in docs/artifacts.md
+            if not attr.endswith("_units") and attr not in documented:
+                problems.append(f"{name}.h5: root attribute {attr} is not in docs/artifacts.md")
+assert not problems, "\n".join(problems)
+summary = json.load(open(f"{out}/summary.json"))
+k_N = summary["artifacts"]["dem"]["attributes"]["k_N"]
+assert k_N["units"] == "N/m" and k_N["value"] > 0, k_N
+assert summary["artifacts"]["dem"]["summary"][0].startswith("fragments"), summary["artifacts"]["dem"]["summary"]
+print("h5py: all six artifacts open, carry provenance, units and descriptions, every root attribute documented; "
+      "summary.json reads")
 PY
+"$tf" info --json "$out/dem.h5" | /usr/bin/python3 -c '
+import json, sys
+info = json.load(sys.stdin)
+names = {d["name"]: d for d in info["datasets"]}
+assert names["fragments/mass"]["units"] == "kg" and names["fragments/mass"]["description"], names["fragments/mass"]
+assert info["attributes"]["time_step"]["units"] == "s", info["attributes"]["time_step"]
+print("info --json: parses, datasets and attributes with units")' || fail "info --json"
 
 stamp() { stat -c %Y.%N "$out"/*.h5 | tr '\n' ' '; }
 before=$(stamp)

@@ -41,7 +41,7 @@ class CountingStage : public Stage {
     for (const auto& in : inputs_)
       if (!context.inputs.count(in)) throw std::runtime_error("input missing");
     ++run_counts()[name_];
-    out.write("value", std::vector<double>{value_}, "1");
+    out.write("value", std::vector<double>{value_}, "1", "test data");
   }
 
  private:

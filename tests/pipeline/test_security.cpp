@@ -57,7 +57,7 @@ class Reader : public Stage {
   void run(const StageContext&, ArtifactWriter& out) override {
     ++runs_of_reader;
     if (value_ == 666) throw std::runtime_error("stand-in failure");
-    out.write("value", std::vector<double>{value_}, "1");
+    out.write("value", std::vector<double>{value_}, "1", "test data");
   }
 
  private:
@@ -102,13 +102,13 @@ void write_pile(const fs::path& path, const std::string& hash, double radius, do
   p.schema_name = "tidalfrag.aggregate";
   p.artifact_hash = hash;
   ArtifactWriter w(path, p);
-  w.write_matrix("particles/position", stack_columns({0.0, 3.0}, {0.0, 0.0}, {0.0, 0.0}), "m");
-  w.write_matrix("particles/velocity", stack_columns({0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}), "m/s");
-  w.write_matrix("particles/spin", stack_columns({0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}), "rad/s");
-  w.write("particles/radius", std::vector<double>{1.0, radius}, "m");
-  w.write("particles/mass", std::vector<double>{10.0, mass}, "kg");
-  w.set_attribute("/", "body_radius", body_radius);
-  w.set_attribute("/", "bulk_density", bulk_density);
+  w.write_matrix("particles/position", stack_columns({0.0, 3.0}, {0.0, 0.0}, {0.0, 0.0}), "m", "test data");
+  w.write_matrix("particles/velocity", stack_columns({0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}), "m/s", "test data");
+  w.write_matrix("particles/spin", stack_columns({0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}), "rad/s", "test data");
+  w.write("particles/radius", std::vector<double>{1.0, radius}, "m", "test data");
+  w.write("particles/mass", std::vector<double>{10.0, mass}, "kg", "test data");
+  w.set_attribute("/", "body_radius", body_radius, "1");
+  w.set_attribute("/", "bulk_density", bulk_density, "1");
   w.commit();
 }
 

@@ -29,13 +29,14 @@ fs::path summary_file(const std::string& name, const std::string& schema,
 
 fs::path dem_file(const std::string& name, std::int64_t min_spheres) {
   return summary_file(name, "tidalfrag.dem", [&](ArtifactWriter& w) {
-    w.set_attribute("/", "fragment_min_spheres", min_spheres);
+    w.set_attribute("/", "fragment_min_spheres", min_spheres, "1");
     // a 100-sphere body, two single spheres (one escaping) and a 3-sphere escaping fragment
-    w.write("fragments/mass", std::vector<double>{1e9, 2e7, 1e7, 5e6}, "kg");
-    w.write("fragments/count", std::vector<std::int64_t>{100, 1, 1, 3}, "1");
-    w.write("fragments/escaping", std::vector<std::int64_t>{0, 1, 0, 1}, "1");
-    w.write("fragments/c_over_a", std::vector<double>{0.8, 1.0, 1.0, 0.25}, "1");
-    w.write("fragments/effective_spin_period", std::vector<double>{3600.0, 7200.0, 7200.0, 1800.0}, "s");
+    w.write("fragments/mass", std::vector<double>{1e9, 2e7, 1e7, 5e6}, "kg", "test data");
+    w.write("fragments/count", std::vector<std::int64_t>{100, 1, 1, 3}, "1", "test data");
+    w.write("fragments/escaping", std::vector<std::int64_t>{0, 1, 0, 1}, "1", "test data");
+    w.write("fragments/c_over_a", std::vector<double>{0.8, 1.0, 1.0, 0.25}, "1", "test data");
+    w.write("fragments/effective_spin_period", std::vector<double>{3600.0, 7200.0, 7200.0, 1800.0}, "s",
+        "test data");
   });
 }
 
@@ -59,7 +60,8 @@ TEST(Summary, OutgassingVerdictThatDiffersFromThePaperSaysWhy) {
   const std::string agree = pipeline::physics_summary(outgassing_file("agree", {"sufficient: Q_max/Q_req = 2"}));
   EXPECT_EQ(agree.find("paper:"), std::string::npos) << agree;
   const std::string short_ice = pipeline::physics_summary(
-      outgassing_file("ice", {"sufficient: ok", "insufficient: Q_max/Q_req = 2 ...; margin 0.1 [inventory too small]"}));
+      outgassing_file("ice", {"sufficient: ok",
+          "insufficient: Q_max/Q_req = 2 ...; margin 0.1 [inventory too small]"}));
   EXPECT_NE(short_ice.find("1 of 2 bodies sufficient"), std::string::npos) << short_ice;
   EXPECT_NE(short_ice.find("paper: sufficient"), std::string::npos) << short_ice;
   EXPECT_NE(short_ice.find("the ice within reach holds less than the outgassed mass"), std::string::npos) << short_ice;

@@ -37,16 +37,16 @@ fs::path write_dem(const std::string& tag, Marking marking) {
   Provenance p;
   p.schema_name = "tidalfrag.dem";
   ArtifactWriter w(dem, p);
-  w.write("fragments/mass", std::vector<double>{5e8, 2e8}, "kg");
-  w.write("fragments/count", std::vector<std::int64_t>{40, 16});  // both fragments under the 2-sphere rule
-  w.write("fragments/escaping", std::vector<std::int64_t>{1, 1});
-  w.write("fragments/periastron_distance", std::vector<double>{3.5e8, 3.5e8}, "m");
-  w.write("fragments/eccentricity", std::vector<double>{1.0, 1.0}, "1");
-  w.write("fragments/exposure_time", std::vector<double>{flyby_start, 0.0}, "s");
+  w.write("fragments/mass", std::vector<double>{5e8, 2e8}, "kg", "test data");
+  w.write("fragments/count", std::vector<std::int64_t>{40, 16}, "1", "test data");  // both fragments under the 2-sphere rule
+  w.write("fragments/escaping", std::vector<std::int64_t>{1, 1}, "1", "test data");
+  w.write("fragments/periastron_distance", std::vector<double>{3.5e8, 3.5e8}, "m", "test data");
+  w.write("fragments/eccentricity", std::vector<double>{1.0, 1.0}, "1", "test data");
+  w.write("fragments/exposure_time", std::vector<double>{flyby_start, 0.0}, "s", "test data");
   if (marking == Marking::column)
-    w.write("fragments/parent_surface", std::vector<std::int64_t>{1, 0}, "1");
+    w.write("fragments/parent_surface", std::vector<std::int64_t>{1, 0}, "1", "test data");
   else
-    w.set_attribute("/", "start_time", flyby_start);
+    w.set_attribute("/", "start_time", flyby_start, "1");
   w.commit();
   return dem;
 }

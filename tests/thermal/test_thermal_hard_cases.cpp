@@ -162,12 +162,15 @@ TEST(Stage, FragmentsFromDemArtifactRunInParallel) {
     ArtifactWriter w(dem, p);
     // Row 4 is a single sphere: heavy and escaping, but not a fragment under the
     // default rule (core/fragment_rule.hpp), so it gets no thermal run.
-    w.write("fragments/mass", std::vector<double>{5e8, 3e8, 2e7, 5e5, 2e6}, "kg");
-    w.write("fragments/escaping", std::vector<std::int64_t>{1, 0, 1, 1, 1});
-    w.write("fragments/periastron_distance", std::vector<double>{3.5e8, 3.5e8, 3.6e8, 3.5e8, 3.5e8}, "m");
-    w.write("fragments/eccentricity", std::vector<double>{1.0001, 0.9999, 1.001, 1.0, 1.0001}, "1");
-    w.write("fragments/exposure_time", std::vector<double>{-153000 * day, 3 * 3600.0, 600.0, 0.0, 0.0}, "s");
-    w.write("fragments/count", std::vector<std::int64_t>{5000, 3000, 200, 5, 1}, "1");
+    w.write("fragments/mass", std::vector<double>{5e8, 3e8, 2e7, 5e5, 2e6}, "kg", "test data");
+    w.write("fragments/escaping", std::vector<std::int64_t>{1, 0, 1, 1, 1}, "1", "test data");
+    w.write("fragments/periastron_distance", std::vector<double>{3.5e8, 3.5e8, 3.6e8, 3.5e8, 3.5e8}, "m",
+        "test data");
+    w.write("fragments/eccentricity", std::vector<double>{1.0001, 0.9999, 1.001, 1.0, 1.0001}, "1",
+        "test data");
+    w.write("fragments/exposure_time", std::vector<double>{-153000 * day, 3 * 3600.0, 600.0, 0.0, 0.0}, "s",
+        "test data");
+    w.write("fragments/count", std::vector<std::int64_t>{5000, 3000, 200, 5, 1}, "1", "test data");
     w.commit();
   }
   auto root = ConfigNode::load_string(R"(

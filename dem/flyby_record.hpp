@@ -1,0 +1,53 @@
+#pragma once
+// What the flyby records while it runs, each quantity named once with its unit and
+// description (docs/artifacts.md, dem.h5 `diagnostics/*` and the `start_*`/`relax_*`
+// root attributes): the diagnostics time series and the settled start. The same
+// tables write dem.h5, write the checkpoint state and read it back.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/artifact.hpp"
+#include "dem/relax.hpp"
+#include "dem/simulation.hpp"
+
+namespace tidalfrag::dem {
+
+// One diagnostics sample: the engine's diagnostics plus what the stage adds.
+struct DiagnosticSample {
+  const Diagnostics& engine;
+  double distance;         // star-to-centre-of-mass distance on the Kepler orbit, m
+  double touching_groups;  // friends-of-friends groups at the fragment rule's link fraction
+};
+
+// One recorded quantity: a column of dem.h5 `diagnostics/` or a root attribute.
+template <class Source>
+struct RecordedQuantity {
+  const char* name;
+  const char* unit;
+  const char* description;
+  double (*value)(const Source&);
+};
+
+using DiagnosticSeries = RecordedQuantity<DiagnosticSample>;
+using StartQuantity = RecordedQuantity<StartReport>;
+
+// The diagnostics series, in the order dem.h5 lists them.
+const std::vector<DiagnosticSeries>& diagnostic_series();
+// The settled start's quantities (root attributes of dem.h5).
+const std::vector<StartQuantity>& start_quantities();
+
+using SeriesColumns = std::map<std::string, std::vector<double>>;
+
+// Appends one sample to every column.
+void append_sample(const DiagnosticSample& sample, SeriesColumns& columns);
+// Writes the columns under `group`/ with units and descriptions; reads back those present.
+void write_series(ArtifactWriter& w, const std::string& group, const SeriesColumns& columns);
+SeriesColumns read_series(const ArtifactReader& r, const std::string& group);
+
+// The settled start as name -> value, and as root attributes with units.
+std::map<std::string, double> start_values(const StartReport& report);
+void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values);
+std::map<std::string, double> read_start_values(const ArtifactReader& r);
+
+}  // namespace tidalfrag::dem
