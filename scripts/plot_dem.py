@@ -1,14 +1,23 @@
 #!/usr/bin/python3
-"""Plots of a flyby's dem.h5 (paper Fig. 1 inset and Fig. 2 a, b).
+"""Plots of a flyby's dem.h5 (paper Fig. 1 insets and Fig. 2 a, b).
 
-    /usr/bin/python3 scripts/plot_dem.py out/fig1_dp3.5e8/dem.h5 [more dem.h5 ...] [-o DIR]
+    /usr/bin/python3 scripts/plot_dem.py out/fig1_dp3.5e8/dem.h5 [more dem.h5 ...] [-o DIR] [--largest 12]
 
-For each file: <name>_spin_vs_shape.png (effective spin period against c/a for
-fragments of mass >= 1e6 kg and at least flyby.fragments.min_spheres spheres, colour = rotation index lambda, marker size = a),
-<name>_mass_histogram.png and <name>_fragments.png (the particles at the final time,
-coloured by fragment, escaping fragments in red as in Fig. 1). With several files the
-scatter panels are also put side by side in spin_vs_shape_panels.png (Fig. 2 style).
-Uses only h5py, numpy and matplotlib (Agg).
+For each file, named after the folder that holds it (out/fig1_dp3.5e8 -> fig1_dp3.5e8_*):
+
+<name>_fragments.png: the --largest most massive fragments at the final time, one small
+  panel each, like the fragment insets of the paper's Fig. 1. Each fragment's spheres
+  are drawn at their true radius on the fragment's own a-c principal plane (long axis
+  horizontal, short axis vertical, seen along the intermediate axis), with a scale bar;
+  red escaping, blue bound; the dashed outline is the equivalent ellipse (a, c).
+<name>_spin_vs_shape.png: effective spin period against c/a for the fragments of at
+  least flyby.fragments.min_spheres spheres (dem.h5 fragment_min_spheres) and >= 1e6 kg,
+  colour = rotation index lambda, marker size = a; the title counts what was left out.
+<name>_mass_histogram.png: fragment masses.
+
+With several files the scatter panels are also put side by side in
+spin_vs_shape_panels.png (Fig. 2 style). The whole debris stream (Fig. 1's main
+panel) is drawn by scripts/plot_flyby_figures.py. Uses only h5py, numpy and matplotlib (Agg).
 """
 import argparse
 import os
@@ -19,9 +28,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle, Ellipse  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 MIN_MASS = 1e6  # kg, the paper's threshold for Figs. 1-2
 DEFAULT_MIN_SPHERES = 2  # core/fragment_rule.hpp: kDefaultFragmentMinSpheres
+ESCAPING = np.array([0.85, 0.15, 0.1])
+BOUND = np.array([0.15, 0.35, 0.8])
 
 
 def fragment_mask(d):
@@ -40,6 +54,7 @@ def load(path):
         d = {k: f["fragments/" + k][()] for k in f["fragments"].keys()}
         d["position"] = f["particles/position"][()]
         d["radius"] = f["particles/radius"][()]
+        d["particle_mass"] = f["particles/mass"][()]
         d["fragment"] = f["particles/fragment"][()]
         d["end_time"] = float(f.attrs["end_time"])
         d["periastron_distance"] = float(f.attrs["periastron_distance"])
@@ -49,7 +64,12 @@ def load(path):
 
 
 def spin_vs_shape(ax, d, title):
-    keep = d["is_fragment"] & (d["mass"] >= MIN_MASS)
+    """Only fragments under the recorded rule: a single sphere has c/a = 1 by
+    construction and would stack up as a column at the right edge."""
+    heavy = d["mass"] >= MIN_MASS
+    keep = d["is_fragment"] & heavy
+    n_small = int((~d["is_fragment"]).sum())
+    n_light = int((d["is_fragment"] & ~heavy).sum())
     period_h = d["effective_spin_period"][keep] / 3600.0
     sc = ax.scatter(d["c_over_a"][keep], period_h, c=d["rotation_index"][keep], cmap="coolwarm",
                     vmin=-1, vmax=1, s=np.clip(d["a"][keep], 1, None) * 0.8, edgecolors="k",
@@ -57,8 +77,14 @@ def spin_vs_shape(ax, d, title):
     ax.set_xlabel("c/a")
     ax.set_ylabel("effective spin period T (h)")
     ax.set_yscale("log")
+    # Hours as plain numbers at 1, 2, 3, 5 x 10^k (not 6 x 10^0), no minor labels to collide.
+    ax.yaxis.set_major_locator(LogLocator(subs=(1, 2, 3, 5)))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(0, 1)
-    ax.set_title(f"{title}\n{int(keep.sum())} fragments >= 1e6 kg")
+    small = "single spheres" if d["min_spheres"] == 2 else f"groups of < {d['min_spheres']} spheres"
+    ax.set_title(f"{title}\n{int(keep.sum())} fragments (>= {d['min_spheres']} spheres, >= 1e6 kg)\n"
+                 f"left out: {n_small} {small}, {n_light} < 1e6 kg", fontsize=9)
     return sc
 
 
@@ -77,25 +103,119 @@ def mass_histogram(ax, d, title):
     ax.legend()
 
 
-def render(ax, d, title):
-    """Particles projected on the orbital plane, bigger first so small ones stay visible."""
-    pos, r, frag = d["position"], d["radius"], d["fragment"]
-    escaping = d["escaping"][frag] == 1
-    colours = plt.cm.tab20(frag % 20)
-    colours[escaping] = (0.85, 0.1, 0.1, 1.0)
-    order = np.argsort(-r)
-    ax.scatter(pos[order, 0], pos[order, 1], s=(r[order] / r.max()) ** 2 * 30, c=colours[order],
-               edgecolors="none")
+def principal_frame(x, r, m):
+    """Centre of mass, principal axes and semi-axes (a >= b >= c) of a group of spheres.
+
+    Inertia tensor about the centre of mass, each sphere's own 2/5 m r^2 included:
+        I = sum_i m_i [(|e_i|^2 + 2/5 r_i^2) 1 - e_i e_i^T],  e_i = x_i - centre.
+    Its eigenvalues A <= B <= C (numpy's eigh returns them ascending) belong to the long,
+    intermediate and short axes; the equivalent uniform ellipsoid has
+    a = sqrt(5 (B + C - A) / (2 M)), b = sqrt(5 (A + C - B) / (2 M)), c = sqrt(5 (A + B - C) / (2 M)),
+    the definition of the fragment table's a, b, c."""
+    M = m.sum()
+    centre = (m[:, None] * x).sum(axis=0) / M
+    e = x - centre
+    own = (m * (e * e).sum(axis=1) + 0.4 * m * r ** 2).sum()
+    inertia = own * np.eye(3) - (m[:, None, None] * e[:, :, None] * e[:, None, :]).sum(axis=0)
+    (A, B, C), axes = np.linalg.eigh(inertia)
+    semi = np.sqrt(np.clip(5.0 / (2.0 * M) * np.array([B + C - A, A + C - B, A + B - C]), 0.0, None))
+    return centre, axes, semi
+
+
+def nice_length(x):
+    """The largest 1, 2 or 5 x 10^k not above x (a scale bar length)."""
+    k = 10.0 ** np.floor(np.log10(x))
+    return max(s * k for s in (1, 2, 5) if s * k <= x)
+
+
+def kg(m):
+    """1.2e9 rather than 1.2e+09."""
+    return f"{m:.2g}".replace("e+0", "e").replace("e+", "e")
+
+
+def fragment_view(d, row):
+    """One fragment's spheres on its a-c principal plane.
+
+    Each member sphere is projected orthogonally onto the plane spanned by the long
+    axis a (horizontal) and the short axis c (vertical): u = (x - centre) . e_a,
+    w = (x - centre) . e_c. This is the view along the intermediate axis b, the one that
+    shows both the elongation (a) and the flattening (c), so c/a reads off the panel.
+    A sphere projects onto a disc of its own radius, so the circles are true to scale.
+    Returns u, w, the coordinate along e_b (depth, towards the viewer), the radii and a, c."""
+    members = np.nonzero(d["fragment"] == row)[0]
+    x, r = d["position"][members], d["radius"][members]
+    centre, axes, (a, _, c) = principal_frame(x, r, d["particle_mass"][members])
+    local = (x - centre) @ axes          # columns: coordinates along e_a, e_b, e_c
+    return local[:, 0], local[:, 2], local[:, 1], r, a, c
+
+
+def view_extent(view):
+    """Half-width that holds the spheres and the equivalent ellipse in a 2:1 panel."""
+    u, w, _, r, a, c = view
+    return 1.05 * max(np.abs(u).max() + r.max(), a, 2 * (np.abs(w).max() + r.max()), 2 * c)
+
+
+def fragment_panel(ax, d, row, view, half):
+    """Draws view (fragment_view) in a 2:1 panel of half-width half metres at equal aspect.
+    Spheres are drawn from the far side (most negative b coordinate) to the near side
+    and shaded lighter towards the viewer, so overlapping discs keep some depth."""
+    u, w, depth, r, a, c = view
+    base = ESCAPING if d["escaping"][row] == 1 else BOUND
+    span = np.ptp(depth)
+    near = (depth - depth.min()) / span if span > 0 else np.zeros_like(depth)
+    colours = base + (1.0 - base) * 0.55 * near[:, None]   # lighter = nearer the viewer
+    order = np.argsort(depth)
+    ax.add_collection(PatchCollection([Circle((u[i], w[i]), r[i]) for i in order],
+                                      facecolor=colours[order], edgecolor="k", linewidth=0.25))
+    ax.add_patch(Ellipse((0, 0), 2 * a, 2 * c, fill=False, ls="--", lw=0.6, color="0.3"))
+    # A strip below the fragment holds the scale bar; no ticks, so no labels collide.
+    ax.set_xlim(-half, half)
+    ax.set_ylim(-0.68 * half, 0.5 * half)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (m, from the reference centre of mass; star at -x at periastron)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"{title}: t = {d['end_time'] / 3600:.1f} h (red: escaping)")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    bar = nice_length(0.4 * half)
+    y0 = -0.6 * half
+    ax.plot([-0.95 * half, -0.95 * half + bar], [y0, y0], color="k", lw=1.5)
+    ax.text(-0.95 * half + bar + 0.04 * half, y0, f"{bar:g} m", va="center", fontsize=7)
+    state = "escaping" if d["escaping"][row] == 1 else "bound"
+    ax.set_title(f"#{row}: {len(u)} spheres, {kg(d['mass'][row])} kg, {state}\n"
+                 f"c/a = {d['c_over_a'][row]:.2f}, b/a = {d['b_over_a'][row]:.2f}", fontsize=7.5)
+
+
+def fragments_figure(d, name, largest):
+    """The largest fragments (rows sorted by mass), one panel each, all at one scale so
+    their sizes compare as in the paper's Fig. 1 insets."""
+    rows = np.nonzero(d["is_fragment"])[0]
+    rows = rows[np.argsort(-d["mass"][rows], kind="stable")][:largest]
+    views = [fragment_view(d, row) for row in rows]
+    half = max((view_extent(v) for v in views), default=1.0)
+    # Always four columns (unused panels blank), so the two-line title fits and the panels
+    # keep their size when there are few fragments.
+    ncol, nrow = 4, max(1, -(-len(rows) // 4))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(2.6 * ncol, 1.85 * nrow + 0.9), squeeze=False)
+    for ax in axes.flat:
+        ax.set_axis_off()
+    for ax, row, view in zip(axes.flat, rows, views):
+        ax.set_axis_on()
+        fragment_panel(ax, d, row, view, half)
+    n = int(d["is_fragment"].sum())
+    if len(rows) == 0:
+        axes[0, 0].text(0.5, 0.5, f"no fragment of >= {d['min_spheres']} spheres", ha="center",
+                        transform=axes[0, 0].transAxes)
+    fig.suptitle(f"{name}: the {len(rows)} most massive of {n} fragments (>= {d['min_spheres']} spheres) at "
+                 f"t = {d['end_time'] / 3600:.1f} h, one scale\neach on its a-c principal plane (long axis "
+                 "horizontal), spheres to scale; red escaping, blue bound; dashed: equivalent ellipse",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("files", nargs="+")
     ap.add_argument("-o", "--output", default=None, help="output directory (default: beside each file)")
+    ap.add_argument("--largest", type=int, default=12, help="fragments drawn in <name>_fragments.png")
     args = ap.parse_args()
     loaded = []
     for path in args.files:
@@ -115,9 +235,7 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(out, f"{name}_mass_histogram.png"), dpi=150)
         plt.close(fig)
-        fig, ax = plt.subplots(figsize=(7, 6))
-        render(ax, d, name)
-        fig.tight_layout()
+        fig = fragments_figure(d, name, args.largest)
         fig.savefig(os.path.join(out, f"{name}_fragments.png"), dpi=150)
         plt.close(fig)
         frag = d["is_fragment"]
@@ -128,11 +246,13 @@ def main():
               f"{int(d['escaping'][frag].sum())} escaping")
     if len(loaded) > 1:
         out = args.output or os.path.dirname(os.path.abspath(args.files[0]))
-        fig, axes = plt.subplots(1, len(loaded), figsize=(4 * len(loaded), 4), sharey=True, squeeze=False)
+        fig, axes = plt.subplots(1, len(loaded), figsize=(4 * len(loaded), 4.3), sharey=True, squeeze=False)
         for ax, (name, d) in zip(axes[0], loaded):
             sc = spin_vs_shape(ax, d, name)
+        for ax in axes[0][1:]:
+            ax.set_ylabel("")
         fig.colorbar(sc, ax=list(axes[0]), label="rotation index lambda")
-        fig.savefig(os.path.join(out, "spin_vs_shape_panels.png"), dpi=150)
+        fig.savefig(os.path.join(out, "spin_vs_shape_panels.png"), dpi=150, bbox_inches="tight")
         plt.close(fig)
 
 

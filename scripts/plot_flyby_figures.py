@@ -11,8 +11,9 @@ single spheres and groups below flyby.fragments.min_spheres in grey. The main pa
 keeps an equal aspect by widening the data limits to the panel (matplotlib
 adjustable="datalim"), so a long debris stream is not squashed into a sliver; the row
 below zooms on the `--zoom` largest elongated fragments (lowest c/a among those of at
-least 10 spheres), spheres drawn at their true radius, with their c/a, mass and spin
-period.
+least 10 spheres), each on its own a-c principal plane (long axis horizontal, as in
+plot_dem.py's <name>_fragments.png), spheres drawn at their true radius at one scale
+with a scale bar, with their c/a, mass and spin period.
 
 fig2_spin_vs_shape.png (paper Fig. 2): effective spin period against c/a for the
 fragments of >= 1e6 kg under the recorded fragment rule, coloured by rotation index
@@ -25,14 +26,11 @@ import argparse
 import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_dem  # noqa: E402
@@ -97,22 +95,18 @@ def figure1(d, label, path, dpi, zoom):
                  fontsize=9)
     ax.set_xlabel("along the stream (km, orbital plane, from the centre of mass)")
     ax.set_ylabel("across (km)")
-    for k, row in enumerate(rows):
+    # The zooms use plot_dem's view: each fragment on its own a-c principal plane (long
+    # axis horizontal, short axis vertical, seen along the intermediate axis), one scale
+    # for all, so the c/a in the title is the shape on the panel. The orbital-plane
+    # projection of the main panel would show an edge-on or tilted fragment as rounder.
+    views = [plot_dem.fragment_view(d, row) for row in rows]
+    half = max((plot_dem.view_extent(v) for v in views), default=1.0)
+    for k, (row, view) in enumerate(zip(rows, views)):
         sub = fig.add_subplot(grid[1, k])
-        members = np.nonzero(d["fragment"] == row)[0]
-        patches = [Circle((pos[i, 0], pos[i, 1]), r[i]) for i in members]
-        sub.add_collection(PatchCollection(patches, facecolor=colours[members], edgecolor="k", linewidth=0.2))
-        lo = (pos[members, :2] - r[members, None]).min(axis=0)
-        hi = (pos[members, :2] + r[members, None]).max(axis=0)
-        centre, half = 0.5 * (lo + hi), 0.55 * (hi - lo).max()
-        sub.set_xlim(centre[0] - half, centre[0] + half)
-        sub.set_ylim(centre[1] - half, centre[1] + half)
-        sub.set_aspect("equal")
-        sub.set_xticks([])
-        sub.set_yticks([])
+        plot_dem.fragment_panel(sub, d, row, view, half)
         period = d["effective_spin_period"][row] / 3600
         sub.set_title(f"#{row}: {d['count'][row]} spheres, c/a {d['c_over_a'][row]:.2f}\n"
-                      f"{d['mass'][row]:.2g} kg, T {period:.1f} h", fontsize=8)
+                      f"{plot_dem.kg(d['mass'][row])} kg, T {period:.1f} h", fontsize=8)
         ax.annotate(f"#{row}", (com[row, 0] / 1e3, com[row, 1] / 1e3),
                     fontsize=7, xytext=(3, 3), textcoords="offset points")
     fig.tight_layout()
@@ -149,8 +143,6 @@ def main():
     loaded = []
     for label, path in zip(labels, args.files):
         d = plot_dem.load(path)
-        with h5py.File(path, "r") as f:
-            d["particle_mass"] = f["particles/mass"][()]
         if "centre_of_mass" not in d:
             raise SystemExit(f"{path}: no fragments/centre_of_mass")
         loaded.append((label, d))
