@@ -8,10 +8,10 @@ namespace tidalfrag::thermal {
 void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
   const std::string g = d.group + "/";
   out.write(g + "time", r.time, "s", "output times since periastron");
-  out.set_attribute(d.group, "fragment_index", static_cast<std::int64_t>(d.fragment_index));
-  out.set_attribute(d.group, "start_time", d.start_time);
-  out.set_attribute(d.group, "end_time", d.end_time);
-  out.set_attribute(d.group, "initial_temperature", d.initial_temperature);
+  out.set_attribute(d.group, "fragment_index", static_cast<std::int64_t>(d.fragment_index), "1");
+  out.set_attribute(d.group, "start_time", d.start_time, "s");
+  out.set_attribute(d.group, "end_time", d.end_time, "s");
+  out.set_attribute(d.group, "initial_temperature", d.initial_temperature, "K");
   std::vector<std::string> names;
   std::vector<double> temps;
   for (const auto& s : d.species) names.push_back(s.name), temps.push_back(s.temperature);
@@ -19,7 +19,8 @@ void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r)
   out.write(g + "species_temperature", temps, "K", "sublimation (melting) temperature");
   out.write(g + "deepest_front_depth", r.deepest_front_depth, "m",
             "deepest depth ever at or above the species temperature; ice below survives");
-  out.write_scalar(g + "peak_surface_temperature", r.peak_surface_temperature, "K");
+  out.write_scalar(g + "peak_surface_temperature", r.peak_surface_temperature, "K",
+      "highest surface temperature of the run");
   out.write_scalar(g + "peak_surface_time", r.peak_surface_time, "s", "since periastron");
   out.write(g + "surface_temperature", r.surface_temperature, "K", "T at z = 0");
   out.write(g + "depths", d.depths, "m", "depths of the temperature columns");
@@ -61,13 +62,18 @@ void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r)
   out.write_scalar(g + "energy/stored_heat_change", r.stored_heat_change, "J/m^2",
                    "change in column heat content; equals net_surface_energy");
   const auto& st = r.statistics;
-  out.write(g + "solver/steps", std::vector<std::int64_t>{st.steps});
-  out.write(g + "solver/rhs_evaluations", std::vector<std::int64_t>{st.rhs_evaluations});
-  out.write(g + "solver/jacobian_evaluations", std::vector<std::int64_t>{st.jacobian_evaluations});
-  out.write(g + "solver/root_evaluations", std::vector<std::int64_t>{st.root_evaluations});
-  out.write(g + "solver/error_test_failures", std::vector<std::int64_t>{st.error_test_failures});
+  out.write(g + "solver/steps", std::vector<std::int64_t>{st.steps}, "1", "CVODE steps");
+  out.write(g + "solver/rhs_evaluations", std::vector<std::int64_t>{st.rhs_evaluations}, "1",
+      "CVODE right-hand-side evaluations");
+  out.write(g + "solver/jacobian_evaluations", std::vector<std::int64_t>{st.jacobian_evaluations}, "1",
+      "CVODE Jacobian evaluations");
+  out.write(g + "solver/root_evaluations", std::vector<std::int64_t>{st.root_evaluations}, "1",
+      "CVODE root-function evaluations (front crossings)");
+  out.write(g + "solver/error_test_failures", std::vector<std::int64_t>{st.error_test_failures}, "1",
+      "CVODE local error test failures");
   out.write_scalar(g + "solver/wall_time", st.wall_time, "s", "time inside CVODE");
-  out.write(g + "solver/cells", std::vector<std::int64_t>{static_cast<std::int64_t>(d.grid->size())});
+  out.write(g + "solver/cells", std::vector<std::int64_t>{static_cast<std::int64_t>(d.grid->size())}, "1",
+      "cells of the depth grid");
 }
 
 std::string summarize_thermal_artifact(const ArtifactReader& in) {

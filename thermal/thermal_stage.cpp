@@ -114,17 +114,17 @@ class ThermalStage final : public Stage {
                 std::to_string(results[j].peak_surface_temperature) + " K, " +
                 std::to_string(results[j].statistics.steps) + " steps");
     }
-    out.set_attribute("/", "albedo", s.material.albedo);
-    out.set_attribute("/", "emissivity", s.material.emissivity);
-    out.set_attribute("/", "conductivity", s.material.conductivity);
-    out.set_attribute("/", "density", s.material.density);
-    out.set_attribute("/", "heat_capacity", s.material.heat_capacity);
-    out.set_attribute("/", "illumination", s.column.illumination.factor);
+    out.set_attribute("/", "albedo", s.material.albedo, "1");
+    out.set_attribute("/", "emissivity", s.material.emissivity, "1");
+    out.set_attribute("/", "conductivity", s.material.conductivity, "W/(m K)");
+    out.set_attribute("/", "density", s.material.density, "kg/m^3");
+    out.set_attribute("/", "heat_capacity", s.material.heat_capacity, "J/(kg K)");
+    out.set_attribute("/", "illumination", s.column.illumination.factor, "1");
     // Time-mean mu of the column: mu0, or mu0/pi for the spinning equatorial element
     // (mean of max(0, cos)); the outgassing check matches its inventory area to it.
     const Illumination& il = s.column.illumination;
-    out.set_attribute("/", "mean_illumination", il.spinning() ? il.factor / constants::pi : il.factor);
-    out.set_attribute("/", "column_depth", s.grid.depth());
+    out.set_attribute("/", "mean_illumination", il.spinning() ? il.factor / constants::pi : il.factor, "1");
+    out.set_attribute("/", "column_depth", s.grid.depth(), "m");
   }
 
  private:
