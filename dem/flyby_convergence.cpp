@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/number_format.hpp"
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
@@ -61,9 +62,9 @@ ConvergenceOptions read_convergence_options(ConfigNode node) {
   o.check_interval = node.quantity("check_interval", dim::time, o.check_interval, Range::positive());
   o.after = node.quantity("after", dim::time, o.after);
   o.ca_tolerance = node.quantity("c_over_a_tolerance", dim::dimensionless, o.ca_tolerance, Range::closed(0.0, 1.0));
-  if (!(o.max_time > o.after)) node.fail("max_time", "must be later than 'after' (" + std::to_string(o.after) + " s)");
+  if (!(o.max_time > o.after)) node.fail("max_time", "must be later than 'after' (" + readable_number(o.after) + " s)");
   if (o.check_interval > o.window)
-    node.fail("check_interval", "must not exceed the window (" + std::to_string(o.window) + " s)");
+    node.fail("check_interval", "must not exceed the window (" + readable_number(o.window) + " s)");
   return o;
 }
 
@@ -72,9 +73,9 @@ bool ConvergenceTracker::check(double t, const FragmentSignature& s) {
   if (t < options_.after) return false;
   if (!has_last_ || !s.same_as(last_, options_.ca_tolerance)) {
     if (has_last_)
-      log::debug("flyby convergence: t = " + std::to_string(t) + " s: " + s.difference(last_, options_.ca_tolerance) +
+      log::debug("flyby convergence: t = " + readable_number(t) + " s: " + s.difference(last_, options_.ca_tolerance) +
                  " changed (" + std::to_string(last_.count) + " -> " + std::to_string(s.count) + " fragments, median c/a " +
-                 std::to_string(last_.median_c_over_a) + " -> " + std::to_string(s.median_c_over_a) + ")");
+                 readable_number(last_.median_c_over_a) + " -> " + readable_number(s.median_c_over_a) + ")");
     last_ = s;
     has_last_ = true;
     last_change_ = t;

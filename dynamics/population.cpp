@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/number_format.hpp"
 #include "dynamics/gsl_handles.hpp"
 
 namespace tidalfrag::dynamics {
@@ -74,7 +75,7 @@ PopulationResult run_population(const DriftSettings& s, unsigned long seed, int 
 #pragma omp critical(tidalfrag_population_error)
       if (first_error.empty())
         first_error = "population ISO " + std::to_string(i) + " (c = " +
-                      std::to_string(r.semi_minor_axis[i]) + " m): " + e.what();
+                      readable_number(r.semi_minor_axis[i]) + " m): " + e.what();
     }
   }
   if (!first_error.empty()) throw std::runtime_error(first_error);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/number_format.hpp"
 #include "core/constants.hpp"
 #include "core/log.hpp"
 #include "lightcurve/comparison.hpp"
@@ -107,7 +108,7 @@ LightcurveSettings read_settings(ConfigNode l) {
   cmp.grid.max_frequency = 2.0 / pmin;
   const double dt = s.duration / static_cast<double>(s.samples - 1);
   if (cmp.grid.max_frequency >= 0.5 / dt)
-    p.fail("min_period", "is below the sampling limit 4 dt = " + std::to_string(4 * dt / 3600.0) +
+    p.fail("min_period", "is below the sampling limit 4 dt = " + readable_number(4 * dt / 3600.0) +
                              " h (raise geometry.samples or min_period)");
 
   ConfigNode f = l.child("fragments");

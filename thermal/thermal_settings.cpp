@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/number_format.hpp"
 #include "core/constants.hpp"
 
 namespace tidalfrag::thermal {
@@ -35,7 +36,7 @@ PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool format
   out.start_time = p.quantity("start_time", dim::time);
   out.end_time = p.quantity("end_time", dim::time);
   if (!(out.end_time > out.start_time))
-    p.fail("end_time", "must be later than start_time (" + std::to_string(out.start_time) + " s)");
+    p.fail("end_time", "must be later than start_time (" + readable_number(out.start_time) + " s)");
   out.initial_temperature =
       p.quantity("initial_temperature", dim::temperature, 10.0, Range::positive());
   if (formation) {
@@ -138,8 +139,8 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
                                       Range::nonnegative());
   for (double z : s.output.depths)
     if (z > s.grid.depth())
-      out.fail("depths", "depth " + std::to_string(z) + " m is below the column bottom L = " +
-                             std::to_string(s.grid.depth()) + " m; deepen thermal.grid.depth");
+      out.fail("depths", "depth " + readable_number(z) + " m is below the column bottom L = " +
+                             readable_number(s.grid.depth()) + " m; deepen thermal.grid.depth");
   s.output.samples = out.integer("samples", 2000, 2, 10'000'000);
   s.output.spacing = out.string("spacing", std::string("asinh"), {"asinh", "linear"});
   s.output.time_scale = out.quantity("time_scale", dim::time, constants::day, Range::positive());

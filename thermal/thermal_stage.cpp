@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/number_format.hpp"
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
@@ -111,7 +112,7 @@ class ThermalStage final : public Stage {
       if (d.passage) d.observation_span = *jobs[j].observation_span;
       write_run(out, d, results[j]);
       log::info("thermal " + d.group + ": peak surface " +
-                std::to_string(results[j].peak_surface_temperature) + " K, " +
+                readable_number(results[j].peak_surface_temperature) + " K, " +
                 std::to_string(results[j].statistics.steps) + " steps");
     }
     out.set_attribute("/", "albedo", s.material.albedo, "1");
