@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/artifact.hpp"
 #include "dem/particles.hpp"
 
 namespace tidalfrag::dem {
@@ -14,6 +15,10 @@ struct StoredAggregate {
   double bulk_density = 0.0;  // kg/m^3
   std::string hash;           // artifact_hash attribute (cache provenance), may be empty
 };
+
+// The particle datasets of dem.h5 and its snapshots, laid out as in aggregate.h5 but in
+// the flyby's frame: `group`/position, velocity, spin (N x 3), radius and mass (N).
+void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p);
 
 // Throws ArtifactError naming the file for a wrong schema or inconsistent datasets.
 StoredAggregate read_aggregate(const std::filesystem::path& path);

@@ -1,5 +1,10 @@
 #include "dem/flyby_record.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "dem/fragments.hpp"
+
 namespace tidalfrag::dem {
 
 const std::vector<DiagnosticSeries>& diagnostic_series() {
@@ -103,6 +108,39 @@ std::map<std::string, double> read_start_values(const ArtifactReader& r) {
   for (const auto& q : start_quantities())
     if (r.has_attribute("/", q.name)) values[q.name] = r.attribute_double("/", q.name);
   return values;
+}
+
+void write_start_record(ArtifactWriter& w, const RunRecord& rec) {
+  write_start_values(w, rec.start);
+  if (!rec.relax_stop_reason.empty()) w.set_attribute("/", "relax_stop_reason", rec.relax_stop_reason);
+}
+
+void write_convergence_state(ArtifactWriter& w, const RunRecord& rec) {
+  if (!rec.convergence.empty())
+    w.write("convergence_state", rec.convergence, "1",
+        "ConvergenceTracker state (resumes end_time: converged)");
+}
+
+void read_start_record(const ArtifactReader& r, RunRecord& rec) {
+  rec.start = read_start_values(r);
+  if (r.has_attribute("/", "relax_stop_reason")) rec.relax_stop_reason = r.attribute("/", "relax_stop_reason");
+}
+
+void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
+                        RunRecord& rec) {
+  const Diagnostics d = sim.diagnostics();
+  const auto labels = touching_groups(sim.particles(), link_fraction);
+  const auto groups = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
+  append_sample(DiagnosticSample{d, orbit.distance_at(sim.time()), static_cast<double>(groups)}, rec.series);
+}
+
+void sample_exposure(const ParticleArrays& p, const std::vector<std::int64_t>& labels, double t,
+                     std::vector<double>& exposure) {
+  const std::size_t n_groups =
+      labels.empty() ? 0 : static_cast<std::size_t>(*std::max_element(labels.begin(), labels.end()) + 1);
+  const std::vector<char> surface = surface_particles(p, labels, n_groups);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (surface[i] && std::isnan(exposure[i])) exposure[i] = t;
 }
 
 }  // namespace tidalfrag::dem

@@ -1,13 +1,15 @@
 #pragma once
 // What the flyby records while it runs, each quantity named once with its unit and
 // description (docs/artifacts.md, dem.h5 `diagnostics/*` and the `start_*`/`relax_*`
-// root attributes): the diagnostics time series and the settled start. The same
-// tables write dem.h5, write the checkpoint state and read it back.
+// root attributes): the diagnostics time series, the settled start and the surface
+// exposure times, gathered in a RunRecord. The same tables write dem.h5, write the
+// checkpoint state and read it back.
 #include <map>
 #include <string>
 #include <vector>
 
 #include "core/artifact.hpp"
+#include "core/kepler.hpp"
 #include "dem/relax.hpp"
 #include "dem/simulation.hpp"
 
@@ -49,5 +51,30 @@ SeriesColumns read_series(const ArtifactReader& r, const std::string& group);
 std::map<std::string, double> start_values(const StartReport& report);
 void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values);
 std::map<std::string, double> read_start_values(const ArtifactReader& r);
+
+// Everything the flyby accumulates besides the simulation itself; kept in the
+// checkpoint state (dem/flyby_checkpoint.hpp) so that a resume is exact.
+struct RunRecord {
+  std::vector<double> exposure;  // per particle: first time on a surface (NaN: not yet)
+  double next_exposure = 0.0;    // s since periastron of the next exposure sample
+  double next_diagnostic = 0.0;  // s since periastron of the next diagnostics sample
+  SeriesColumns series;          // diagnostics time series
+  std::map<std::string, double> start;  // the settled start (start_values), kept for dem.h5
+  std::string relax_stop_reason;        // "levelled", "cap", or empty without a relax
+  std::vector<double> convergence;      // ConvergenceTracker::state() (end_time: converged)
+};
+
+// The settled start and the convergence state as root attributes / a dataset.
+void write_start_record(ArtifactWriter& w, const RunRecord& rec);
+void read_start_record(const ArtifactReader& r, RunRecord& rec);
+void write_convergence_state(ArtifactWriter& w, const RunRecord& rec);
+
+// Appends one diagnostics sample of `sim` (touching groups at `link_fraction`).
+void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction, RunRecord& rec);
+
+// Marks the particles on a surface of their touching group (`labels`) that have no
+// exposure time yet with time t.
+void sample_exposure(const ParticleArrays& p, const std::vector<std::int64_t>& labels, double t,
+                     std::vector<double>& exposure);
 
 }  // namespace tidalfrag::dem

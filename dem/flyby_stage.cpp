@@ -22,8 +22,10 @@
 #include "core/safe_file.hpp"
 #include "core/version.hpp"
 #include "dem/aggregate_io.hpp"
+#include "dem/flyby_checkpoint.hpp"
 #include "dem/flyby_convergence.hpp"
 #include "dem/flyby_record.hpp"
+#include "dem/flyby_snapshots.hpp"
 #include "dem/fragments.hpp"
 #include "dem/initial_spin.hpp"
 #include "dem/material.hpp"
@@ -208,205 +210,6 @@ class SignalGuard {
   Handler previous_term_ = SIG_DFL;
 };
 
-// --- particle I/O --------------------------------------------------------------------
-
-Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
-               const std::vector<double>& c) {
-  return stack_columns(a, b, c);
-}
-
-void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p) {
-  w.write_matrix(group + "/position", columns(p.x, p.y, p.z), "m",
-                 "position relative to the reference centre of mass (N x 3)");
-  w.write_matrix(group + "/velocity", columns(p.vx, p.vy, p.vz), "m/s",
-                 "velocity relative to the reference orbit (N x 3)");
-  w.write_matrix(group + "/spin", columns(p.wx, p.wy, p.wz), "rad/s", "angular velocity (N x 3)");
-  w.write(group + "/radius", p.radius, "m", "sphere radius");
-  w.write(group + "/mass", p.mass, "kg", "sphere mass");
-}
-
-// --- run-time records (kept in the checkpoint state so a resume is exact) -----------
-
-struct RunRecord {
-  std::vector<double> exposure;  // per particle: first time on a surface (NaN: not yet)
-  double next_exposure = 0.0;
-  double next_diagnostic = 0.0;
-  SeriesColumns series;                 // diagnostics time series (dem/flyby_record.hpp)
-  std::map<std::string, double> start;  // the settled start (start_values), kept for dem.h5
-  std::string relax_stop_reason;        // "levelled", "cap", or empty without a relax
-  std::vector<double> convergence;      // ConvergenceTracker::state() (end_time: converged)
-};
-
-void write_start_record(ArtifactWriter& w, const RunRecord& rec) {
-  write_start_values(w, rec.start);
-  if (!rec.relax_stop_reason.empty()) w.set_attribute("/", "relax_stop_reason", rec.relax_stop_reason);
-}
-
-void write_convergence_state(ArtifactWriter& w, const RunRecord& rec) {
-  if (!rec.convergence.empty())
-    w.write("convergence_state", rec.convergence, "1",
-        "ConvergenceTracker state (resumes end_time: converged)");
-}
-
-void read_start_record(const ArtifactReader& r, RunRecord& rec) {
-  rec.start = read_start_values(r);
-  if (r.has_attribute("/", "relax_stop_reason")) rec.relax_stop_reason = r.attribute("/", "relax_stop_reason");
-}
-
-void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
-                        RunRecord& rec) {
-  const Diagnostics d = sim.diagnostics();
-  const auto labels = touching_groups(sim.particles(), link_fraction);
-  const auto groups = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
-  append_sample(DiagnosticSample{d, orbit.distance_at(sim.time()), static_cast<double>(groups)}, rec.series);
-}
-
-void sample_exposure(const ParticleArrays& p, const std::vector<std::int64_t>& labels, double t,
-                     std::vector<double>& exposure) {
-  const std::size_t n_groups =
-      labels.empty() ? 0 : static_cast<std::size_t>(*std::max_element(labels.begin(), labels.end()) + 1);
-  const std::vector<char> surface = surface_particles(p, labels, n_groups);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (surface[i] && std::isnan(exposure[i])) exposure[i] = t;
-}
-
-// --- checkpoints ---------------------------------------------------------------------
-
-struct CheckpointFiles {
-  fs::path simulation, state;
-};
-
-CheckpointFiles checkpoint_files(const fs::path& output_dir) {
-  return {output_dir / "flyby_checkpoint" / "simulation.h5",
-          output_dir / "flyby_checkpoint" / "state.h5"};
-}
-
-constexpr const char* kStateSchema = "tidalfrag.flyby_checkpoint_state";
-
-void remove_checkpoint_files(const CheckpointFiles& files) {
-  const fs::path dir = files.simulation.parent_path();
-  std::error_code ec;
-  if (fs::is_symlink(dir, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) return;
-  for (const auto& f : {files.simulation, files.state}) ::unlink(f.c_str());
-  ::rmdir(dir.c_str());  // fails, harmlessly, when anything else is in it
-}
-
-void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key,
-                      const CheckpointFiles& files) {
-  const fs::path dir = files.simulation.parent_path();
-  create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
-  sim.write_checkpoint(files.simulation);
-  Provenance prov;
-  prov.schema_name = kStateSchema;
-  ArtifactWriter w(files.state, prov);
-  w.set_attribute("/", "run_key", key);
-  w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
-  w.set_attribute("/", "time", sim.time(), "s");
-  w.set_attribute("/", "next_exposure", rec.next_exposure, "s");
-  w.set_attribute("/", "next_diagnostic", rec.next_diagnostic, "s");
-  w.write("exposure", rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
-  write_series(w, "series", rec.series);
-  write_start_record(w, rec);
-  write_convergence_state(w, rec);
-  w.commit();
-}
-
-// The saved record if the checkpoint belongs to this very run (same scene section,
-// orbit, star and aggregate), otherwise nothing (and the reason is logged).
-std::optional<RunRecord> read_checkpoint_state(const CheckpointFiles& files, const std::string& key,
-                                               std::uint64_t* steps) {
-  if (!fs::exists(files.simulation) || !fs::exists(files.state)) return std::nullopt;
-  try {
-    ArtifactReader r(files.state, kStateSchema, 1);
-    if (r.attribute("/", "run_key") != key) {
-      log::warn("flyby: ignoring checkpoint " + files.simulation.string() +
-                ": it was written for a different scene or aggregate");
-      return std::nullopt;
-    }
-    RunRecord rec;
-    *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
-    rec.next_exposure = r.attribute_double("/", "next_exposure");
-    rec.next_diagnostic = r.attribute_double("/", "next_diagnostic");
-    rec.exposure = r.read_doubles("exposure");
-    rec.series = read_series(r, "series");
-    read_start_record(r, rec);
-    if (r.has("convergence_state")) rec.convergence = r.read_doubles("convergence_state");
-    return rec;
-  } catch (const std::exception& e) {
-    log::warn("flyby: ignoring unreadable checkpoint state " + files.state.string() + ": " + e.what());
-    return std::nullopt;
-  }
-}
-
-// --- snapshots and the XDMF sidecar ----------------------------------------------------
-
-struct SnapshotEntry {
-  double time;
-  std::string file;  // relative to the output directory
-  std::size_t count;
-};
-
-void write_snapshot(const fs::path& path, const ParticleArrays& p,
-                    const std::vector<std::int64_t>& labels, double t) {
-  create_directories_no_symlinks(path.parent_path().parent_path(), path.parent_path().filename());
-  Provenance prov;
-  prov.schema_name = "tidalfrag.dem_snapshot";
-  ArtifactWriter w(path, prov);
-  write_particles(w, "particles", p);
-  w.write("particles/fragment", labels, "1", "touching group (friends-of-friends, no merging)");
-  w.set_attribute("/", "time", t, "s");
-  w.commit();
-}
-
-// Temporal collection of point clouds that ParaView's XDMF reader opens.
-void write_xdmf(const fs::path& path, const std::vector<SnapshotEntry>& entries) {
-  std::ostringstream x;
-  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-       "<Xdmf Version=\"3.0\">\n <Domain>\n"
-       "  <Grid Name=\"flyby\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto& e : entries) {
-    const std::string n = std::to_string(e.count);
-    auto item = [&](const std::string& dims, const std::string& type, const std::string& dataset) {
-      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
-             "\" Precision=\"8\" Format=\"HDF\">" + e.file + ":" + dataset + "</DataItem>";
-    };
-    x << "   <Grid Name=\"t=" << fmt(e.time, 8) << " s\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << fmt(e.time, 12) << "\"/>\n"
-      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-      << "    <Geometry GeometryType=\"XYZ\">" << item(n + " 3", "Float", "/particles/position")
-      << "</Geometry>\n"
-      << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">"
-      << item(n, "Float", "/particles/radius") << "</Attribute>\n"
-      << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
-      << item(n + " 3", "Float", "/particles/velocity") << "</Attribute>\n"
-      << "    <Attribute Name=\"fragment\" AttributeType=\"Scalar\" Center=\"Node\">"
-      << item(n, "Int", "/particles/fragment") << "</Attribute>\n"
-      << "   </Grid>\n";
-  }
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  replace_file_atomically(path, x.str());  // unpredictable exclusive temporary, never through a link
-}
-
-// The time a snapshot was taken (its `time` attribute: the step that reached the
-// nominal time), for the XDMF after a resume; `nominal` if it cannot be read.
-double snapshot_time(const fs::path& path, double nominal) {
-  try {
-    ArtifactReader r(path, "tidalfrag.dem_snapshot", 1);
-    return r.attribute_double("/", "time");
-  } catch (const std::exception&) {
-    return nominal;
-  }
-}
-
-std::string snapshot_name(std::size_t index) {
-  std::ostringstream s;
-  s << "dem_snapshots/snapshot_";
-  s.width(4);
-  s.fill('0');
-  s << index << ".h5";
-  return s.str();
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return kNaN;
   const std::size_t mid = v.size() / 2;
@@ -526,6 +329,146 @@ class FlybyStage final : public Stage {
   std::optional<FlybyConfig> config_;
 };
 
+// The key a checkpoint must carry to be resumed by this run: the code (never another
+// build's state), the resolved flyby section, the star, the orbit and the aggregate.
+std::string checkpoint_key(const FlybyConfig& cfg, const StoredAggregate& agg, double body_mass) {
+  std::ostringstream key_text;
+  key_text.precision(17);
+  key_text << "code " << kSoftwareVersion << "+" << kGitCommit << "|";
+  key_text << cfg.resolved << "|star " << cfg.star.mass << "|orbit " << cfg.orbit.periastron_distance << " "
+           << cfg.orbit.eccentricity << "|aggregate " << agg.hash << " " << agg.particles.size() << " "
+           << body_mass;
+  return content_hash(key_text.str());
+}
+
+// The simulation at the flyby's start, with the external fields attached: resumed from
+// this run's checkpoint, or built from the aggregate (settled at the flyby's k_N with
+// `relax`, dem/relax.hpp; then spun up with `initial_spin`).
+struct FlybyStart {
+  std::optional<Simulation> sim;
+  RunRecord rec;
+  bool resumed = false;
+};
+
+FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const SimulationOptions& options,
+                           const std::vector<std::shared_ptr<const ExternalField>>& fields,
+                           const CheckpointFiles& files, const std::string& key, double start) {
+  FlybyStart s;
+  const std::size_t n = agg.particles.size();
+  if (cfg.resume) {
+    std::uint64_t saved_steps = 0;
+    if (auto saved = read_checkpoint_state(files, key, &saved_steps)) {
+      Simulation restored = Simulation::read_checkpoint(files.simulation, cfg.material, options, fields);
+      if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
+        s.sim.emplace(std::move(restored));
+        s.rec = std::move(*saved);
+        s.resumed = true;
+        log::info("flyby: resuming from " + files.simulation.string() + " at t = " +
+                  fmt(s.sim->time() / constants::hour, 4) + " h (step " + std::to_string(s.sim->step_count()) +
+                  ")");
+        return s;
+      }
+      log::warn("flyby: checkpoint and its state disagree; starting afresh");
+    }
+  }
+  if (cfg.relax) {
+    // The aggregate was settled with a softer spring; no tide yet. The flyby starts
+    // from the settled pile with its contact histories.
+    const SettledStart settled = settle_for_flyby(std::move(agg.particles), cfg.material, options, cfg.relax_criterion);
+    const StartReport& r = settled.report;
+    s.rec.start = start_values(r);
+    s.rec.relax_stop_reason = r.stop_reason;
+    log::info("flyby: settled the pile at k_N = " + fmt(settled.k_N) + " N/m for " + fmt(r.duration) + " s (" +
+              fmt(r.contact_times, 4) + " contact times, " + std::to_string(r.steps) + " steps, " + r.stop_reason +
+              "): coordination " + fmt(r.stored_coordination) + " -> " + fmt(r.coordination) + ", max overlap " +
+              fmt(100 * r.max_overlap) + "%, K/|U| " + fmt(r.kinetic_to_potential) + ", radius change " +
+              fmt(r.radius_change) + ", " + std::to_string(r.histories) + " contact histories kept");
+    s.sim.emplace(simulation_from_start(settled, cfg.material, options, fields));
+  } else {
+    s.sim.emplace(agg.particles, cfg.material, options);
+    for (const auto& f : fields) s.sim->add_external_field(f);
+  }
+  if (cfg.initial_spin) {
+    // After the settle, so the pile starts rigidly rotating with its contacts intact.
+    s.sim->edit_particles([&](ParticleArrays& p) { set_rigid_rotation(p, *cfg.initial_spin); });
+    const auto& w = *cfg.initial_spin;
+    log::info("flyby: initial rigid spin (" + fmt(w[0]) + ", " + fmt(w[1]) + ", " + fmt(w[2]) + ") rad/s, period " +
+              fmt(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / constants::hour, 4) +
+              " h");
+  }
+  s.rec.exposure.assign(n, kNaN);
+  s.rec.next_exposure = start;
+  s.rec.next_diagnostic = start;
+  return s;
+}
+
+// Each fragment's exposure time: the median over its surface particles of the first
+// exposure sample that found each on a surface.
+void assign_exposure_times(FragmentCatalogue& cat, const ParticleArrays& p, const std::vector<double>& exposure) {
+  const std::vector<char> surface = surface_particles(p, cat.particle_fragment, cat.fragments.size());
+  std::vector<std::vector<double>> times(cat.fragments.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (surface[i]) times[static_cast<std::size_t>(cat.particle_fragment[i])].push_back(exposure[i]);
+  for (std::size_t k = 0; k < cat.fragments.size(); ++k) cat.fragments[k].exposure_time = median(times[k]);
+}
+
+// How the run went, for dem.h5's root attributes.
+struct FlybyOutcome {
+  double start = 0.0;         // s since periastron
+  double end = 0.0;           // s since periastron, as reached
+  std::string stop_reason;    // end_time, converged or cap
+  const ConvergenceTracker* convergence = nullptr;  // with end_time: converged
+  bool resumed = false;
+  double wall_time = 0.0;     // s
+};
+
+// dem.h5 (docs/artifacts.md).
+void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simulation& sim,
+                        const FragmentCatalogue& cat, const RunRecord& rec, const OrbitalFrame& frame,
+                        const StoredAggregate& agg, double body_mass, const FlybyOutcome& o) {
+  write_particles(out, "particles", sim.particles());
+  out.write("particles/fragment", cat.particle_fragment, "1", "fragment id (row of fragments/), 0 = the largest");
+  out.write("particles/exposure_time", rec.exposure, "s",
+            "time since periastron at which the particle was first on a surface");
+  write_fragment_table(out, cat.fragments);
+  out.write("fragments/parent_surface", parent_surface_flags(cat.fragments, o.start), "1",
+            "1: the fragment's surface was already on the parent's surface at the flyby start "
+            "(exposed since before the encounter; thermal exposure 'fragment' starts it at "
+            "formation.start_time), 0: freshly exposed at exposure_time");
+  write_series(out, "diagnostics", rec.series);
+  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  out.set_attribute("/", "end_time", o.end, "s");
+  out.set_attribute("/", "stop_reason", o.stop_reason);
+  if (o.convergence) {
+    out.set_attribute("/", "convergence_last_change", o.convergence->last_change(), "s");
+    out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
+    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
+    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(o.convergence->checks()), "1");
+  }
+  out.set_attribute("/", "start_time", o.start, "s");
+  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter, "m^3/s^2");
+  out.set_attribute("/", "body_mass", body_mass, "kg");
+  out.set_attribute("/", "body_radius", agg.body_radius, "m");
+  out.set_attribute("/", "bulk_density", agg.bulk_density, "kg/m^3");
+  out.set_attribute("/", "time_step", sim.time_step(), "s");
+  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
+  out.set_attribute("/", "k_N", sim.material().k_N, "N/m");
+  out.set_attribute("/", "impact_speed", sim.material().impact_speed, "m/s");
+  write_start_record(out, rec);
+  if (cfg.initial_spin)
+    out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
+              "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
+  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
+  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
+  out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
+  out.set_attribute("/", "wall_time", o.wall_time, "s");
+}
+
 void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   if (!config_) throw std::logic_error("flyby: run() called before configure()");
   const FlybyConfig& cfg = *config_;
@@ -543,7 +486,6 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   if (!(start < cfg.end_time))
     throw std::runtime_error("flyby: start time " + fmt(start) + " s is not before end_time " +
                              fmt(cfg.end_time) + " s (times are seconds since periastron)");
-
   if (!cfg.snapshot_times.empty() && cfg.snapshot_times.front() < start)
     throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0, "flyby.snapshots.times",
                       "snapshot time " + fmt(cfg.snapshot_times.front()) + " s is before the flyby starts (t = " +
@@ -552,122 +494,43 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   SimulationOptions options = cfg.integration;
   options.threads = context.threads;
   options.start_time = start;
-  MaterialParameters material = cfg.material;
 
-  std::ostringstream key_text;
-  key_text.precision(17);
-  key_text << "code " << kSoftwareVersion << "+" << kGitCommit << "|";  // never resume another build's state
-  key_text << cfg.resolved << "|star " << star_mass << "|orbit " << cfg.orbit.periastron_distance
-           << " " << cfg.orbit.eccentricity << "|aggregate " << agg.hash << " " << n << " "
-           << body_mass;
-  const std::string run_key = content_hash(key_text.str());
+  const std::string run_key = checkpoint_key(cfg, agg, body_mass);
   const CheckpointFiles files = checkpoint_files(context.output_dir);
-
   std::vector<std::shared_ptr<const ExternalField>> fields;
   if (contains(cfg.effects, "stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
-
-  // Resume from the last checkpoint of this run, if any.
-  std::optional<Simulation> sim;
-  RunRecord rec;
-  bool resumed = false;
-  if (cfg.resume) {
-    std::uint64_t saved_steps = 0;
-    if (auto saved = read_checkpoint_state(files, run_key, &saved_steps)) {
-      Simulation restored = Simulation::read_checkpoint(files.simulation, material, options, fields);
-      if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
-        sim.emplace(std::move(restored));
-        rec = std::move(*saved);
-        resumed = true;
-        log::info("flyby: resuming from " + files.simulation.string() + " at t = " +
-                  fmt(sim->time() / constants::hour, 4) + " h (step " +
-                  std::to_string(sim->step_count()) + ")");
-      } else {
-        log::warn("flyby: checkpoint and its state disagree; starting afresh");
-      }
-    }
-  }
-  bool fields_attached = resumed;
-  if (!sim) {
-    if (cfg.relax) {
-      // The aggregate was settled with a softer spring (dem/relax.hpp); no tide yet.
-      // The flyby starts from the settled pile with its contact histories.
-      const SettledStart settled =
-          settle_for_flyby(std::move(agg.particles), material, options, cfg.relax_criterion);
-      const StartReport& s = settled.report;
-      rec.start = start_values(s);
-      rec.relax_stop_reason = s.stop_reason;
-      log::info("flyby: settled the pile at k_N = " + fmt(settled.k_N) + " N/m for " + fmt(s.duration) +
-                " s (" + fmt(s.contact_times, 4) + " contact times, " + std::to_string(s.steps) + " steps, " +
-                s.stop_reason + "): coordination " + fmt(s.stored_coordination) + " -> " + fmt(s.coordination) +
-                ", max overlap " + fmt(100 * s.max_overlap) + "%, K/|U| " + fmt(s.kinetic_to_potential) +
-                ", radius change " + fmt(s.radius_change) + ", " + std::to_string(s.histories) +
-                " contact histories kept");
-      sim.emplace(simulation_from_start(settled, material, options, fields));
-      fields_attached = true;
-    } else {
-      sim.emplace(agg.particles, material, options);
-    }
-    if (cfg.initial_spin) {
-      // After the settle, so the pile starts rigidly rotating with its contacts intact.
-      sim->edit_particles([&](ParticleArrays& p) { set_rigid_rotation(p, *cfg.initial_spin); });
-      const auto& w = *cfg.initial_spin;
-      log::info("flyby: initial rigid spin (" + fmt(w[0]) + ", " + fmt(w[1]) + ", " + fmt(w[2]) +
-                ") rad/s, period " + fmt(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) /
-                                             constants::hour, 4) + " h");
-    }
-    rec.exposure.assign(n, kNaN);
-    rec.next_exposure = start;
-    rec.next_diagnostic = start;
-  }
-  if (!fields_attached)
-    for (const auto& f : fields) sim->add_external_field(f);
+  FlybyStart begun = start_or_resume(cfg, agg, options, fields, files, run_key, start);
+  Simulation& sim = *begun.sim;
+  RunRecord& rec = begun.rec;
+  const bool resumed = begun.resumed;
 
   const double end = cfg.end_time;
-  const double diag_interval =
-      cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval : (end - start) / 200.0;
-  bool sintered = cfg.sintering && sim->time() >= cfg.sintering_time;
+  const double diag_interval = cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval : (end - start) / 200.0;
+  bool sintered = cfg.sintering && sim.time() >= cfg.sintering_time;
   const auto sinter_now = [&] {
-    sim->set_cohesion(cfg.sintering_cohesion);
+    sim.set_cohesion(cfg.sintering_cohesion);
     sintered = true;
-    log::info("flyby: sintering at t = " + fmt(sim->time() / constants::hour, 4) +
-              " h: cohesion c_p = " + fmt(cfg.sintering_cohesion) + " Pa");
+    log::info("flyby: sintering at t = " + fmt(sim.time() / constants::hour, 4) + " h: cohesion c_p = " +
+              fmt(cfg.sintering_cohesion) + " Pa");
   };
-  if (cfg.sintering && !resumed && sim->time() >= cfg.sintering_time) sinter_now();
-
-  std::vector<SnapshotEntry> snapshots;
-  std::size_t next_snapshot = 0;
-  for (; next_snapshot < cfg.snapshot_times.size(); ++next_snapshot) {
-    if (cfg.snapshot_times[next_snapshot] > sim->time()) break;
-    if (resumed && fs::exists(context.output_dir / snapshot_name(next_snapshot)))
-      snapshots.push_back({snapshot_time(context.output_dir / snapshot_name(next_snapshot),
-                                        cfg.snapshot_times[next_snapshot]),
-                           snapshot_name(next_snapshot), n});
-  }
-  const fs::path xdmf = context.output_dir / "dem_snapshots.xdmf";
+  if (cfg.sintering && !resumed && sim.time() >= cfg.sintering_time) sinter_now();
+  SnapshotSeries snapshots(context.output_dir, cfg.snapshot_times, n, sim.time(), resumed);
 
   // Events due at the current time; run after every step so a checkpoint written
   // afterwards captures them, and a resume continues with the same sequence.
-  bool wrote_checkpoint = false;  // the checkpoint files are this run's to remove at the end
   const auto process_events = [&] {
-    const double t = sim->time();
+    const double t = sim.time();
     if (cfg.sintering && !sintered && t >= cfg.sintering_time) sinter_now();
     if (t >= rec.next_exposure) {
-      sample_exposure(sim->particles(), touching_groups(sim->particles(), cfg.fragments.link_fraction),
-                      t, rec.exposure);
+      sample_exposure(sim.particles(), touching_groups(sim.particles(), cfg.fragments.link_fraction), t,
+                      rec.exposure);
       while (rec.next_exposure <= t) rec.next_exposure += cfg.exposure_interval;
     }
     if (t >= rec.next_diagnostic) {
-      record_diagnostics(*sim, orbit, cfg.fragments.link_fraction, rec);
+      record_diagnostics(sim, orbit, cfg.fragments.link_fraction, rec);
       while (rec.next_diagnostic <= t) rec.next_diagnostic += diag_interval;
     }
-    while (next_snapshot < cfg.snapshot_times.size() && t >= cfg.snapshot_times[next_snapshot]) {
-      const std::string file = snapshot_name(next_snapshot);
-      write_snapshot(context.output_dir / file, sim->particles(),
-                     touching_groups(sim->particles(), cfg.fragments.link_fraction), t);
-      snapshots.push_back({t, file, n});
-      write_xdmf(xdmf, snapshots);
-      ++next_snapshot;
-    }
+    snapshots.take_due(t, sim.particles(), cfg.fragments.link_fraction);
   };
   if (!resumed) process_events();
 
@@ -684,13 +547,17 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   ConvergenceTracker convergence(cfg.convergence);
   if (cfg.end_converged) {
     if (!rec.convergence.empty()) convergence.restore(rec.convergence);
-    else convergence.set_next_check(std::max(sim->time(), cfg.convergence.after));
+    else convergence.set_next_check(std::max(sim.time(), cfg.convergence.after));
   }
-  std::string stop_reason = cfg.end_converged ? "cap" : "end_time";
+  FlybyOutcome outcome;
+  outcome.start = start;
+  outcome.stop_reason = cfg.end_converged ? "cap" : "end_time";
+  outcome.convergence = cfg.end_converged ? &convergence : nullptr;
+  outcome.resumed = resumed;
   const auto converged_now = [&] {
-    const double t = sim->time();
+    const double t = sim.time();
     if (!cfg.end_converged || t < convergence.next_check()) return false;
-    const FragmentCatalogue now = find_fragments(sim->particles(), cfg.fragments, frame_at(t), constants::G * star_mass);
+    const FragmentCatalogue now = find_fragments(sim.particles(), cfg.fragments, frame_at(t), constants::G * star_mass);
     const bool done = convergence.check(t, fragment_signature(now, cfg.fragment_min_spheres));
     double next = convergence.next_check();
     while (next <= t) next += cfg.convergence.check_interval;
@@ -704,35 +571,35 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const auto wall_start = Clock::now();
   auto last_checkpoint_wall = wall_start;
   auto last_detail_wall = wall_start - std::chrono::hours(1);
-  double next_checkpoint_time = cfg.checkpoint_interval > 0.0 ? sim->time() + cfg.checkpoint_interval : kInf;
-  const std::uint64_t first_step = sim->step_count();
+  double next_checkpoint_time = cfg.checkpoint_interval > 0.0 ? sim.time() + cfg.checkpoint_interval : kInf;
+  bool wrote_checkpoint = false;  // the checkpoint files are this run's to remove at the end
+  const std::uint64_t first_step = sim.step_count();
   const auto interval = static_cast<std::uint64_t>(std::max(1, options.gravity_interval));
   std::string detail;
   const auto progress_detail = [&](double t) {
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-    const double rate = wall > 0 ? static_cast<double>(sim->step_count() - first_step) / wall : 0.0;
-    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) +
-           " m  contacts=" + std::to_string(sim->quick_diagnostics().contact_count) + "  " + fmt(rate, 3) +
-           " steps/s";
+    const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
+    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
+           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s";
   };
 
-  while (sim->time() + 0.5 * sim->time_step() < end) {
-    sim->step();
+  while (sim.time() + 0.5 * sim.time_step() < end) {
+    sim.step();
     process_events();
-    const double t = sim->time();
-    if (sim->step_count() % interval == 0 && converged_now()) {
-      stop_reason = "converged";
+    const double t = sim.time();
+    if (sim.step_count() % interval == 0 && converged_now()) {
+      outcome.stop_reason = "converged";
       log::info("flyby: the fragment table has not changed since t = " +
                 fmt(convergence.last_change() / constants::hour, 4) + " h; stopping at t = " +
                 fmt(t / constants::hour, 4) + " h");
       break;
     }
     // Checkpoints only between gravity intervals, where a restart is exact.
-    if (sim->step_count() % interval == 0) {
+    if (sim.step_count() % interval == 0) {
       const double wall_since = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall).count();
       const bool due = t >= next_checkpoint_time || wall_since >= cfg.checkpoint_wall_interval;
       if (signals.pending() != 0 || (cfg.checkpoints && due)) {
-        write_checkpoint(*sim, rec, run_key, files);
+        write_checkpoint(sim, rec, run_key, files);
         wrote_checkpoint = true;
         last_checkpoint_wall = Clock::now();
         while (next_checkpoint_time <= t) next_checkpoint_time += cfg.checkpoint_interval;
@@ -742,7 +609,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
                                  " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
                                  files.simulation.string() + "; run the scene again to resume");
     }
-    if ((sim->step_count() & 63u) == 0) {
+    if ((sim.step_count() & 63u) == 0) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
         detail = progress_detail(t);
@@ -751,79 +618,23 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
       progress.update((t - start) / (end - start), detail);
     }
   }
-  const double wall_total = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  progress.finish(progress_detail(sim->time()));  // at the final time, not the last update's
+  outcome.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  progress.finish(progress_detail(sim.time()));  // at the final time, not the last update's
 
   // Fragments at the end time.
-  const double t_end = sim->time();
-  const ParticleArrays& p = sim->particles();
-  const OrbitalFrame frame = frame_at(t_end);
-  FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * star_mass);
-  sample_exposure(p, cat.particle_fragment, t_end, rec.exposure);
-  {
-    const std::vector<char> surface = surface_particles(p, cat.particle_fragment, cat.fragments.size());
-    std::vector<std::vector<double>> times(cat.fragments.size());
-    for (std::size_t i = 0; i < n; ++i)
-      if (surface[i]) times[static_cast<std::size_t>(cat.particle_fragment[i])].push_back(rec.exposure[i]);
-    for (std::size_t k = 0; k < cat.fragments.size(); ++k) cat.fragments[k].exposure_time = median(times[k]);
-  }
-  if (!rec.series.count("time") || rec.series["time"].back() < t_end)
-    record_diagnostics(*sim, orbit, cfg.fragments.link_fraction, rec);
+  outcome.end = sim.time();
+  const OrbitalFrame frame = frame_at(outcome.end);
+  FragmentCatalogue cat = find_fragments(sim.particles(), cfg.fragments, frame, constants::G * star_mass);
+  sample_exposure(sim.particles(), cat.particle_fragment, outcome.end, rec.exposure);
+  assign_exposure_times(cat, sim.particles(), rec.exposure);
+  if (!rec.series.count("time") || rec.series["time"].back() < outcome.end)
+    record_diagnostics(sim, orbit, cfg.fragments.link_fraction, rec);
 
-  // dem.h5 (docs/artifacts.md).
-  write_particles(out, "particles", p);
-  out.write("particles/fragment", cat.particle_fragment, "1",
-            "fragment id (row of fragments/), 0 = the largest");
-  out.write("particles/exposure_time", rec.exposure, "s",
-            "time since periastron at which the particle was first on a surface");
-  write_fragment_table(out, cat.fragments);
-  out.write("fragments/parent_surface", parent_surface_flags(cat.fragments, start), "1",
-            "1: the fragment's surface was already on the parent's surface at the flyby start "
-            "(exposed since before the encounter; thermal exposure 'fragment' starts it at "
-            "formation.start_time), 0: freshly exposed at exposure_time");
-  write_series(out, "diagnostics", rec.series);
-  out.set_attribute("/", "star_mass", star_mass, "kg");
-  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
-  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
-  out.set_attribute("/", "end_time", t_end, "s");
-  out.set_attribute("/", "stop_reason", stop_reason);
-  if (cfg.end_converged) {
-    out.set_attribute("/", "convergence_last_change", convergence.last_change(), "s");
-    out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
-    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
-    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(convergence.checks()), "1");
-  }
-  out.set_attribute("/", "start_time", start, "s");
-  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
-  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter, "m^3/s^2");
-  out.set_attribute("/", "body_mass", body_mass, "kg");
-  out.set_attribute("/", "body_radius", agg.body_radius, "m");
-  out.set_attribute("/", "bulk_density", agg.bulk_density, "kg/m^3");
-  out.set_attribute("/", "time_step", sim->time_step(), "s");
-  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim->step_count()), "1");
-  out.set_attribute("/", "k_N", sim->material().k_N, "N/m");
-  out.set_attribute("/", "impact_speed", sim->material().impact_speed, "m/s");
-  write_start_record(out, rec);
-  if (cfg.initial_spin)
-    out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
-              "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
-  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
-  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
-  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
-  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
-  out.set_attribute("/", "resumed", static_cast<std::int64_t>(resumed ? 1 : 0), "1");
-  out.set_attribute("/", "wall_time", wall_total, "s");
-
-  if (!snapshots.empty() || !cfg.snapshot_times.empty()) {
-    snapshots.push_back({t_end, "dem.h5", n});  // the final state, once dem.h5 is committed
-    write_xdmf(xdmf, snapshots);
-  }
-
-  log_fragment_summary(cat.fragments, cfg, body_mass, sim->step_count(), wall_total);
+  write_dem_artifact(out, cfg, sim, cat, rec, frame, agg, body_mass, outcome);
+  snapshots.finish(outcome.end);
+  log_fragment_summary(cat.fragments, cfg, body_mass, sim.step_count(), outcome.wall_time);
 
   // A finished run has no use for its checkpoint (the artifact cache takes over).
-  // Only the two files the flyby writes there, and the folder if that leaves it empty;
-  // a symlinked folder is left alone (unlink never follows, rmdir does not remove links).
   if (wrote_checkpoint || resumed) remove_checkpoint_files(files);
 }
 
