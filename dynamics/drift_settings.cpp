@@ -137,4 +137,18 @@ DriftSettings read_drift_settings(ConfigNode d) {
   return s;
 }
 
+DriftProblem make_drift_problem(const DriftSettings& s, const DriftBody& body, double initial_speed, double age,
+                                gsl_rng* rng) {
+  DriftProblem pb;
+  pb.body = body;
+  pb.heating = s.heating;
+  pb.effects = s.effects;
+  pb.drag_coefficient = s.drag_coefficient;
+  pb.phases = s.phases;
+  pb.initial_speed = initial_speed;
+  pb.age = age;
+  pb.history = build_history(s.history, s.phases, age, s.cycle_time, rng);
+  return pb;
+}
+
 }  // namespace tidalfrag::dynamics

@@ -63,6 +63,11 @@ const std::vector<std::string>& drift_effect_names();
 // The paper's three ISM phases (warm, cold neutral, molecular cloud).
 std::vector<IsmPhase> default_ism_phases();
 
+// One body's drift problem under these settings: `body` ejected at `initial_speed`,
+// integrated for `age` through an ISM history drawn from `rng` (build_history).
+DriftProblem make_drift_problem(const DriftSettings& s, const DriftBody& body, double initial_speed, double age,
+                                gsl_rng* rng);
+
 // Reads `drift` from the scene root (errors point at the offending key).
 DriftSettings read_drift_settings(ConfigNode section);
 // Reads a `fragments:` selection node (shared with the outgassing stage).

@@ -86,23 +86,14 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
   ProgressReporter progress("drift", 10.0);
   for (std::size_t i = 0; i < nb; ++i) {
     const auto& f = bodies[i];
-    DriftProblem pb;
     // The drift ODE uses a prolate body of semi-axes a, c (the paper's M = pi rho a c^2).
-    pb.body = {f.a, f.c, f.density};
-    pb.heating = s.heating;
-    pb.effects = s.effects;
-    pb.drag_coefficient = s.drag_coefficient;
-    pb.phases = s.phases;
-    pb.initial_speed = f.v_infinity;
-    pb.age = s.age;
-    std::ostringstream where;
-    where << (f.index < 0 ? std::string("drift.body") : "dem fragment " + std::to_string(f.index));
+    const DriftBody body{f.a, f.c, f.density};
     try {
-      validate(pb.body, where.str());
+      validate(body, f.index < 0 ? std::string("drift.body") : "dem fragment " + std::to_string(f.index));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());
     }
-    pb.history = build_history(s.history, s.phases, s.age, s.cycle_time, rng.get());
+    const DriftProblem pb = make_drift_problem(s, body, f.v_infinity, s.age, rng.get());
     if (i == 0) history_of_first = pb.history;
     const auto res = integrate_drift(pb, s.integrator, times, s.terminal_tolerance);
     total_steps += res.steps;

@@ -58,16 +58,10 @@ PopulationResult run_population(const DriftSettings& s, unsigned long seed, int 
 #pragma omp parallel for num_threads(std::max(threads, 1)) schedule(dynamic, 4)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
     try {
-      DriftProblem pb;
-      pb.body = {r.semi_major_axis[i], r.semi_minor_axis[i], P.density};
-      pb.heating = s.heating;
-      pb.effects = s.effects;
-      pb.drag_coefficient = s.drag_coefficient;
-      pb.phases = s.phases;
-      pb.initial_speed = P.initial_speed;
-      pb.age = P.age;
       GslRng rng = make_rng(seed, static_cast<unsigned long>(i) + 1);
-      pb.history = build_history(s.history, s.phases, P.age, s.cycle_time, rng.get());
+      const DriftProblem pb =
+          make_drift_problem(s, {r.semi_major_axis[i], r.semi_minor_axis[i], P.density}, P.initial_speed, P.age,
+                             rng.get());
       const auto res = integrate_drift(pb, s.integrator, {P.age}, s.terminal_tolerance);
       r.final_speed[i] = res.final_speed;
       r.terminal_speed[i] = res.reference_terminal_speed;
