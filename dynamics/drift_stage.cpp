@@ -73,8 +73,7 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
   const std::size_t nb = bodies.size(), np = s.phases.size(), nt = times.size();
   const auto rng = make_rng(seed_, 1u << 20);  // history stream of the body runs
 
-  Ints index;
-  std::vector<double> a, b, c, rho, mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris,
+  std::vector<double> mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris,
       spin_down;
   Matrix speed{std::vector<double>(nb * nt), nb, nt};
   Matrix vdrag_phase{std::vector<double>(nb * np), nb, np};
@@ -98,11 +97,6 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
     const auto res = integrate_drift(pb, s.integrator, times, s.terminal_tolerance);
     total_steps += res.steps;
 
-    index.push_back(f.index);
-    a.push_back(f.a);
-    b.push_back(f.b);
-    c.push_back(f.c);
-    rho.push_back(f.density);
     mass.push_back(pb.body.mass());
     v0.push_back(f.v_infinity);
     vfin.push_back(res.final_speed);
@@ -193,11 +187,7 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
 
   out.write("time", times, "s", "output times since ejection");
   out.write_matrix("bodies/speed", speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
-  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
-  out.write("bodies/a", a, "m", "longest semi-axis");
-  out.write("bodies/b", b, "m", "intermediate semi-axis");
-  out.write("bodies/c", c, "m", "shortest semi-axis");
-  out.write("bodies/density", rho, "kg/m^3", "bulk density");
+  write_body_columns(out, bodies);
   out.write("bodies/drift_mass", mass, "kg", "pi rho a c^2 (the paper's normalisation)");
   out.write("bodies/initial_speed", v0, "m/s", "speed relative to the LSR at ejection");
   out.write("bodies/final_speed", vfin, "m/s", "speed relative to the LSR at the age");

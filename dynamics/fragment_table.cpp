@@ -48,4 +48,21 @@ std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
   return rows;
 }
 
+void write_body_columns(ArtifactWriter& out, const std::vector<FragmentRow>& bodies) {
+  std::vector<std::int64_t> index;
+  std::vector<double> a, b, c, density;
+  for (const auto& f : bodies) {
+    index.push_back(f.index);
+    a.push_back(f.a);
+    b.push_back(f.b);
+    c.push_back(f.c);
+    density.push_back(f.density);
+  }
+  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
+  out.write("bodies/a", a, "m", "longest semi-axis");
+  out.write("bodies/b", b, "m", "intermediate semi-axis");
+  out.write("bodies/c", c, "m", "shortest semi-axis");
+  out.write("bodies/density", density, "kg/m^3", "bulk density");
+}
+
 }  // namespace tidalfrag::dynamics

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/artifact.hpp"
 #include "dynamics/drift_settings.hpp"
 
 namespace tidalfrag::dynamics {
@@ -22,5 +23,9 @@ struct FragmentRow {
 // is selected.
 std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
                                         const FragmentSelection& selection);
+
+// The columns drift.h5 and outgassing.h5 share, one row per body:
+// bodies/fragment_index, a, b, c and density (docs/artifacts.md).
+void write_body_columns(ArtifactWriter& out, const std::vector<FragmentRow>& bodies);
 
 }  // namespace tidalfrag::dynamics

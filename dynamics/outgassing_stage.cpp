@@ -184,8 +184,8 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
     illumination_source = "thermal";
   }
   const std::size_t nb = bodies.size(), nt = static_cast<std::size_t>(base.span.samples);
-  Ints index, rate_ok, inv_ok;
-  std::vector<double> a, b, cc, rho, mass, area_p, area_avg, area_s, q_req, q_max_p, q_max_avg,
+  Ints rate_ok, inv_ok;
+  std::vector<double> mass, area_p, area_avg, area_s, q_req, q_max_p, q_max_avg,
       margin_1AU, margin_span, needed, dry, inventory, inv_margin, break_even, mass_frac, inv_top,
       inv_bottom, inv_area, matched_area, old_inventory, old_margin;
   std::vector<std::string> verdicts, deciding;
@@ -217,11 +217,6 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
       throw std::runtime_error(std::string(f.index < 0 ? "outgassing.body" :
                                "dem fragment " + std::to_string(f.index)) + ": " + e.what());
     }
-    index.push_back(f.index);
-    a.push_back(in.a);
-    b.push_back(in.b);
-    cc.push_back(in.c);
-    rho.push_back(in.density);
     mass.push_back(r.mass);
     area_p.push_back(r.projected_area);
     area_avg.push_back(r.averaged_area);
@@ -281,11 +276,7 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write("span/distance", span_distance, "m", "heliocentric distance");
   out.write_matrix("span/required_rate", req, "kg/s", "Q_req(t), n_bodies x n_time");
   out.write_matrix("span/maximum_rate", qmax, "kg/s", "Q_max(t) with the rate area");
-  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
-  out.write("bodies/a", a, "m", "longest semi-axis");
-  out.write("bodies/b", b, "m", "intermediate semi-axis");
-  out.write("bodies/c", cc, "m", "shortest semi-axis");
-  out.write("bodies/density", rho, "kg/m^3", "bulk density");
+  write_body_columns(out, bodies);
   out.write("bodies/mass", mass, "kg", "4/3 pi a b c rho");
   out.write("bodies/projected_area", area_p, "m^2", "pi a b");
   out.write("bodies/orientation_averaged_area", area_avg, "m^2", "surface area / 4");
