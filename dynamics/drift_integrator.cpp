@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dynamics/gsl_handles.hpp"
+
 namespace tidalfrag::dynamics {
 
 namespace {
@@ -57,10 +59,6 @@ const gsl_odeiv2_step_type* stepper_type(const std::string& name) {
   for (const auto& n : known_steppers()) allowed += (allowed.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown GSL stepper '" + name + "'; allowed: " + allowed);
 }
-
-struct DriverDeleter {
-  void operator()(gsl_odeiv2_driver* d) const { gsl_odeiv2_driver_free(d); }
-};
 
 }  // namespace
 
@@ -126,7 +124,7 @@ DriftResult integrate_drift(const DriftProblem& problem, const IntegratorSetting
 
   gsl_odeiv2_system system{drift_rhs, drift_jacobian, 1, rates_of(problem.history[0].phase)};
   const double h0 = std::min(settings.initial_step / tau, problem.age / tau);
-  std::unique_ptr<gsl_odeiv2_driver, DriverDeleter> driver(gsl_odeiv2_driver_alloc_y_new(
+  GslOdeDriver driver(gsl_odeiv2_driver_alloc_y_new(
       &system, type, h0, settings.absolute_tolerance, settings.relative_tolerance));
   if (!driver) throw std::runtime_error("drift: could not allocate the GSL driver");
 

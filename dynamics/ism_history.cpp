@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dynamics/gsl_handles.hpp"
+
 namespace tidalfrag::dynamics {
 
 HistoryKind history_kind_from_string(const std::string& name) {
@@ -78,10 +80,7 @@ std::vector<PhaseSegment> build_history(HistoryKind kind, const std::vector<IsmP
   // mean cycle_time: the expected share of time in a phase is its fraction.
   std::vector<double> weights;
   for (const auto& p : phases) weights.push_back(p.residence_fraction);
-  struct TableDeleter {
-    void operator()(gsl_ran_discrete_t* t) const { gsl_ran_discrete_free(t); }
-  };
-  std::unique_ptr<gsl_ran_discrete_t, TableDeleter> table(
+  GslDiscreteTable table(
       gsl_ran_discrete_preproc(weights.size(), weights.data()));
   if (!table) throw std::runtime_error("build_history: gsl_ran_discrete_preproc failed");
   double t = 0.0;

@@ -11,6 +11,7 @@
 
 #include "core/kepler.hpp"
 #include "dynamics/ellipsoid_area.hpp"
+#include "dynamics/gsl_handles.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -49,10 +50,6 @@ double matched_inventory_area(double cross_section, double mean_illumination, do
 }
 
 namespace {
-
-struct WorkspaceDeleter {
-  void operator()(gsl_integration_workspace* w) const { gsl_integration_workspace_free(w); }
-};
 
 struct RateIntegrand {
   const KeplerOrbit* orbit;
@@ -117,7 +114,7 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
   }
 
   // Water mass needed: the integral of Q_req(r(t)) over the span (paper: ~1.2e6 kg).
-  std::unique_ptr<gsl_integration_workspace, WorkspaceDeleter> ws(
+  GslIntegrationWorkspace ws(
       gsl_integration_workspace_alloc(1000));
   RateIntegrand integrand{&orbit, r.mass, &in.thrust};
   gsl_function f{required_rate_at, &integrand};
