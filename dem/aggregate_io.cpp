@@ -10,21 +10,28 @@ namespace tidalfrag::dem {
 
 namespace fs = std::filesystem;
 
+ParticleArrays read_particle_state(const ArtifactReader& r, const std::string& group) {
+  const std::string where = r.path().string() + ": " + group + "/";
+  ParticleArrays p;
+  unstack_columns(r.read_matrix(group + "/position"), p.x, p.y, p.z, where + "position");
+  unstack_columns(r.read_matrix(group + "/velocity"), p.vx, p.vy, p.vz, where + "velocity");
+  unstack_columns(r.read_matrix(group + "/spin"), p.wx, p.wy, p.wz, where + "spin");
+  p.radius = r.read_doubles(group + "/radius");
+  p.mass = r.read_doubles(group + "/mass");
+  if (p.radius.size() != p.size() || p.mass.size() != p.size())
+    throw ArtifactError(where + "radius and " + group + "/mass must have one entry per row of " + group +
+                        "/position (" + std::to_string(p.size()) + ")");
+  if (p.size() == 0) throw ArtifactError(r.path().string() + ": no particles under " + group + "/");
+  p.inertia.assign(p.size(), 0.0);
+  p.set_uniform_sphere_inertia();
+  return p;
+}
+
 StoredAggregate read_aggregate(const fs::path& path) {
   ArtifactReader r(path, "tidalfrag.aggregate", 1);
   StoredAggregate a;
+  a.particles = read_particle_state(r, "particles");
   ParticleArrays& p = a.particles;
-  unstack_columns(r.read_matrix("particles/position"), p.x, p.y, p.z, path.string() + ": particles/position");
-  unstack_columns(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, path.string() + ": particles/velocity");
-  unstack_columns(r.read_matrix("particles/spin"), p.wx, p.wy, p.wz, path.string() + ": particles/spin");
-  p.radius = r.read_doubles("particles/radius");
-  p.mass = r.read_doubles("particles/mass");
-  if (p.radius.size() != p.size() || p.mass.size() != p.size())
-    throw ArtifactError(path.string() + ": particles/radius and particles/mass must have one entry "
-                        "per row of particles/position (" + std::to_string(p.size()) + ")");
-  if (p.size() == 0) throw ArtifactError(path.string() + ": the aggregate has no particles");
-  p.inertia.assign(p.size(), 0.0);
-  p.set_uniform_sphere_inertia();
   // Offsets from the reference centre of mass, which carries the whole orbital motion.
   double c[3], v[3];
   p.centre_of_mass(c);

@@ -20,6 +20,11 @@ struct StoredAggregate {
 // the flyby's frame: `group`/position, velocity, spin (N x 3), radius and mass (N).
 void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p);
 
+// The particle datasets under `group` of any artifact that holds them (aggregate.h5,
+// dem.h5, snapshots, checkpoints), as stored (no shift), with uniform-sphere inertia.
+// Throws ArtifactError naming the file for missing or inconsistent datasets.
+ParticleArrays read_particle_state(const ArtifactReader& r, const std::string& group);
+
 // Throws ArtifactError naming the file for a wrong schema or inconsistent datasets.
 StoredAggregate read_aggregate(const std::filesystem::path& path);
 

@@ -324,6 +324,7 @@ class FlybyStage final : public Stage {
   }
 
   void run(const StageContext& context, ArtifactWriter& out) override;
+  const std::optional<FlybyConfig>& config() const { return config_; }
 
  private:
   std::optional<FlybyConfig> config_;
@@ -638,8 +639,59 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   if (wrote_checkpoint || resumed) remove_checkpoint_files(files);
 }
 
+// The time a particle state was taken: `time` of a snapshot or checkpoint, `end_time`
+// of dem.h5.
+double state_time(const ArtifactReader& r) {
+  if (r.has_attribute("/", "time")) return r.attribute_double("/", "time");
+  if (r.has_attribute("/", "end_time")) return r.attribute_double("/", "end_time");
+  throw ArtifactError(r.path().string() + ": neither a 'time' nor an 'end_time' attribute (not a flyby state)");
+}
+
 }  // namespace
 
 std::unique_ptr<tidalfrag::Stage> make_flyby_stage() { return std::make_unique<FlybyStage>(); }
+
+std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, const fs::path& out_path) {
+  const auto* stage = dynamic_cast<const FlybyStage*>(&flyby);
+  if (!stage || !stage->config())
+    throw std::logic_error("write_fragments_of_state: needs a configured flyby stage");
+  const FlybyConfig& cfg = *stage->config();
+  ArtifactReader r(state);
+  const std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
+  if (schema != kSnapshotSchema && schema != "tidalfrag.dem" && schema != "tidalfrag.dem_checkpoint")
+    throw ArtifactError(state.string() + ": schema '" + schema + "' holds no flyby state; give a snapshot (" +
+                        kSnapshotSchema + "), a flyby checkpoint (flyby_checkpoint/simulation.h5) or dem.h5");
+  const ParticleArrays p = read_particle_state(r, "particles");
+  const double t = state_time(r);
+  const double body_mass = p.total_mass();
+  const KeplerOrbit orbit = make_reference_orbit(cfg.star.mass, body_mass, cfg.orbit.periastron_distance,
+                                                 cfg.orbit.eccentricity);
+  OrbitalFrame frame;
+  frame.reference = orbit.state_at(t);
+  frame.gravitational_parameter = orbit.gravitational_parameter();
+  frame.reference_energy = orbit.specific_energy();
+  frame.planet = cfg.planet;
+  const FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * cfg.star.mass);
+
+  Provenance prov;
+  prov.schema_name = kStateFragmentsSchema;
+  prov.resolved_scene_yaml = cfg.resolved;
+  ArtifactWriter out(out_path, prov);
+  write_particles(out, "particles", p);
+  out.write("particles/fragment", cat.particle_fragment, "1", "fragment id (row of fragments/), 0 = the largest");
+  write_fragment_table(out, cat.fragments);
+  out.set_attribute("/", "source", state.string());
+  out.set_attribute("/", "source_schema", schema);
+  out.set_attribute("/", "time", t, "s");
+  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  out.set_attribute("/", "body_mass", body_mass, "kg");
+  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
+  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+  out.commit();
+  return cat.fragments.size();
+}
 
 }  // namespace tidalfrag::dem

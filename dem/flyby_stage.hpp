@@ -4,6 +4,8 @@
 // switches cohesion on after periastron (sintering), and writes dem.h5: the final
 // particle state and one row per fragment (docs/artifacts.md). Scene keys are
 // documented in docs/scene_flyby.md.
+#include <cstddef>
+#include <filesystem>
 #include <memory>
 
 #include "core/stage.hpp"
@@ -13,8 +15,19 @@ namespace tidalfrag::dem {
 // Stage "flyby": artifact "dem", input "aggregate", scene section "flyby".
 std::unique_ptr<tidalfrag::Stage> make_flyby_stage();
 
+inline constexpr const char* kStateFragmentsSchema = "tidalfrag.dem_fragments";
+
+// `tidalfrag fragments SCENE STATE`: the fragment table of a particle state the flyby
+// wrote (a snapshot, its checkpoint or dem.h5) under `flyby`'s configuration (a
+// configured flyby stage): what dem.h5 would hold had the run ended at that state's
+// time, without exposure times (docs/artifacts.md, schema tidalfrag.dem_fragments).
+// Returns the number of rows.
+std::size_t write_fragments_of_state(const Stage& flyby, const std::filesystem::path& state,
+                                     const std::filesystem::path& out);
+
 }  // namespace tidalfrag::dem
 
 namespace tidalfrag {
 using dem::make_flyby_stage;
+using dem::write_fragments_of_state;
 }  // namespace tidalfrag

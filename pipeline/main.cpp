@@ -140,6 +140,19 @@ int main(int argc, char** argv) {
   info->add_flag("--json", info_json,
                  "Print JSON: attributes (numbers with their units), the summary lines and every dataset");
 
+  auto* fragments = app.add_subcommand(
+      "fragments", "The fragment table of a flyby snapshot, checkpoint or dem.h5, under a scene's flyby settings");
+  std::string state_file, fragments_out;
+  fragments->add_option("scene", scene, "Scene file (YAML) whose flyby section the run used")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fragments->add_option("state", state_file,
+                        "dem_snapshots/snapshot_NNNN.h5, flyby_checkpoint/simulation.h5 or dem.h5")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fragments->add_option("-o,--out", fragments_out, "Output file (default: <state name>_fragments.h5 here)");
+  fragments->add_option("--set", overrides, "Override a scene value (repeatable)");
+
   auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
 
   auto* report = app.add_subcommand("report", "Write OUTDIR/report.md and the plots of every stage that ran");
@@ -188,6 +201,13 @@ int main(int argc, char** argv) {
       verify_artifact(artifact);  // wrong schema or version: exit 2 with what was found
       if (info_json) std::cout << artifact_json(artifact, true).dump() << "\n";
       else std::cout << describe_artifact(artifact);
+    } else if (*fragments) {
+      const Plan plan = load_plan(scene, "", overrides);
+      const std::filesystem::path target =
+          fragments_out.empty() ? std::filesystem::path(std::filesystem::path(state_file).stem().string() + "_fragments.h5")
+                                : std::filesystem::path(fragments_out);
+      const std::size_t rows = fragments_of_flyby_state(plan, state_file, target);
+      std::cout << target.string() << ": " << rows << " rows\n" << physics_summary(target);
     } else if (*stages) {
       for (const auto& s : make_available_stages()) {
         std::cout << s->name() << "  -> " << s->artifact() << ".h5\n    " << s->description() << "\n";

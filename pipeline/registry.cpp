@@ -19,6 +19,8 @@
 #include "lightcurve/lightcurve_stage.hpp"
 #endif
 
+#include "pipeline/runner.hpp"
+
 namespace tidalfrag::pipeline {
 
 const std::vector<std::string>& all_stage_names() {
@@ -57,6 +59,20 @@ std::string producer_of(const std::string& artifact) {
   if (artifact == "outgassing") return "outgassing";
   if (artifact == "lightcurve") return "lightcurve";
   return "";
+}
+
+std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,
+                                     const std::filesystem::path& out) {
+#if TIDALFRAG_HAVE_FLYBY
+  const PlannedStage* flyby = plan.find("flyby");
+  if (!flyby || !flyby->stage)
+    throw UsageError(plan.scene_file + " has no flyby section: the fragments of a flyby state are found under "
+                     "the scene's flyby settings (orbit, star, flyby.fragments)");
+  return tidalfrag::dem::write_fragments_of_state(*flyby->stage, state, out);
+#else
+  (void)plan, (void)state, (void)out;
+  throw UsageError("this build has no flyby stage (-DTIDALFRAG_MODULES)");
+#endif
 }
 
 }  // namespace tidalfrag::pipeline

@@ -1,10 +1,13 @@
 #pragma once
 // The stage registry: every stage this build knows, in dependency order.
+#include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/stage.hpp"
+#include "pipeline/plan.hpp"
 
 namespace tidalfrag::pipeline {
 
@@ -16,5 +19,12 @@ std::vector<std::unique_ptr<Stage>> make_available_stages();
 
 // The stage that writes artifact `artifact` ("dem" -> "flyby"), empty if none.
 std::string producer_of(const std::string& artifact);
+
+// `tidalfrag fragments SCENE STATE`: the flyby's fragment table of a snapshot, a
+// checkpoint or dem.h5 under the plan's flyby section (dem/flyby_stage.hpp), written
+// to `out`; the number of rows. UsageError when the scene has no flyby section or this
+// build no flyby stage.
+std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,
+                                     const std::filesystem::path& out);
 
 }  // namespace tidalfrag::pipeline

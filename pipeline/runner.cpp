@@ -176,7 +176,8 @@ void verify_artifact(const std::filesystem::path& path) {
   std::map<std::string, std::pair<int, std::string>> known = {
       {"tidalfrag.dem_checkpoint", {1, "flyby"}},
       {"tidalfrag.flyby_checkpoint_state", {1, "flyby"}},
-      {"tidalfrag.dem_snapshot", {1, "flyby"}}};
+      {"tidalfrag.dem_snapshot", {1, "flyby"}},
+      {"tidalfrag.dem_fragments", {1, "flyby"}}};
   for (const auto& stage : make_available_stages())
     known[stage->schema_name()] = {stage->schema_version(), stage->name()};
   auto it = known.find(schema);

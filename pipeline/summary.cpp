@@ -356,6 +356,9 @@ std::string physics_summary(const std::filesystem::path& path) {
   std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
   try {
     if (schema == "tidalfrag.dem") return dem_summary(r);
+    if (schema == "tidalfrag.dem_fragments")
+      return "fragments of " + r.attribute("/", "source") + " at t = " +
+             fmt(r.attribute_double("/", "time") / 3600.0, "%.4g") + " h since periastron\n" + dem_summary(r);
     if (schema == "tidalfrag.thermal") return thermal_summary(r);
     if (schema == "tidalfrag.drift") return drift_summary(r);
     if (schema == "tidalfrag.outgassing") return outgassing_summary(r);

@@ -21,6 +21,9 @@ if(TARGET tidalfrag)
   add_test(NAME cli.bad_scene_is_exit_2_with_line
     COMMAND bash -c "out=$($<TARGET_FILE:tidalfrag> validate ${CMAKE_CURRENT_SOURCE_DIR}/bad_scene.yaml 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'bad_scene.yaml:6:3' && echo \"$out\" | grep -q \"did you mean 'eccentricity'\"")
   set_tests_properties(cli.bad_scene_is_exit_2_with_line PROPERTIES LABELS unit)
+  add_test(NAME pipeline.fragments_of_a_flyby_state
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fragments_of_state.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(pipeline.fragments_of_a_flyby_state PROPERTIES LABELS physics TIMEOUT 300)
   add_test(NAME pipeline.dry_run_on_fresh_directory
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dry_run.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
   set_tests_properties(pipeline.dry_run_on_fresh_directory PROPERTIES LABELS unit TIMEOUT 120)

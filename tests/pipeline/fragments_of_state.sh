@@ -1,0 +1,43 @@
+#!/bin/bash
+# `tidalfrag fragments SCENE STATE`: applied to dem.h5 it reproduces dem.h5's own
+# fragment table (the same state, time and settings); applied to a snapshot it gives
+# that snapshot's time; a scene without a flyby section is exit 2.
+#   fragments_of_state.sh TIDALFRAG SOURCE_DIR
+set -euo pipefail
+tf=$1
+src=$2
+out=$(mktemp -d /tmp/tidalfrag_fragments.XXXX)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$tf" -q run "$src/configs/tiny_flyby.yaml" --out "$out/run" --no-report \
+  --set "flyby.end_time=1 h" --set "flyby.snapshots.times=[0 h]"
+"$tf" fragments "$src/configs/tiny_flyby.yaml" "$out/run/dem.h5" -o "$out/final.h5" \
+  --set "flyby.end_time=1 h" --set "flyby.snapshots.times=[0 h]" | tee "$out/final.txt"
+grep -q "fragments (>= " "$out/final.txt" || fail "no fragment summary printed"
+"$tf" fragments "$src/configs/tiny_flyby.yaml" "$out/run/dem_snapshots/snapshot_0000.h5" -o "$out/at0.h5" \
+  --set "flyby.end_time=1 h" --set "flyby.snapshots.times=[0 h]" > /dev/null
+"$tf" info "$out/at0.h5" > /dev/null || fail "info cannot read the fragments file"
+
+/usr/bin/python3 - "$out" <<'PY'
+import sys, h5py, numpy as np
+out = sys.argv[1]
+dem, final, at0 = (h5py.File(f"{out}/{n}", "r") for n in ("run/dem.h5", "final.h5", "at0.h5"))
+assert final.attrs["schema_name"] == "tidalfrag.dem_fragments"
+for column in ("mass", "count", "c_over_a", "b_over_a", "escaping", "energy_change_fraction", "rotation_index"):
+    a, b = dem[f"fragments/{column}"][:], final[f"fragments/{column}"][:]
+    assert a.shape == b.shape and np.array_equal(a, b), (column, a[:5], b[:5])
+assert np.array_equal(dem["particles/fragment"][:], final["particles/fragment"][:])
+assert final.attrs["time"] == dem.attrs["end_time"], (final.attrs["time"], dem.attrs["end_time"])
+assert abs(at0.attrs["time"]) < 60.0, at0.attrs["time"]  # the step that reached t = 0
+assert at0.attrs["time_units"] == "s"
+print("fragments of dem.h5 = dem.h5's table; snapshot at", at0.attrs["time"], "s")
+PY
+
+set +e
+"$tf" fragments "$src/configs/fig3b_fragment.yaml" "$out/run/dem.h5" -o "$out/x.h5" 2> "$out/err.txt"
+rc=$?
+set -e
+[ $rc -eq 2 ] || { cat "$out/err.txt"; fail "a scene without a flyby section should exit 2, got $rc"; }
+grep -q "no flyby section" "$out/err.txt" || { cat "$out/err.txt"; fail "the error does not say why"; }
+echo "ok"
