@@ -9,13 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "core/input_error.hpp"
+
 namespace tidalfrag {
 
 // An artifact that is missing, truncated, corrupted or of the wrong schema: the input
 // is bad, the command line exits with 2.
-class ArtifactError : public std::runtime_error {
+class ArtifactError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Writing an artifact failed (disk full, quota, I/O error): the input was fine, the

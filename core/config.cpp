@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -96,12 +97,83 @@ void check_no_duplicate_keys(const YAML::Node& root, const std::string& file) {
 
 ConfigError::ConfigError(const std::string& file, int line, int column,
                          const std::string& key_path, const std::string& message)
-    : std::runtime_error(format_location(file, line, column) +
-                         (key_path.empty() ? "" : ": key '" + key_path + "'") + ": " + message),
+    : InputError(format_location(file, line, column) + (key_path.empty() ? "" : ": key '" + key_path + "'") +
+                 ": " + message),
       file_(file),
       line_(line),
       column_(column),
-      key_path_(key_path) {}
+      key_path_(key_path),
+      message_(message) {}
+
+namespace {
+// Line `line` (1-based) of a scene file, read no further than kMaxSceneBytes; empty
+// when the file or the line cannot be read.
+std::string line_of_file(const std::string& file, int line) {
+  std::error_code ec;
+  if (line <= 0 || !std::filesystem::is_regular_file(file, ec)) return "";
+  std::ifstream in(file);
+  std::string text;
+  std::size_t read = 0;
+  for (int i = 1; std::getline(in, text); ++i) {
+    read += text.size() + 1;
+    if (read > kMaxSceneBytes) return "";
+    if (i == line) return text;
+  }
+  return "";
+}
+
+// The position of a dotted key path ("flyby.snapshots.times") in a scene file: the
+// key's own mark, (0, 0) when the file, a map on the way or the key is missing.
+std::pair<int, int> key_position(const std::string& file, const std::string& key_path) {
+  try {
+    ConfigNode::load_file(file);  // the same checks (regular file, size) as any scene read
+    YAML::Node node = YAML::LoadFile(file);
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = key_path.find('.', start);
+      const std::string part = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (!node.IsMap()) return {0, 0};
+      YAML::Node next;
+      YAML::Mark mark;
+      bool found = false;
+      for (auto it = node.begin(); it != node.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() == part) {
+          next = it->second;
+          mark = it->first.Mark();
+          found = true;
+          break;
+        }
+      if (!found) return {0, 0};
+      if (dot == std::string::npos) return {mark.line + 1, mark.column + 1};
+      node = next;
+      start = dot + 1;
+    }
+  } catch (const std::exception&) {
+    return {0, 0};
+  }
+}
+}  // namespace
+
+std::string ConfigError::report() const {
+  std::string out = what();
+  const std::string text = line_of_file(file_, line_);
+  if (text.empty()) return out;
+  const std::string number = std::to_string(line_);
+  out += "\n  " + number + " | " + text + "\n  " + std::string(number.size(), ' ') + " | ";
+  if (column_ > 0) {
+    // Tabs stay tabs so the caret lines up under the column however they are shown.
+    for (int c = 1; c < column_ && c <= static_cast<int>(text.size()); ++c) out += text[c - 1] == '\t' ? '\t' : ' ';
+    out += '^';
+  }
+  return out;
+}
+
+ConfigError ConfigError::located() const {
+  if (line_ > 0 || key_path_.empty() || file_.rfind("--set ", 0) == 0) return *this;
+  const auto [line, column] = key_position(file_, key_path_);
+  if (line == 0) return *this;
+  return ConfigError(file_, line, column, key_path_, message_);
+}
 
 bool Range::contains(double v) const {
   if (std::isnan(v)) return false;
@@ -135,6 +207,7 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 // Bookkeeping shared by all nodes of one file: which keys of which map were asked for.
 struct ConfigNode::State {
   std::string file;
+  std::map<std::string, std::string> overrides;  // dotted key -> value text given with --set
   struct Entry {
     YAML::Node node;
     std::set<std::string> asked;
@@ -238,13 +311,21 @@ void ConfigNode::reject_empty(const YAML::Node& value, const std::string& key) c
   if (node_.IsMap())
     for (auto it = node_.begin(); it != node_.end(); ++it)
       if (it->first.IsScalar() && it->first.Scalar() == key && !it->first.Mark().is_null())
-        throw ConfigError(state_->file, it->first.Mark().line + 1, it->first.Mark().column + 1, key_path(key),
-                          message);
+        throw error_at(key_path(key), it->first.Mark().line + 1, it->first.Mark().column + 1, message);
   fail(key, message);
 }
 
 void ConfigNode::record(const std::string& key, const YAML::Node& value) {
   resolved_[key] = value;
+}
+
+ConfigError ConfigNode::error_at(const std::string& path, int line, int column, const std::string& message) const {
+  // A value that came from --set (or sits under a map that did) is reported as that
+  // --set: its YAML marks point into the override text, not the file.
+  for (const auto& [key, value] : state_->overrides)
+    if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0)
+      return ConfigError("--set " + key + "=" + value, 0, 0, path, message);
+  return ConfigError(state_->file, line, column, path, message);
 }
 
 void ConfigNode::fail(const std::string& key, const std::string& message) const {
@@ -258,7 +339,7 @@ void ConfigNode::fail(const std::string& key, const std::string& message) const 
       column = mark.column + 1;
     }
   }
-  throw ConfigError(state_->file, line, column, key_path(key), message);
+  throw error_at(key_path(key), line, column, message);
 }
 
 void ConfigNode::apply_override(const std::string& dotted_key, const std::string& value) {
@@ -271,14 +352,16 @@ void ConfigNode::apply_override(const std::string& dotted_key, const std::string
   }
   parts.push_back(dotted_key.substr(start));
   for (const auto& p : parts)
-    if (p.empty()) throw ConfigError(state_->file, 0, 0, dotted_key, "override key has an empty part");
+    if (p.empty())
+      throw ConfigError("--set " + dotted_key + "=" + value, 0, 0, dotted_key, "override key has an empty part");
   YAML::Node parsed;
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(state_->file, 0, 0, dotted_key, "override value '" + value + "' is not valid YAML: " + e.msg);
+    throw ConfigError("--set " + dotted_key + "=" + value, 0, 0, dotted_key, "the value is not valid YAML: " + e.msg);
   }
   set_yaml_path(node_, dotted_key, parsed);
+  state_->overrides[path_.empty() ? dotted_key : path_ + "." + dotted_key] = value;
 }
 
 void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
@@ -520,8 +603,7 @@ void ConfigNode::check_all_used() const {
       std::string message = "unknown key";
       if (!hint.empty()) message += " (did you mean '" + hint + "'?)";
       else if (!known.empty()) message += "; keys known here: " + join(known);
-      throw ConfigError(state_->file, mark.line + 1, mark.column + 1,
-                        path.empty() ? key : path + "." + key, message);
+      throw error_at(path.empty() ? key : path + "." + key, mark.line + 1, mark.column + 1, message);
     }
   }
 }

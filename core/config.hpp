@@ -15,10 +15,18 @@
 
 namespace tidalfrag {
 
-class ConfigError : public std::runtime_error {
+// A scene error: "file:line:col: key 'a.b': message". A value given with `--set` is
+// reported as "--set a.b=VALUE: key 'a.b': message" (file "--set ...", no line).
+class ConfigError : public InputError {
  public:
   ConfigError(const std::string& file, int line, int column, const std::string& key_path,
               const std::string& message);
+  // The message, then the offending line of the file with a caret under the column
+  // (when the file and line are known and readable).
+  std::string report() const override;
+  // The same error at `key_path`'s position in the file when it was raised without
+  // one (by a stage, after loading); itself when the position is known or not found.
+  ConfigError located() const;
   const std::string& file() const { return file_; }
   int line() const { return line_; }      // 1-based; 0 when unknown
   int column() const { return column_; }  // 1-based; 0 when unknown
@@ -29,6 +37,7 @@ class ConfigError : public std::runtime_error {
   int line_;
   int column_;
   std::string key_path_;
+  std::string message_;
 };
 
 // Allowed interval for a numeric value.
@@ -109,6 +118,7 @@ class ConfigNode {
   void record(const std::string& key, const YAML::Node& value);
   void reject_empty(const YAML::Node& value, const std::string& key) const;
   std::string key_path(const std::string& key) const;
+  ConfigError error_at(const std::string& path, int line, int column, const std::string& message) const;
 
   std::shared_ptr<State> state_;  // file name, used-key bookkeeping
   YAML::Node node_;

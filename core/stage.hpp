@@ -21,6 +21,12 @@ struct StageContext {
   // Optional inputs that do not exist are absent from the map.
   std::map<std::string, std::filesystem::path> inputs;
   int threads = 1;
+
+  // A scene error a stage finds while it runs (an input the scene's settings need is
+  // missing, two settings disagree): exit 2, reported at `key_path`'s line of the scene.
+  [[noreturn]] void scene_error(const std::string& key_path, const std::string& message) const {
+    throw ConfigError(scene ? scene->file : std::string("scene"), 0, 0, key_path, message);
+  }
 };
 
 // What a stage will need, estimated from its configuration and inputs before it runs

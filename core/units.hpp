@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/input_error.hpp"
+
 namespace tidalfrag {
 
 // Exponents of the base dimensions. Angle is tracked as its own pseudo-dimension so
@@ -57,9 +59,9 @@ struct Quantity {
   Dimension dimension;
 };
 
-class UnitError : public std::runtime_error {
+class UnitError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Parses "<number> [unit expression]". Unit expressions combine known units with

@@ -485,8 +485,8 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
 
   const double start = flyby_start_time(cfg, orbit, star_mass, body_mass, agg.body_radius, true);
   if (!(start < cfg.end_time))
-    throw std::runtime_error("flyby: start time " + fmt(start) + " s is not before end_time " +
-                             fmt(cfg.end_time) + " s (times are seconds since periastron)");
+    context.scene_error("flyby.end_time", "the flyby starts at " + fmt(start) + " s, not before end_time " +
+                                              fmt(cfg.end_time) + " s (times are seconds since periastron)");
   if (!cfg.snapshot_times.empty() && cfg.snapshot_times.front() < start)
     throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0, "flyby.snapshots.times",
                       "snapshot time " + fmt(cfg.snapshot_times.front()) + " s is before the flyby starts (t = " +

@@ -47,9 +47,8 @@ std::vector<FragmentRow> bodies_to_run(const DriftSettings& s, const StageContex
   if (s.body_from_dem) {
     const auto it = ctx.inputs.find("dem");
     if (it == ctx.inputs.end())
-      throw std::runtime_error(
-          "drift: body.source is 'dem' but no dem artifact is available; run the flyby stage "
-          "first or set drift.body.source: scene");
+      ctx.scene_error("drift.body.source", "is 'dem' but no dem artifact is available; run the flyby stage "
+                                           "first, give inputs.dem, or set drift.body.source: scene");
     auto rows = read_fragments(it->second, s.fragments);
     if (!s.initial_speed_from_dem)
       for (auto& r : rows) r.v_infinity = s.initial_speed;

@@ -130,9 +130,9 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   if (s.body_from_dem) {
     const auto it = context.inputs.find("dem");
     if (it == context.inputs.end())
-      throw std::runtime_error(
-          "outgassing: body.source is 'dem' but no dem artifact is available; run the flyby "
-          "stage first or set outgassing.body.source: scene");
+      context.scene_error("outgassing.body.source",
+                          "is 'dem' but no dem artifact is available; run the flyby stage first, give "
+                          "inputs.dem, or set outgassing.body.source: scene");
     bodies = read_fragments(it->second, s.fragments);
   } else {
     FragmentRow r;
@@ -155,10 +155,10 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
     base.reached_depth = *thermal->observation_depth;
     reached_source = "thermal";
   } else {
-    throw std::runtime_error(
-        "outgassing: no depth reached during the observation span; give "
-        "outgassing.inventory.reached_depth or run the thermal stage with a passage run "
-        "(thermal.h5 passage/run_000/observation_front_depth)");
+    context.scene_error("outgassing.inventory",
+                        "no depth reached during the observation span; give "
+                        "outgassing.inventory.reached_depth or run the thermal stage with a passage run "
+                        "(thermal.h5 passage/run_000/observation_front_depth)");
   }
 
   std::string start_source = "none";
@@ -169,11 +169,11 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
     base.span_start_depth = *thermal->observation_start_depth;
     start_source = "thermal";
   } else if (base.inventory_layer == InventoryLayer::in_span) {
-    throw std::runtime_error(
-        "outgassing: inventory.layer 'in_span' needs the front depth at the start of the "
-        "observation span; give outgassing.inventory.span_start_depth, rerun the thermal stage "
-        "(thermal.h5 passage/run_000/observation_start_front_depth), or set "
-        "outgassing.inventory.layer: since_formation");
+    context.scene_error("outgassing.inventory.layer",
+                        "'in_span' needs the front depth at the start of the observation span; give "
+                        "outgassing.inventory.span_start_depth, rerun the thermal stage "
+                        "(thermal.h5 passage/run_000/observation_start_front_depth), or set "
+                        "outgassing.inventory.layer: since_formation");
   }
   std::string illumination_source = "default";  // the paper's permanently sub-solar column
   if (s.mean_illumination) {
@@ -206,9 +206,9 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
       in.dry_depth = *thermal->dry_depth_for(f.index);
       dry_source = "thermal";
     } else {
-      throw std::runtime_error(
-          "outgassing: no depth left dry at formation; give outgassing.inventory.dry_depth or "
-          "run the thermal stage (thermal.h5 formation/run_*/deepest_front_depth)");
+      context.scene_error("outgassing.inventory",
+                          "no depth left dry at formation; give outgassing.inventory.dry_depth or run the "
+                          "thermal stage (thermal.h5 formation/run_*/deepest_front_depth)");
     }
     OutgassingResult r;
     try {

@@ -214,9 +214,9 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   if (s.fragments.enabled) {
     const auto it = context.inputs.find("dem");
     if (it == context.inputs.end())
-      throw std::runtime_error(
-          "lightcurve: fragments.enabled is true but no dem artifact is available; run the flyby "
-          "stage in this scene, give inputs.dem, or set lightcurve.fragments.enabled: false");
+      context.scene_error("lightcurve.fragments.enabled",
+                          "is true but no dem artifact is available; run the flyby stage in this scene, "
+                          "give inputs.dem, or set lightcurve.fragments.enabled: false");
     bodies = read_dem_bodies(it->second, s.fragments);
     if (bodies.empty()) log::warn("lightcurve: no dem fragment passed the selection");
   }

@@ -188,6 +188,22 @@ int main(int argc, char** argv) {
 
     if (*run) {
       code = run_scene(scene, out, overrides, options, !no_report);
+    } else if (*validate && is_sweep_file(scene)) {
+      // Every point of the grid, loaded and checked; the scenes go to a scratch folder
+      // (validate writes nothing where a sweep run would).
+      if (!overrides.empty()) throw UsageError("--set applies to a scene, not to a sweep file");
+      char scratch[] = "/tmp/tidalfrag_validate.XXXXXX";
+      if (!::mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch folder in /tmp");
+      struct Remove {
+        std::filesystem::path dir;
+        ~Remove() {
+          std::error_code ec;
+          std::filesystem::remove_all(dir, ec);
+        }
+      } remove{scratch};
+      const std::vector<SweepPoint> points = expand_sweep(scene, scratch);
+      for (const auto& point : points) load_sweep_point(point);
+      std::cout << scene << ": ok — sweep of " << points.size() << " scenes, each loads and validates\n";
     } else if (*validate) {
       Plan plan = load_plan(scene, "", overrides);
       // Stages whose inputs already exist (inputs: {...}) are checked against them now.
@@ -266,16 +282,11 @@ int main(int argc, char** argv) {
     }
   } catch (int) {
   } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // A scene error a stage found after loading carries only its key: find its line.
+    std::cerr << "error: " << e.located().report() << "\n";
     code = 2;
-  } catch (const UnitError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    code = 2;
-  } catch (const UsageError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    code = 2;
-  } catch (const ArtifactError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+  } catch (const InputError& e) {  // units, artifacts, the command line (core/input_error.hpp)
+    std::cerr << "error: " << e.report() << "\n";
     code = 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

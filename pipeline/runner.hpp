@@ -12,9 +12,9 @@ namespace tidalfrag::pipeline {
 
 // A problem with what the user asked for (missing or stale input, unknown stage):
 // the command line exits with 2.
-class UsageError : public std::runtime_error {
+class UsageError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct RunOptions {

@@ -6,6 +6,7 @@
 //   grid:
 //     flyby.material.preset: [phi27, phi32, phi35, phi38]
 //     orbit.periastron_distance: [3.5e8 m, 4.5e8 m]
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
@@ -23,8 +24,13 @@ struct SweepPoint {
 };
 
 // Expands the grid (cartesian product, in the order written) and writes one scene
-// file per point. Errors name the sweep file and key.
-std::vector<SweepPoint> expand_sweep(const std::string& sweep_file);
+// file per point, under `scenes_dir` (default: <output_dir>/scenes). Errors name the
+// sweep file and key.
+std::vector<SweepPoint> expand_sweep(const std::string& sweep_file,
+                                     const std::filesystem::path& scenes_dir = {});
+
+// A sweep file (base + grid, no stages) rather than a scene.
+bool is_sweep_file(const std::string& file);
 
 // load_plan of one point; a ConfigError is reported at the sweep file's grid key when
 // the faulty key is swept, else at the base scene's line (never the generated file).

@@ -153,9 +153,9 @@ class ThermalStage final : public Stage {
       } else {
         auto it = context.inputs.find("dem");
         if (it == context.inputs.end())
-          throw std::runtime_error(
-              "thermal stage: thermal.formation.source is 'fragments' but no dem.h5 artifact is "
-              "available; add the flyby stage to the scene or use 'source: scene'");
+          context.scene_error("thermal.formation.source",
+                              "is 'fragments' but no dem.h5 artifact is available; add the flyby stage to "
+                              "the scene, give inputs.dem, or use 'source: scene'");
         ArtifactReader dem(it->second, "tidalfrag.dem", 1);
         const auto mass = dem.read_doubles("fragments/mass");
         const auto escaping = dem.read_ints("fragments/escaping");
@@ -181,8 +181,8 @@ class ThermalStage final : public Stage {
           j.end_time = f.end_time;
           j.initial_temperature = f.initial_temperature;
           if (!(j.end_time > j.start_time))
-            throw std::runtime_error("thermal stage: fragment " + std::to_string(i) +
-                                     " is exposed after formation.end_time; raise end_time");
+            context.scene_error("thermal.formation.end_time",
+                                "fragment " + std::to_string(i) + " of dem.h5 is exposed after it; raise end_time");
           jobs.push_back(j);
         }
         if (jobs.empty())

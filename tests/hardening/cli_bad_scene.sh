@@ -14,6 +14,7 @@ orbit: {periastron_distance: 1 AU}'
 line=""  # expected "file:line" when the fault has a position
 expect=""  # text the message must hold
 extra=()
+where=""  # what the message must name; the scene file unless a case says otherwise
 case $case_name in
   malformed_yaml)  printf 'stages: [drift\nstar: {mass: 1 M_sun}\n' > "$scene"; line=2 ;;
   unclosed_quote)  printf 'name: "quickstart\nstages: [drift]\n' > "$scene"; line="" ;;
@@ -46,7 +47,8 @@ print('stages: [drift]')" > "$scene"; line="" ;;
   duplicate_section) printf '%s\norbit: {periastron_distance: 2 AU}\n' "$header" > "$scene"; line=4; expect="duplicate key" ;;
   empty_value)       printf '%s\nseed:\n' "$header" > "$scene"; line=4; expect="has no value" ;;
   null_value)        printf '%s\nthreads: null\n' "$header" > "$scene"; line=4; expect="has no value" ;;
-  empty_override)    printf '%s\n' "$header" > "$scene"; extra=(--set seed=); line=""; expect="has no value" ;;
+  # A --set value is reported as that --set (its YAML marks point into the override text).
+  empty_override)    printf '%s\n' "$header" > "$scene"; extra=(--set seed=); line=""; where="--set seed="; expect="has no value" ;;
   underflow)         printf 'stages: [drift]\nstar: {mass: 1 M_sun}\norbit: {periastron_distance: 1 AU, eccentricity: 1e-400}\n' > "$scene"; line=3; expect="underflows" ;;
   underflow_in_unit) printf 'stages: [drift]\nstar: {mass: 1e-307 g}\norbit: {periastron_distance: 1 AU}\n' > "$scene"; line=2; expect="underflows" ;;
   second_document)   printf '%s\n---\nseed: 99\n' "$header" > "$scene"; line=5; expect="second YAML document" ;;
@@ -64,7 +66,8 @@ echo "$out"
 fail() { echo "FAIL ($case_name): $*"; exit 1; }
 [ $rc -eq 2 ] || fail "exit code $rc, expected 2"
 echo "$out" | grep -qiE "segmentation|terminate called|abort|core dumped|std::" && fail "crash or internal error text"
-echo "$out" | grep -qF "$scene" || fail "message does not name the file $scene"
+where=${where:-$scene}
+echo "$out" | grep -qF -- "$where" || fail "message does not name $where"
 if [ -n "$expect" ]; then echo "$out" | grep -qF "$expect" || fail "message does not say '$expect'"; fi
 if [ -n "$line" ]; then echo "$out" | grep -qF "$scene:$line" || fail "message does not name line $line"; fi
 echo "ok ($case_name)"

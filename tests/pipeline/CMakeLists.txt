@@ -24,6 +24,9 @@ if(TARGET tidalfrag)
   add_test(NAME pipeline.fragments_of_a_flyby_state
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fragments_of_state.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
   set_tests_properties(pipeline.fragments_of_a_flyby_state PROPERTIES LABELS physics TIMEOUT 300)
+  add_test(NAME cli.input_errors_exit_2_and_say_where
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_errors.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.input_errors_exit_2_and_say_where PROPERTIES LABELS unit TIMEOUT 120)
   add_test(NAME pipeline.dry_run_on_fresh_directory
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dry_run.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
   set_tests_properties(pipeline.dry_run_on_fresh_directory PROPERTIES LABELS unit TIMEOUT 120)
