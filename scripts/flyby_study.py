@@ -9,7 +9,7 @@ particles), the largest fragment's mass fraction, fragments with >= --min-count
 particles and their median / minimum c/a and effective spin periods; escaping
 fragments (count and mass fraction) and the largest f_E.
 
-Ejection check (SPEC section 2, paper Methods "Ejection condition"): a fragment's
+Ejection check (docs/model.md, paper Methods "Ejection condition"): a fragment's
 energy change Delta E = E' - E_0 is set by its offset at periastron and hardly depends
 on e_0 when 1 - e_0 << 1, so it escapes when Delta E > |E_0| = G M_s (1 - e_0) / (2 d_p).
 The run's largest Delta E gives the critical (1 - e_0) below which some fragment
@@ -54,13 +54,16 @@ def row(path, min_count):
     # Delta E per unit mass (J/kg) = f_E |E_0|; for a parabolic reference use E' itself.
     delta_e = fr["orbital_energy"] - e_ref
     crit = 2.0 * dp * np.max(delta_e) / (G * ms)
-    paper = 3.0 * a["body_radius"] / dp  # (1 + 2f) R_p / d_p, f = 1
+    # (1 + 2f) R_p / d_p, f = 1; a `tidalfrag fragments` file of a snapshot has no R_p,
+    # steps or wall time (NaN in the table).
+    nan = float("nan")
+    paper = 3.0 * a.get("body_radius", nan) / dp
     return {
         "run": os.path.basename(os.path.dirname(os.path.abspath(path))),
         "N": n,
-        "steps": int(a["steps"]),
-        "dt_s": a["time_step"],
-        "wall_s": a["wall_time"],
+        "steps": int(a["steps"]) if "steps" in a else -1,
+        "dt_s": a.get("time_step", nan),
+        "wall_s": a.get("wall_time", nan),
         "fragments": int(np.sum(multi)),
         "largest": float(np.max(mass) / total),
         "n_big": int(np.sum(big)),

@@ -49,14 +49,16 @@ def load(path):
         schema = f.attrs.get("schema_name")
         if isinstance(schema, bytes):
             schema = schema.decode()
-        if schema != "tidalfrag.dem":
-            raise SystemExit(f"{path}: expected schema tidalfrag.dem, found {schema!r}")
+        # dem.h5, or `tidalfrag fragments` of a snapshot or checkpoint (the same
+        # particles/ and fragments/ layout, the state's time in `time`).
+        if schema not in ("tidalfrag.dem", "tidalfrag.dem_fragments"):
+            raise SystemExit(f"{path}: expected schema tidalfrag.dem or tidalfrag.dem_fragments, found {schema!r}")
         d = {k: f["fragments/" + k][()] for k in f["fragments"].keys()}
         d["position"] = f["particles/position"][()]
         d["radius"] = f["particles/radius"][()]
         d["particle_mass"] = f["particles/mass"][()]
         d["fragment"] = f["particles/fragment"][()]
-        d["end_time"] = float(f.attrs["end_time"])
+        d["end_time"] = float(f.attrs["end_time"] if "end_time" in f.attrs else f.attrs["time"])
         d["periastron_distance"] = float(f.attrs["periastron_distance"])
         d["min_spheres"] = int(f.attrs.get("fragment_min_spheres", DEFAULT_MIN_SPHERES))
     d["is_fragment"] = fragment_mask(d)
