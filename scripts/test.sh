@@ -3,7 +3,9 @@
 # scripts/setup.sh, which installs the packages and builds build/.
 #   1. the default suite on build/: every test not labelled slow;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer, in
-#      build-asan/ (-O1 -g), where any sanitizer report fails the run.
+#      build-asan/ (-O1 -g), where any sanitizer report fails the run. That build also
+#      treats every compiler warning (-Wall -Wextra) as an error (TIDALFRAG_WERROR), so
+#      CI fails on a new warning; build/ stays without -Werror for users' compilers.
 # Exits non-zero if either part fails; both parts always run.
 # TIDALFRAG_TEST_SKIP_ASAN=1 skips part 2 (quick local runs only).
 set -uo pipefail
@@ -29,7 +31,7 @@ targets=$(ctest --test-dir build -L unit -N -V 2>/dev/null |
 targets="$targets tidalfrag"
 mkdir -p build-asan
 log=build-asan/build.log
-if ! { cmake -S . -B build-asan -DTIDALFRAG_SANITIZE=ON -DTIDALFRAG_BUILD_BENCH=OFF -DTIDALFRAG_MPI=OFF \
+if ! { cmake -S . -B build-asan -DTIDALFRAG_SANITIZE=ON -DTIDALFRAG_WERROR=ON -DTIDALFRAG_BUILD_BENCH=OFF -DTIDALFRAG_MPI=OFF \
          -DCMAKE_BUILD_TYPE=RelWithDebInfo \
          -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" &&
        cmake --build build-asan -j"$jobs" --target $targets; } > "$log" 2>&1; then
