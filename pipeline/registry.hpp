@@ -1,5 +1,6 @@
 #pragma once
-// The stage registry: every stage this build knows, in dependency order.
+// The stage registry: every stage this build knows, in dependency order, from the one
+// list in pipeline/CMakeLists.txt (TIDALFRAG_STAGES).
 #include <cstddef>
 #include <filesystem>
 #include <memory>
@@ -13,6 +14,9 @@ namespace tidalfrag::pipeline {
 
 // All stage names the scene format knows, built or not, in dependency order.
 const std::vector<std::string>& all_stage_names();
+
+// Their artifacts ("aggregate", "dem", ...), in the same order.
+const std::vector<std::string>& all_artifact_names();
 
 // Fresh instances of the stages compiled into this build, in dependency order.
 std::vector<std::unique_ptr<Stage>> make_available_stages();

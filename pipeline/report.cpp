@@ -15,6 +15,7 @@
 #include "core/artifact.hpp"
 #include "core/json.hpp"
 #include "core/safe_file.hpp"
+#include "pipeline/registry.hpp"
 #include "pipeline/runner.hpp"
 #include "core/subprocess.hpp"
 #include "pipeline/summary.hpp"
@@ -91,12 +92,15 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
                      " (read-only file system or no permission); run `tidalfrag report` on a writable copy, "
                      "or pass --no-report to `run`");
   ReportResult result;
-  static const char* const kArtifacts[] = {"aggregate", "dem", "thermal", "drift", "outgassing", "lightcurve"};
+  const std::vector<std::string>& artifacts = all_artifact_names();  // pipeline/registry.hpp
   bool any = false;
-  for (const char* a : kArtifacts) any = any || fs::exists(output_dir / (std::string(a) + ".h5"));
+  for (const auto& a : artifacts) any = any || fs::exists(output_dir / (a + ".h5"));
   if (!any)
-    throw UsageError(output_dir_arg.string() + " holds no artifact (aggregate.h5, dem.h5, thermal.h5, drift.h5, "
-                     "outgassing.h5, lightcurve.h5): give a scene's output directory after `tidalfrag run`");
+    throw UsageError(output_dir_arg.string() + " holds no artifact (" + [&] {
+      std::string list;
+      for (const auto& a : artifacts) list += (list.empty() ? "" : ", ") + a + ".h5";
+      return list;
+    }() + "): give a scene's output directory after `tidalfrag run`");
   std::string looked_in;
   const fs::path scripts_dir = make_plots ? plot_scripts_directory(&looked_in) : fs::path();
   if (make_plots && scripts_dir.empty()) {
@@ -114,7 +118,7 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
   Json& artifacts_json = summary_json["artifacts"];
   artifacts_json = Json::object();
   md << "# tidalfrag report: " << output_dir.filename().string() << "\n\n";
-  for (const std::string artifact : kArtifacts) {
+  for (const std::string& artifact : artifacts) {
     fs::path path = output_dir / (artifact + ".h5");
     if (!fs::exists(path)) continue;
     ArtifactReader reader(path);
