@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/choice.hpp"
 #include "core/units.hpp"
 
 namespace tidalfrag {
@@ -87,6 +88,14 @@ class ConfigNode {
   std::vector<std::string> string_list(const std::string& key,
                                        std::optional<std::vector<std::string>> fallback = std::nullopt,
                                        const std::vector<std::string>& allowed = {});
+
+  // A typed choice (core/choice.hpp): the value must be one of ChoiceTable<E>'s names.
+  template <class E>
+  E choice(const std::string& key, std::optional<E> fallback = std::nullopt) {
+    const std::optional<std::string> fallback_name =
+        fallback ? std::optional<std::string>(choice_name(*fallback)) : std::nullopt;
+    return choice_from_name<E>(string(key, fallback_name, choice_names<E>()));
+  }
 
   // A nested map. An absent key gives an undefined node whose getters all take
   // their fallbacks (so a missing optional section means "all defaults").

@@ -190,13 +190,6 @@ SettleOutcome settle(const std::string& phase, ParticleArrays p, const MaterialP
 
 }  // namespace
 
-SizeLaw size_law_from_string(const std::string& name) {
-  if (name == "differential") return SizeLaw::differential;
-  if (name == "cumulative") return SizeLaw::cumulative;
-  throw std::invalid_argument("unknown size law '" + name + "'; allowed: differential, cumulative");
-}
-
-std::string to_string(SizeLaw law) { return law == SizeLaw::cumulative ? "cumulative" : "differential"; }
 
 double differential_size_index(double size_index, SizeLaw law) {
   // N(>r) ~ r^q  =>  dN/dr = -dN(>r)/dr ~ r^(q - 1).

@@ -12,6 +12,7 @@
 #include "dem/material.hpp"
 #include "dem/particles.hpp"
 #include "dem/simulation.hpp"
+#include "core/choice.hpp"
 
 namespace tidalfrag::dem {
 
@@ -20,8 +21,6 @@ namespace tidalfrag::dem {
 //   differential: dN/dr ~ r^index (the default, and pkdgrav's usual reading);
 //   cumulative:   N(>r) ~ r^index, i.e. dN/dr ~ r^(index - 1), truncated to [r_min, r_max].
 enum class SizeLaw { differential, cumulative };
-SizeLaw size_law_from_string(const std::string& name);  // "differential" | "cumulative"
-std::string to_string(SizeLaw law);
 // The differential index dN/dr ~ r^k the radii are drawn with.
 double differential_size_index(double size_index, SizeLaw law);
 
@@ -89,3 +88,9 @@ double aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters&
                             const SimulationOptions& options, double* time_step = nullptr);
 
 }  // namespace tidalfrag::dem
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dem::SizeLaw> {
+  static constexpr std::pair<dem::SizeLaw, const char*> entries[] = {{dem::SizeLaw::differential, "differential"},
+                                                                     {dem::SizeLaw::cumulative, "cumulative"}};
+};

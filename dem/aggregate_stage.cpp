@@ -34,8 +34,7 @@ class AggregateStage : public Stage {
     spec_.size_index = a.quantity("size_index", none, -3.0, Range::closed(-10.0, 0.0));
     // Read only when given, so that scenes without the key keep their aggregate's cache hash.
     if (a.has("size_distribution"))
-      spec_.size_law = size_law_from_string(a.string("size_distribution", std::nullopt, {"differential",
-          "cumulative"}));
+      spec_.size_law = a.choice<SizeLaw>("size_distribution");
     if (spec_.size_law == SizeLaw::cumulative && !(spec_.size_index < 0.0))
       a.fail("size_index", "must be < 0 with size_distribution: cumulative (N(>r) falls with r)");
     spec_.body_radius = a.quantity("body_radius", dim::length, 100.0, Range::positive());
@@ -93,7 +92,7 @@ class AggregateStage : public Stage {
               spec_.size_law == SizeLaw::cumulative ? "sphere radii, N(>r) ~ r^size_index"
                                                     : "sphere radii, dN/dr ~ r^size_index");
     out.set_attribute("/", "size_index", spec_.size_index, "1");
-    out.set_attribute("/", "size_distribution", to_string(spec_.size_law));
+    out.set_attribute("/", "size_distribution", choice_name(spec_.size_law));
     out.write("particles/mass", p.mass, "kg", "sphere masses at particle_density");
     out.set_attribute("/", "bulk_density", r.bulk_density, "kg/m^3");
     out.set_attribute("/", "body_radius", r.body_radius, "m");

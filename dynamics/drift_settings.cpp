@@ -73,12 +73,7 @@ DriftSettings read_drift_settings(ConfigNode d) {
       frag.string("initial_speed", "v_infinity", {"v_infinity", "scene"}) == "v_infinity";
 
   ConfigNode ism = d.child("ism");
-  try {
-    s.history = history_kind_from_string(
-        ism.string("history", "averaged", {"averaged", "cyclic", "random"}));
-  } catch (const std::invalid_argument& e) {
-    ism.fail("history", e.what());
-  }
+  s.history = ism.choice<HistoryKind>("history", HistoryKind::averaged);
   s.cycle_time = ism.quantity("cycle_time", dim::time, 1e8 * c::yr, Range::positive());
   auto phase_nodes = ism.child_list("phases");
   if (phase_nodes.empty()) {

@@ -143,7 +143,7 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
                               std::pair{s.effects.alfven_wing, "alfven_wing"}})
     if (on) effects += (effects.empty() ? "" : ",") + std::string(n);
   out.set_attribute("/", "effects", effects);
-  out.set_attribute("/", "ism_history", to_string(s.history));
+  out.set_attribute("/", "ism_history", choice_name(s.history));
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
   out.set_attribute("/", "stepper", s.integrator.stepper);
   out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(total_steps), "1");

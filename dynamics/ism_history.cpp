@@ -12,23 +12,6 @@
 
 namespace tidalfrag::dynamics {
 
-HistoryKind history_kind_from_string(const std::string& name) {
-  if (name == "averaged") return HistoryKind::averaged;
-  if (name == "cyclic") return HistoryKind::cyclic;
-  if (name == "random") return HistoryKind::random;
-  throw std::invalid_argument("unknown ISM history '" + name +
-                              "'; allowed: averaged, cyclic, random");
-}
-
-std::string to_string(HistoryKind kind) {
-  switch (kind) {
-    case HistoryKind::averaged: return "averaged";
-    case HistoryKind::cyclic: return "cyclic";
-    case HistoryKind::random: return "random";
-  }
-  return "?";
-}
-
 void validate_phases(const std::vector<IsmPhase>& phases, const std::string& where) {
   if (phases.empty()) throw std::invalid_argument(where + ": no ISM phases; give at least one");
   double total = 0.0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dynamics/drift_physics.hpp"
+#include "core/choice.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -18,8 +19,6 @@ enum class HistoryKind {
   random     // visits drawn with probability = residence fraction, exponential durations
 };
 
-HistoryKind history_kind_from_string(const std::string& name);  // throws for unknown names
-std::string to_string(HistoryKind kind);
 
 struct PhaseSegment {
   double start = 0.0;  // s since ejection
@@ -41,3 +40,10 @@ std::vector<double> realised_fractions(const std::vector<PhaseSegment>& segments
                                        std::size_t phase_count);
 
 }  // namespace tidalfrag::dynamics
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::HistoryKind> {
+  using H = dynamics::HistoryKind;
+  static constexpr std::pair<H, const char*> entries[] = {{H::averaged, "averaged"}, {H::cyclic, "cyclic"},
+                                                          {H::random, "random"}};
+};

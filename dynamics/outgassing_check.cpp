@@ -15,35 +15,6 @@
 
 namespace tidalfrag::dynamics {
 
-AreaChoice area_choice_from_string(const std::string& name) {
-  if (name == "projected") return AreaChoice::projected;
-  if (name == "orientation_averaged") return AreaChoice::orientation_averaged;
-  if (name == "surface") return AreaChoice::surface;
-  if (name == "matched") return AreaChoice::matched;
-  throw std::invalid_argument("unknown area '" + name +
-                              "'; allowed: projected, orientation_averaged, surface, matched");
-}
-
-std::string to_string(AreaChoice choice) {
-  switch (choice) {
-    case AreaChoice::projected: return "projected";
-    case AreaChoice::orientation_averaged: return "orientation_averaged";
-    case AreaChoice::surface: return "surface";
-    case AreaChoice::matched: return "matched";
-  }
-  return "?";
-}
-
-InventoryLayer inventory_layer_from_string(const std::string& name) {
-  if (name == "in_span") return InventoryLayer::in_span;
-  if (name == "since_formation") return InventoryLayer::since_formation;
-  throw std::invalid_argument("unknown inventory layer '" + name + "'; allowed: in_span, since_formation");
-}
-
-std::string to_string(InventoryLayer layer) {
-  return layer == InventoryLayer::in_span ? "in_span" : "since_formation";
-}
-
 double matched_inventory_area(double cross_section, double mean_illumination, double surface_area) {
   if (!(mean_illumination > 0.0)) return surface_area;  // an unlit column: no depth to match
   return std::min(surface_area, cross_section / mean_illumination);
@@ -181,14 +152,14 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
   auto describe = [](const InventoryEstimate& e) {
     std::ostringstream d;
     d.precision(3);
-    d << to_string(e.layer) << " layer " << e.top << "-" << e.bottom << " m over the " << to_string(e.area)
+    d << choice_name(e.layer) << " layer " << e.top << "-" << e.bottom << " m over the " << choice_name(e.area)
       << " area " << e.area_m2 << " m^2";
     return d.str();
   };
   std::ostringstream v;
   v.precision(3);
   v << (r.rate_sufficient && r.inventory_sufficient ? "sufficient" : "insufficient")
-    << ": Q_max/Q_req = " << r.rate_margin_1AU << " at 1 AU (" << to_string(in.rate_area)
+    << ": Q_max/Q_req = " << r.rate_margin_1AU << " at 1 AU (" << choice_name(in.rate_area)
     << " area), min " << r.minimum_rate_margin_span << " over the span"
     << (r.rate_sufficient ? "" : " [rate too low]") << "; ice " << r.inventory << " kg in the "
     << describe(chosen) << " (ice fraction " << in.ice_mass_fraction << ", column mean illumination "

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dynamics/outgassing_physics.hpp"
+#include "core/choice.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -17,16 +18,12 @@ namespace tidalfrag::dynamics {
 // to the thermal column's illumination: the rate's cross-section over the column's
 // time-mean mu, at most the surface (see matched_inventory_area).
 enum class AreaChoice { projected, orientation_averaged, surface, matched };
-AreaChoice area_choice_from_string(const std::string& name);
-std::string to_string(AreaChoice choice);
 
 // Which ice layer the inventory counts: the one that sublimates inside the observation
 // span, [max(z_dry, z_f(start)), z_f(end)], or the one from the formation dry depth to
 // the depth reached by the span's end, [z_dry, z_f(end)] (the earlier estimate, which
 // also counts ice the passage drove off before the observations began).
 enum class InventoryLayer { in_span, since_formation };
-InventoryLayer inventory_layer_from_string(const std::string& name);
-std::string to_string(InventoryLayer layer);
 
 // A column heated with time-mean illumination mu_bar absorbs mu_bar F per unit area;
 // a body presenting the cross-section A_cross to the Sun absorbs A_cross F, so the
@@ -104,3 +101,19 @@ struct OutgassingResult {
 OutgassingResult check_outgassing(const OutgassingInputs& in);
 
 }  // namespace tidalfrag::dynamics
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::AreaChoice> {
+  using A = dynamics::AreaChoice;
+  static constexpr std::pair<A, const char*> entries[] = {{A::projected, "projected"},
+                                                          {A::orientation_averaged, "orientation_averaged"},
+                                                          {A::surface, "surface"},
+                                                          {A::matched, "matched"}};
+};
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::InventoryLayer> {
+  using L = dynamics::InventoryLayer;
+  static constexpr std::pair<L, const char*> entries[] = {{L::in_span, "in_span"},
+                                                          {L::since_formation, "since_formation"}};
+};

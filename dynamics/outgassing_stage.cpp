@@ -61,8 +61,9 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
       thr.quantity("acceleration_1AU", dim::acceleration, 5e-6, Range::positive());
   in.thrust.thermal_speed = thr.quantity("thermal_speed", dim::velocity, 300.0, Range::positive());
   in.thrust.efficiency = thr.quantity("efficiency", dim::dimensionless, 1.0, Range::positive());
-  in.rate_area = area_choice_from_string(
-      thr.string("area", "projected", {"projected", "orientation_averaged", "surface"}));
+  in.rate_area = thr.choice<AreaChoice>("area", AreaChoice::projected);
+  if (in.rate_area == AreaChoice::matched)
+    thr.fail("area", "'matched' applies to the inventory only; allowed here: projected, orientation_averaged, surface");
 
   ConfigNode pas = o.child("passage");
   auto& sp = in.span;
@@ -81,10 +82,8 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
   s.species = inv.string("species", "H2O");
   in.ice_mass_fraction =
       inv.quantity("ice_mass_fraction", dim::dimensionless, 0.5, Range::closed(0.0, 1.0));
-  in.inventory_area = area_choice_from_string(
-      inv.string("area", "matched", {"matched", "projected", "orientation_averaged", "surface"}));
-  in.inventory_layer = inventory_layer_from_string(inv.string("layer", "in_span", {"in_span",
-      "since_formation"}));
+  in.inventory_area = inv.choice<AreaChoice>("area", AreaChoice::matched);
+  in.inventory_layer = inv.choice<InventoryLayer>("layer", InventoryLayer::in_span);
   if (inv.has("span_start_depth"))
     s.span_start_depth = inv.quantity("span_start_depth", dim::length, std::nullopt, Range::nonnegative());
   if (inv.has("mean_illumination"))
@@ -257,9 +256,9 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
   out.set_attribute("/", "dry_depth_source", dry_source);
   out.set_attribute("/", "reached_depth_source", reached_source);
-  out.set_attribute("/", "rate_area", to_string(base.rate_area));
-  out.set_attribute("/", "inventory_area", to_string(base.inventory_area));
-  out.set_attribute("/", "inventory_layer", to_string(base.inventory_layer));
+  out.set_attribute("/", "rate_area", choice_name(base.rate_area));
+  out.set_attribute("/", "inventory_area", choice_name(base.inventory_area));
+  out.set_attribute("/", "inventory_layer", choice_name(base.inventory_layer));
   out.set_attribute("/", "span_start_depth_source", start_source);
   out.set_attribute("/", "mean_illumination_source", illumination_source);
   out.write_scalar("span_start_depth", base.span_start_depth, "m",

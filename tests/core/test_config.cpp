@@ -72,6 +72,31 @@ TEST(Progress, EtaCountsOnlyTheWorkDoneSinceTheFirstUpdate) {
   EXPECT_TRUE(std::isnan(estimate_remaining(5.0, 0.4, 0.4)));
 }
 
+namespace {
+enum class Fruit { apple, pear };
+}  // namespace
+template <>
+struct tidalfrag::ChoiceTable<Fruit> {
+  static constexpr std::pair<Fruit, const char*> entries[] = {{Fruit::apple, "apple"}, {Fruit::pear, "pear"}};
+};
+
+TEST(Config, TypedChoiceReadsTheTableAndNamesTheAllowedValues) {
+  ConfigNode root = ConfigNode::load_string("basket:\n  first: pear\n  second: plum\n", "fruit.yaml");
+  ConfigNode basket = root.child("basket");
+  EXPECT_EQ(basket.choice<Fruit>("first"), Fruit::pear);
+  EXPECT_EQ(basket.choice<Fruit>("third", Fruit::apple), Fruit::apple);  // absent: the fallback
+  try {
+    basket.choice<Fruit>("second");
+    FAIL() << "plum is not a fruit of the table";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fruit.yaml:3:11"), std::string::npos) << what;
+    EXPECT_NE(what.find("apple, pear"), std::string::npos) << what;
+  }
+  EXPECT_EQ(choice_name(Fruit::pear), "pear");
+  EXPECT_EQ(choice_names<Fruit>(), (std::vector<std::string>{"apple", "pear"}));
+}
+
 TEST(Json, PrintsValuesEscapesStringsAndNullsNonFiniteNumbers) {
   Json j = Json::object();
   j["name"] = "a \"quoted\"\nline";

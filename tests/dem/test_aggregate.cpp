@@ -43,8 +43,8 @@ TEST(Aggregate, SizeLawDifferentialOrCumulative) {
   // d ln N / d ln S = -3 read as dN/dr ~ r^-3 (differential) or N(>r) ~ r^-3 (dN/dr ~ r^-4).
   EXPECT_EQ(differential_size_index(-3.0, SizeLaw::differential), -3.0);
   EXPECT_EQ(differential_size_index(-3.0, SizeLaw::cumulative), -4.0);
-  EXPECT_EQ(size_law_from_string("cumulative"), SizeLaw::cumulative);
-  EXPECT_THROW(size_law_from_string("log"), std::invalid_argument);
+  EXPECT_EQ(tidalfrag::choice_from_name<SizeLaw>("cumulative"), SizeLaw::cumulative);
+  EXPECT_THROW(tidalfrag::choice_from_name<SizeLaw>("log"), std::invalid_argument);
   const std::size_t n = 200000;
   const double R = 3.0, limit = 1.63 / std::sqrt(static_cast<double>(n));  // KS, 1% level
   for (SizeLaw law : {SizeLaw::differential, SizeLaw::cumulative}) {
@@ -53,9 +53,9 @@ TEST(Aggregate, SizeLawDifferentialOrCumulative) {
     const double own = ks_distance(r, R, k);
     const double other = ks_distance(r, R, law == SizeLaw::cumulative ? -3.0 : -4.0);
     std::printf("%s: KS distance %.4f to its law, %.4f to the other (1%% limit %.4f)\n",
-                to_string(law).c_str(), own, other, limit);
-    EXPECT_LT(own, limit) << to_string(law);
-    EXPECT_GT(other, 10 * limit) << to_string(law);
+                tidalfrag::choice_name(law).c_str(), own, other, limit);
+    EXPECT_LT(own, limit) << tidalfrag::choice_name(law);
+    EXPECT_GT(other, 10 * limit) << tidalfrag::choice_name(law);
     // The cumulative reading in its own terms: N(>r) ~ r^-3 - R^-3 (truncated at r_max),
     // so ln N(>1) - ln N(>1.2) = ln[(1 - R^-3) / (1.2^-3 - R^-3)].
     if (law == SizeLaw::cumulative) {

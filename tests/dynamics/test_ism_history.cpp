@@ -56,7 +56,7 @@ TEST(IsmHistory, PhaseValidation) {
   EXPECT_THROW(validate_phases(bad, "drift.ism"), std::invalid_argument);
   EXPECT_THROW(validate_phases({}, "drift.ism"), std::invalid_argument);
   EXPECT_NO_THROW(validate_phases(kPhases, "drift.ism"));
-  EXPECT_THROW(history_kind_from_string("periodic"), std::invalid_argument);
+  EXPECT_THROW(tidalfrag::choice_from_name<HistoryKind>("periodic"), std::invalid_argument);
 }
 
 TEST(IsmHistory, FastCyclingApproachesTheAveragedMedium) {
