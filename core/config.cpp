@@ -617,4 +617,13 @@ std::string ConfigNode::resolved_yaml() const {
   return out.c_str();
 }
 
+std::optional<ConfigNode> effect_section(ConfigNode& node, const std::string& key, bool effect_on,
+                                         const std::string& effects_key) {
+  if (effect_on) return node.child(key);
+  if (node.has(key))
+    node.fail(key, "is given, but the effect '" + key + "' is not in " + effects_key + "; add it there or remove " +
+                       "the section");
+  return std::nullopt;
+}
+
 }  // namespace tidalfrag

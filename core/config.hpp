@@ -135,6 +135,13 @@ class ConfigNode {
   std::string path_;
 };
 
+// The section `key` of `node` that configures the effect of the same name (a scene
+// switches on only the effects it needs): the child (absent keys take their
+// defaults) when `effect_on`; nothing when off, and a ConfigError when the section is
+// given while its effect is off ("add it to <effects_key> or remove the section").
+std::optional<ConfigNode> effect_section(ConfigNode& node, const std::string& key, bool effect_on,
+                                         const std::string& effects_key);
+
 // Sets a dotted key path ("flyby.material.preset") in a YAML tree, creating maps.
 void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value);
 

@@ -129,19 +129,15 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
     node.fail("end_time", "must be later than start_time (" + fmt(*c.start_time) + " s)");
 
   c.sintering = has("sintering");
-  if (!c.sintering && node.has("sintering"))
-    node.fail("sintering", "given, but 'sintering' is not in flyby.effects");
-  if (c.sintering) {
-    ConfigNode s = node.child("sintering");
+  if (auto section = effect_section(node, "sintering", c.sintering, "flyby.effects")) {
+    ConfigNode& s = *section;
     c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
     std::string preset = s.string("cohesion_preset", std::string("C5.2"), cohesion_preset_names());
     c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset),
                                       Range::positive());
   }
-  if (!has("planet") && node.has("planet"))
-    node.fail("planet", "given, but 'planet' is not in flyby.effects");
-  if (has("planet")) {
-    ConfigNode pl = node.child("planet");
+  if (auto section = effect_section(node, "planet", has("planet"), "flyby.effects")) {
+    ConfigNode& pl = *section;
     c.planet.mass = pl.quantity("mass", dim::mass, constants::M_jupiter, Range::positive());
     c.planet.semi_major_axis =
         pl.quantity("semi_major_axis", dim::length, 5.2 * constants::AU, Range::positive());

@@ -77,8 +77,8 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
 
   HeatColumnOptions& col = s.column;
   col.illumination.factor = t.quantity("illumination", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
-  ConfigNode rot = t.child("rotation");
-  if (s.has("rotation")) {
+  if (auto section = effect_section(t, "rotation", s.has("rotation"), "thermal.effects")) {
+    ConfigNode& rot = *section;
     const std::string mode = rot.string("mode", std::string("average"), {"average", "spin"});
     if (mode == "average") {
       col.illumination.factor *= 0.25;  // fast rotator: intercepted pi R^2 over area 4 pi R^2
@@ -86,20 +86,16 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
       col.illumination.spin_period = rot.quantity("spin_period", dim::time, std::nullopt, Range::positive());
       col.illumination.spin_phase = rot.quantity("phase", dim::angle, 0.0);
     }
-  } else if (rot.defined()) {
-    t.fail("rotation", "is set but the effect 'rotation' is not in thermal.effects");
   }
-  ConfigNode kT = t.child("conductivity_T");
-  if (s.has("conductivity_T")) {
+  if (auto section = effect_section(t, "conductivity_T", s.has("conductivity_T"), "thermal.effects")) {
+    ConfigNode& kT = *section;
     ConductivityLaw law;
     law.chi = kT.quantity("chi", dim::dimensionless, 1.0, Range::nonnegative());
     law.reference_temperature = kT.quantity("reference_temperature", dim::temperature, 100.0, Range::positive());
     col.conductivity_law = law;
-  } else if (kT.defined()) {
-    t.fail("conductivity_T", "is set but the effect 'conductivity_T' is not in thermal.effects");
   }
-  ConfigNode lh = t.child("latent_heat");
-  if (s.has("latent_heat")) {
+  if (auto section = effect_section(t, "latent_heat", s.has("latent_heat"), "thermal.effects")) {
+    ConfigNode& lh = *section;
     SublimationCooling c;
     const Dimension specific_energy{0, 2, -2};
     c.latent_heat = lh.quantity("latent_heat", specific_energy, c.latent_heat, Range::positive());
@@ -108,8 +104,6 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
     c.molecular_mass = lh.quantity("molecular_mass", dim::mass, c.molecular_mass, Range::positive());
     c.ice_fraction = lh.quantity("ice_fraction", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
     col.latent_heat = c;
-  } else if (lh.defined()) {
-    t.fail("latent_heat", "is set but the effect 'latent_heat' is not in thermal.effects");
   }
 
   ConfigNode g = t.child("grid");

@@ -97,6 +97,23 @@ TEST(Config, TypedChoiceReadsTheTableAndNamesTheAllowedValues) {
   EXPECT_EQ(choice_names<Fruit>(), (std::vector<std::string>{"apple", "pear"}));
 }
 
+TEST(Config, ASectionOfAnEffectThatIsOffIsAnError) {
+  ConfigNode root = ConfigNode::load_string("flyby:\n  planet: {mass: 1 M_jupiter}\n", "fx.yaml");
+  ConfigNode flyby = root.child("flyby");
+  EXPECT_FALSE(effect_section(flyby, "sintering", false, "flyby.effects"));  // off and absent
+  const auto on = effect_section(flyby, "sintering", true, "flyby.effects");  // on, absent: defaults
+  ASSERT_TRUE(on);
+  EXPECT_FALSE(on->defined());
+  ASSERT_TRUE(effect_section(flyby, "planet", true, "flyby.effects"));
+  try {
+    effect_section(flyby, "planet", false, "flyby.effects");
+    FAIL() << "a planet section with the planet effect off must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "flyby.planet");
+    EXPECT_NE(std::string(e.what()).find("not in flyby.effects"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Json, PrintsValuesEscapesStringsAndNullsNonFiniteNumbers) {
   Json j = Json::object();
   j["name"] = "a \"quoted\"\nline";
