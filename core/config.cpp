@@ -128,26 +128,24 @@ std::pair<int, int> key_position(const std::string& file, const std::string& key
   try {
     ConfigNode::load_file(file);  // the same checks (regular file, size) as any scene read
     YAML::Node node = YAML::LoadFile(file);
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = key_path.find('.', start);
-      const std::string part = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::vector<std::string> parts = split_key_path(key_path);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
       if (!node.IsMap()) return {0, 0};
       YAML::Node next;
       YAML::Mark mark;
       bool found = false;
       for (auto it = node.begin(); it != node.end(); ++it)
-        if (it->first.IsScalar() && it->first.Scalar() == part) {
+        if (it->first.IsScalar() && it->first.Scalar() == parts[k]) {
           next = it->second;
           mark = it->first.Mark();
           found = true;
           break;
         }
       if (!found) return {0, 0};
-      if (dot == std::string::npos) return {mark.line + 1, mark.column + 1};
+      if (k + 1 == parts.size()) return {mark.line + 1, mark.column + 1};
       node = next;
-      start = dot + 1;
     }
+    return {0, 0};
   } catch (const std::exception&) {
     return {0, 0};
   }
@@ -344,13 +342,7 @@ void ConfigNode::fail(const std::string& key, const std::string& message) const 
 
 void ConfigNode::apply_override(const std::string& dotted_key, const std::string& value) {
   if (!node_.IsMap()) fail("", "cannot override keys of a section that is not a map");
-  std::vector<std::string> parts;
-  std::size_t start = 0, dot;
-  while ((dot = dotted_key.find('.', start)) != std::string::npos) {
-    parts.push_back(dotted_key.substr(start, dot - start));
-    start = dot + 1;
-  }
-  parts.push_back(dotted_key.substr(start));
+  const std::vector<std::string> parts = split_key_path(dotted_key);
   for (const auto& p : parts)
     if (p.empty())
       throw ConfigError("--set " + dotted_key + "=" + value, 0, 0, dotted_key, "override key has an empty part");
@@ -364,7 +356,7 @@ void ConfigNode::apply_override(const std::string& dotted_key, const std::string
   state_->overrides[path_.empty() ? dotted_key : path_ + "." + dotted_key] = value;
 }
 
-void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
+std::vector<std::string> split_key_path(const std::string& dotted_key) {
   std::vector<std::string> parts;
   std::size_t start = 0, dot;
   while ((dot = dotted_key.find('.', start)) != std::string::npos) {
@@ -372,6 +364,11 @@ void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::N
     start = dot + 1;
   }
   parts.push_back(dotted_key.substr(start));
+  return parts;
+}
+
+void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
+  const std::vector<std::string> parts = split_key_path(dotted_key);
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];

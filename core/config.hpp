@@ -142,6 +142,9 @@ class ConfigNode {
 std::optional<ConfigNode> effect_section(ConfigNode& node, const std::string& key, bool effect_on,
                                          const std::string& effects_key);
 
+// "flyby.material.preset" -> {"flyby", "material", "preset"} (empty parts kept).
+std::vector<std::string> split_key_path(const std::string& dotted_key);
+
 // Sets a dotted key path ("flyby.material.preset") in a YAML tree, creating maps.
 void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value);
 
