@@ -64,23 +64,26 @@ std::vector<FragmentRow> bodies_to_run(const DriftSettings& s, const StageContex
   return {r};
 }
 
-void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
-  const DriftSettings& s = settings_;
-  GslErrorsAsStatus gsl_guard;
-  const auto bodies = bodies_to_run(s, context);
-  const auto times = uniform_times(s.age, s.output_points);
-  const std::size_t nb = bodies.size(), np = s.phases.size(), nt = times.size();
-  const auto rng = make_rng(seed_, 1u << 20);  // history stream of the body runs
-
-  std::vector<double> mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris,
-      spin_down;
-  Matrix speed{std::vector<double>(nb * nt), nb, nt};
-  Matrix vdrag_phase{std::vector<double>(nb * np), nb, np};
-  Matrix valf_phase{std::vector<double>(nb * np), nb, np};
-  Matrix spin_phase{std::vector<double>(nb * np), nb, np};
-  std::vector<PhaseSegment> history_of_first;
+// What the drift integration of the bodies gives, column by column (drift.h5 bodies/).
+struct DriftColumns {
+  std::vector<double> mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris, spin_down;
+  Matrix speed, vdrag_phase, valf_phase, spin_phase;  // n_bodies x n_time, n_bodies x n_phases
+  std::vector<PhaseSegment> history_of_first;         // the ISM history the first body flew
   long long total_steps = 0;
+};
 
+// Integrates every body through its ISM history and evaluates the closed forms per
+// mechanism and phase.
+DriftColumns drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>& bodies,
+                          const std::vector<double>& times, gsl_rng* history_rng) {
+  const std::size_t nb = bodies.size(), np = s.phases.size(), nt = times.size();
+  DriftColumns columns;
+  columns.speed = Matrix{std::vector<double>(nb * nt), nb, nt};
+  columns.vdrag_phase = Matrix{std::vector<double>(nb * np), nb, np};
+  columns.valf_phase = Matrix{std::vector<double>(nb * np), nb, np};
+  columns.spin_phase = Matrix{std::vector<double>(nb * np), nb, np};
+  auto& [mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris, spin_down, speed, vdrag_phase, valf_phase,
+         spin_phase, history_of_first, total_steps] = columns;
   ProgressReporter progress("drift", 10.0);
   for (std::size_t i = 0; i < nb; ++i) {
     const auto& f = bodies[i];
@@ -91,7 +94,7 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());
     }
-    const DriftProblem pb = make_drift_problem(s, body, f.v_infinity, s.age, rng.get());
+    const DriftProblem pb = make_drift_problem(s, body, f.v_infinity, s.age, history_rng);
     if (i == 0) history_of_first = pb.history;
     const auto res = integrate_drift(pb, s.integrator, times, s.terminal_tolerance);
     total_steps += res.steps;
@@ -136,7 +139,14 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
     progress.update(static_cast<double>(i + 1) / nb, detail.str());
   }
   progress.finish();
+  return columns;
+}
 
+// The settings the run used: effects, ISM phases, the first body's history.
+void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const DriftColumns& c) {
+  const std::size_t np = s.phases.size();
+  const auto& history_of_first = c.history_of_first;
+  const long long total_steps = c.total_steps;
   std::string effects;
   for (const auto& [on, n] : {std::pair{s.effects.galactic_heating, "galactic_heating"},
                               std::pair{s.effects.gas_drag, "gas_drag"},
@@ -183,7 +193,14 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
     out.write("history/realised_fraction", realised_fractions(history_of_first, np), "1",
         "fraction of the history each phase actually took");
   }
+}
 
+// One row per body (docs/artifacts.md, drift.h5 bodies/).
+void write_drift_bodies(ArtifactWriter& out, const std::vector<FragmentRow>& bodies,
+                        const std::vector<double>& times, const DriftColumns& c) {
+  const auto& [mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris, spin_down, speed, vdrag_phase, valf_phase,
+               spin_phase, history_of_first, total_steps] = c;
+  (void)history_of_first, (void)total_steps;
   out.write("time", times, "s", "output times since ejection");
   out.write_matrix("bodies/speed", speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
   write_body_columns(out, bodies);
@@ -206,32 +223,44 @@ void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
             "residence-weighted Alfven-wing spin-down time tau_omega");
   out.write_matrix("bodies/alfven_spin_down_time_by_phase", spin_phase, "s",
       "Alfven-wing spin-down time in each phase, n_bodies x n_phases");
+}
 
-  if (s.population.count > 0) {
-    const auto pop = run_population(s, seed_, context.threads);
-    out.write("population/c", pop.semi_minor_axis, "m", "shortest semi-axis of each drawn body");
-    out.write("population/a", pop.semi_major_axis, "m", "longest semi-axis of each drawn body");
-    out.write("population/final_speed", pop.final_speed, "m/s", "speed relative to the LSR at the age");
-    out.write("population/terminal_speed", pop.terminal_speed, "m/s",
-        "combined terminal speed of the averaged medium");
-    out.write("population/bin_edges", pop.bin_edges, "m", "logarithmic bins in c");
-    out.write("population/bin_median_speed", pop.bin_median, "m/s", "median final speed in each c bin");
-    out.write("population/bin_p16_speed", pop.bin_p16, "m/s",
-        "16th percentile of the final speed in each c bin");
-    out.write("population/bin_p84_speed", pop.bin_p84, "m/s",
-        "84th percentile of the final speed in each c bin");
-    out.write("population/bin_count", pop.bin_count, "1", "bodies in each c bin");
-    out.write("population/bin_fraction_below_reference", pop.bin_fraction_below_reference, "1",
-        "fraction of each bin slower than reference_speed");
-    out.write_scalar("population/age", s.population.age, "s", "time integrated since ejection");
-    out.write_scalar("population/stellar_dispersion_at_age", pop.stellar_dispersion, "m/s",
-        "v_d(age) = v_d0 (age/tau_d0)^(1/2)");
-    out.write_scalar("population/reference_speed", s.population.reference_speed, "m/s",
-                     "'Oumuamua's speed relative to the LSR");
-  }
+// The population run (drift.population), when one is asked for.
+void write_drift_population(ArtifactWriter& out, const DriftSettings& s, const PopulationResult& pop) {
+  out.write("population/c", pop.semi_minor_axis, "m", "shortest semi-axis of each drawn body");
+  out.write("population/a", pop.semi_major_axis, "m", "longest semi-axis of each drawn body");
+  out.write("population/final_speed", pop.final_speed, "m/s", "speed relative to the LSR at the age");
+  out.write("population/terminal_speed", pop.terminal_speed, "m/s",
+      "combined terminal speed of the averaged medium");
+  out.write("population/bin_edges", pop.bin_edges, "m", "logarithmic bins in c");
+  out.write("population/bin_median_speed", pop.bin_median, "m/s", "median final speed in each c bin");
+  out.write("population/bin_p16_speed", pop.bin_p16, "m/s",
+      "16th percentile of the final speed in each c bin");
+  out.write("population/bin_p84_speed", pop.bin_p84, "m/s",
+      "84th percentile of the final speed in each c bin");
+  out.write("population/bin_count", pop.bin_count, "1", "bodies in each c bin");
+  out.write("population/bin_fraction_below_reference", pop.bin_fraction_below_reference, "1",
+      "fraction of each bin slower than reference_speed");
+  out.write_scalar("population/age", s.population.age, "s", "time integrated since ejection");
+  out.write_scalar("population/stellar_dispersion_at_age", pop.stellar_dispersion, "m/s",
+      "v_d(age) = v_d0 (age/tau_d0)^(1/2)");
+  out.write_scalar("population/reference_speed", s.population.reference_speed, "m/s",
+                   "'Oumuamua's speed relative to the LSR");
+}
+
+void DriftStage::run(const StageContext& context, ArtifactWriter& out) {
+  const DriftSettings& s = settings_;
+  GslErrorsAsStatus gsl_guard;
+  const auto bodies = bodies_to_run(s, context);
+  const auto times = uniform_times(s.age, s.output_points);
+  const auto rng = make_rng(seed_, 1u << 20);  // history stream of the body runs
+  const DriftColumns columns = drift_bodies(s, bodies, times, rng.get());
+  write_drift_settings(out, s, columns);
+  write_drift_bodies(out, bodies, times, columns);
+  if (s.population.count > 0) write_drift_population(out, s, run_population(s, seed_, context.threads));
   std::ostringstream msg;
-  msg << "drift: " << nb << " bodies, final speed of the first " << vfin.front() / 1e3
-      << " km/s (terminal " << vterm.front() / 1e3 << " km/s), " << total_steps << " steps";
+  msg << "drift: " << bodies.size() << " bodies, final speed of the first " << columns.vfin.front() / 1e3
+      << " km/s (terminal " << columns.vterm.front() / 1e3 << " km/s), " << columns.total_steps << " steps";
   log::info(msg.str());
 }
 
