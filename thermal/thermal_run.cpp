@@ -58,9 +58,8 @@ void require_inside(const std::vector<double>& times, double a, double b, const 
     }
 }
 
-}  // namespace
 
-RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
+void validate(const RunSpec& spec) {
   if (!(spec.end_time > spec.start_time)) {
     std::ostringstream m;
     m << "thermal run: end_time " << spec.end_time << " s must be after start_time "
@@ -74,13 +73,12 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
     throw std::invalid_argument("thermal run: output and profile times must be sorted");
   require_inside(spec.output_times, spec.start_time, spec.end_time, "output");
   require_inside(spec.profile_times, spec.start_time, spec.end_time, "profile");
+}
 
-  const DepthGrid& grid = column.grid();
-  const std::size_t n = grid.size();
-  std::vector<DepthProbe> probes;
-  for (double z : spec.probe_depths) probes.push_back(make_probe(grid, z));
-  const std::size_t P = probes.size(), S = spec.species.size();
-
+// The initial column: uniform at initial_temperature, or initial_profile; the energy
+// ledger starts at zero.
+std::vector<double> initial_state(const HeatColumn& column, const RunSpec& spec) {
+  const std::size_t n = column.grid().size();
   std::vector<double> y0(column.state_size(), spec.initial_temperature);
   y0[HeatColumn::kLedger] = 0.0;
   if (!spec.initial_profile.empty()) {
@@ -89,8 +87,11 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
     std::copy(spec.initial_profile.begin(), spec.initial_profile.end(),
               y0.begin() + HeatColumn::kFirstCell);
   }
-  const double initial_heat = column.stored_heat(y0.data() + HeatColumn::kFirstCell);
+  return y0;
+}
 
+SolverSettings solver_settings(const HeatColumn& column, const RunSpec& spec) {
+  const DepthGrid& grid = column.grid();
   SolverSettings solver;
   solver.rtol = spec.rtol;
   solver.max_steps = spec.max_steps;
@@ -98,6 +99,51 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
   // The ledger is an energy: an atol-sized temperature error spread over the column.
   solver.atol[HeatColumn::kLedger] =
       spec.atol * column.material().volumetric_heat_capacity() * grid.depth();
+  return solver;
+}
+
+// Where the integrator must stop exactly: the breakpoints inside the run, then its end.
+std::vector<double> stop_times(const RunSpec& spec) {
+  std::vector<double> stops;
+  for (double b : spec.breakpoints)
+    if (b > spec.start_time && b < spec.end_time) stops.push_back(b);
+  std::sort(stops.begin(), stops.end());
+  stops.push_back(spec.end_time);
+  return stops;
+}
+
+// The maximum of a unimodal f on [a, b] by golden-section search (60 steps at most, to
+// a relative 1e-9): where the surface temperature peaks inside one solver step.
+template <class F>
+double golden_section_maximum(const F& f, double a, double b) {
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - phi * (b - a), d = a + phi * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int it = 0; it < 60 && (b - a) > 1e-9 * (std::abs(a) + std::abs(b) + 1.0); ++it) {
+    if (fc > fd) {
+      b = d, d = c, fd = fc, c = b - phi * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd, d = a + phi * (b - a), fd = f(d);
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace
+
+RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
+  validate(spec);
+
+  const DepthGrid& grid = column.grid();
+  const std::size_t n = grid.size();
+  std::vector<DepthProbe> probes;
+  for (double z : spec.probe_depths) probes.push_back(make_probe(grid, z));
+  const std::size_t P = probes.size(), S = spec.species.size();
+
+  const std::vector<double> y0 = initial_state(column, spec);
+  const double initial_heat = column.stored_heat(y0.data() + HeatColumn::kFirstCell);
+
+  const SolverSettings solver = solver_settings(column, spec);
 
   ThermalSystem thermal_system(column, probes, spec.species, spec.locate_crossings && P * S > 0);
   CvodeIntegrator integrator(thermal_system, spec.start_time, y0, solver);
@@ -160,11 +206,7 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
   while (next_mark < span_marks.size() && span_marks[next_mark].time <= spec.start_time)
     deepest_by(spec.start_time, y0.data(), *span_marks[next_mark++].into);
 
-  std::vector<double> stops;
-  for (double b : spec.breakpoints)
-    if (b > spec.start_time && b < spec.end_time) stops.push_back(b);
-  std::sort(stops.begin(), stops.end());
-  stops.push_back(spec.end_time);
+  const std::vector<double> stops = stop_times(spec);
   std::size_t stop_index = 0;
 
   std::vector<double> rate(column.state_size());
@@ -222,18 +264,8 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
     }
     // [t_prev, t] lies inside the last step, where the polynomial is valid.
     if (spec.locate_peak && t > t_prev && surface_rate(t_prev) > 0.0 && surface_rate(t) <= 0.0) {
-      double a = t_prev, b = t;
-      const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-      double c = b - phi * (b - a), d = a + phi * (b - a);
-      double fc = interpolated_surface(c), fd = interpolated_surface(d);
-      for (int it = 0; it < 60 && (b - a) > 1e-9 * (std::abs(a) + std::abs(b) + 1.0); ++it) {
-        if (fc > fd) {
-          b = d, d = c, fd = fc, c = b - phi * (b - a), fc = interpolated_surface(c);
-        } else {
-          a = c, c = d, fc = fd, d = a + phi * (b - a), fd = interpolated_surface(d);
-        }
-      }
-      const double tm = 0.5 * (a + b), Tm = interpolated_surface(tm);
+      const double tm = golden_section_maximum(interpolated_surface, t_prev, t);
+      const double Tm = interpolated_surface(tm);
       if (Tm > r.peak_surface_temperature) {
         r.peak_surface_temperature = Tm;
         r.peak_surface_time = tm;
