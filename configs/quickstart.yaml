@@ -31,7 +31,7 @@ thermal:
   species: {H2O: 144 K, CO2: 80 K, CO: 28 K, silicate_melt: 1600 K}
   formation:
     source: fragments          # one run per escaping fragment, along its own orbit
-    selection: {escaping_only: true, min_mass: 1e6 kg, max_count: 4}
+    fragments: {escaping_only: true, minimum_mass: 1e6 kg, max_count: 4}
     # exposure: fragment: a fragment showing the parent's original surface (dem.h5
     # parent_surface = 1) has been lit since start_time, like Fig. 3a; one the flyby
     # opened starts at its own exposure_time, near periastron, like Fig. 3b.

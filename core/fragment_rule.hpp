@@ -9,10 +9,14 @@
 // (docs/scene_flyby.md); the flyby records it in dem.h5 as the root attribute
 // `fragment_min_spheres`, and every reader takes it from there through these
 // functions, so no stage can apply a different rule.
+#include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <vector>
 
 #include "core/artifact.hpp"
+#include "core/config.hpp"
 
 namespace tidalfrag {
 
@@ -33,5 +37,24 @@ std::int64_t fragment_min_spheres(const ArtifactReader& dem);
 
 // Per row of dem.h5 fragments/: 1 if the row is a fragment under the recorded rule.
 std::vector<char> fragment_rows(const ArtifactReader& dem);
+
+// Which fragments of dem.h5 a stage takes as its bodies: the same scene keys in every
+// stage that does (thermal.formation.fragments, drift.fragments, outgassing.fragments,
+// lightcurve.fragments): `escaping_only`, `minimum_mass` and `max_count` (the most
+// massive first; dem.h5 is sorted by mass). Each stage has its own defaults.
+struct FragmentSelection {
+  bool escaping_only = false;
+  double minimum_mass = 0.0;  // kg
+  std::int64_t max_count = std::numeric_limits<std::int64_t>::max();
+};
+
+// Reads those keys from `node` (a stage's `fragments:` section); absent keys keep `defaults`.
+FragmentSelection read_fragment_selection(ConfigNode& node, const FragmentSelection& defaults);
+
+// The rows of dem.h5 fragments/ a selection keeps, in table order: fragments under the
+// recorded rule, of at least minimum_mass, escaping when escaping_only, for which `also`
+// (a stage's own extra condition, when given) holds, at most max_count of them.
+std::vector<std::size_t> select_fragment_rows(const ArtifactReader& dem, const FragmentSelection& selection,
+                                              const std::function<bool(std::size_t)>& also = {});
 
 }  // namespace tidalfrag

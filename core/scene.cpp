@@ -1,3 +1,4 @@
+#include "core/number_format.hpp"
 #include "core/scene.hpp"
 
 #include <algorithm>
@@ -53,8 +54,8 @@ OrbitSpec read_orbit(ConfigNode node, const HostStar& star) {
   orbit.impact_allowed = node.boolean("impact_allowed", false);
   if (!orbit.impact_allowed && orbit.periastron_distance <= star.radius) {
     node.fail("periastron_distance",
-              "periastron " + std::to_string(orbit.periastron_distance) +
-                  " m is inside the star (radius " + std::to_string(star.radius) +
+              "periastron " + readable_number(orbit.periastron_distance) +
+                  " m is inside the star (radius " + readable_number(star.radius) +
                   " m); set 'impact_allowed: true' if the body is meant to hit it");
   }
   return orbit;

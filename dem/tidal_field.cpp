@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/number_format.hpp"
 #include "core/constants.hpp"
 
 namespace tidalfrag::dem {
@@ -42,7 +43,7 @@ KeplerOrbit make_reference_orbit(double star_mass, double body_mass, double peri
                                  double eccentricity) {
   if (!(star_mass > 0.0) || !(body_mass >= 0.0))
     throw std::invalid_argument("make_reference_orbit: star mass must be > 0 and body mass >= 0, got " +
-                                std::to_string(star_mass) + " and " + std::to_string(body_mass) + " kg");
+                                readable_number(star_mass) + " and " + readable_number(body_mass) + " kg");
   return KeplerOrbit(constants::G * (star_mass + body_mass), periastron_distance, eccentricity);
 }
 
@@ -59,7 +60,7 @@ StellarTide::StellarTide(double star_mass, KeplerOrbit reference_orbit)
     : gm_(constants::G * star_mass), orbit_(reference_orbit) {
   if (!(star_mass > 0.0))
     throw std::invalid_argument("StellarTide: star mass must be > 0 kg, got " +
-                                std::to_string(star_mass));
+                                readable_number(star_mass));
 }
 
 void StellarTide::add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* /*ids*/,

@@ -24,13 +24,6 @@ std::vector<IsmPhase> default_ism_phases() {
           {"molecular_cloud", 1e10, 3e-9, 1e3, 0.01}};
 }
 
-FragmentSelection read_fragment_selection(ConfigNode node, bool default_escaping_only) {
-  FragmentSelection s;
-  s.escaping_only = node.string("selection", default_escaping_only ? "escaping" : "all",
-                                {"escaping", "all"}) == "escaping";
-  s.minimum_mass = node.quantity("minimum_mass", dim::mass, 1e6, Range::nonnegative());
-  return s;
-}
 
 DriftSettings read_drift_settings(ConfigNode d) {
   DriftSettings s;
@@ -68,7 +61,8 @@ DriftSettings read_drift_settings(ConfigNode d) {
   s.spin_period = body.quantity("spin_period", dim::time, 8.0 * c::hour, Range::positive());
 
   ConfigNode frag = d.child("fragments");
-  s.fragments = read_fragment_selection(frag, true);
+  // Escaping fragments of >= 1e6 kg (the paper's statistics) unless the scene says otherwise.
+  s.fragments = read_fragment_selection(frag, FragmentSelection{true, 1e6});
   s.initial_speed_from_dem =
       frag.string("initial_speed", "v_infinity", {"v_infinity", "scene"}) == "v_infinity";
 

@@ -5,17 +5,15 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/fragment_rule.hpp"
 #include "dynamics/drift_integrator.hpp"
 #include "dynamics/drift_physics.hpp"
 #include "dynamics/ism_history.hpp"
 
 namespace tidalfrag::dynamics {
 
-// Which fragments of dem.h5 a dynamics stage analyses.
-struct FragmentSelection {
-  bool escaping_only = true;
-  double minimum_mass = 1e6;  // kg (the paper's statistics use fragments >= 1e6 kg)
-};
+// Which fragments of dem.h5 a dynamics stage analyses: core/fragment_rule.hpp.
+using tidalfrag::FragmentSelection;
 
 struct PopulationSettings {
   long long count = 0;           // 0: no population run
@@ -70,7 +68,5 @@ DriftProblem make_drift_problem(const DriftSettings& s, const DriftBody& body, d
 
 // Reads `drift` from the scene root (errors point at the offending key).
 DriftSettings read_drift_settings(ConfigNode section);
-// Reads a `fragments:` selection node (shared with the outgassing stage).
-FragmentSelection read_fragment_selection(ConfigNode node, bool default_escaping_only);
 
 }  // namespace tidalfrag::dynamics

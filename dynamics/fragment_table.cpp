@@ -26,23 +26,15 @@ std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
                           std::to_string(n) + " rows)");
   if (esc.size() != n)
     throw ArtifactError(dem.string() + ": fragments/escaping has the wrong length");
-  const std::vector<char> is_fragment_row = fragment_rows(in);  // core/fragment_rule.hpp
-  if (is_fragment_row.size() != n)
-    throw ArtifactError(dem.string() + ": fragments/count has the wrong length");
   std::vector<FragmentRow> rows;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!is_fragment_row[i]) continue;
-    if (mass[i] < selection.minimum_mass) continue;
-    if (selection.escaping_only && esc[i] == 0) continue;
-    rows.push_back({static_cast<long long>(i), mass[i], a[i], b[i], c[i], rho[i], vinf[i],
-                    esc[i] != 0, period[i]});
-  }
+  for (const std::size_t i : select_fragment_rows(in, selection))  // core/fragment_rule.hpp
+    rows.push_back({static_cast<long long>(i), mass[i], a[i], b[i], c[i], rho[i], vinf[i], esc[i] != 0, period[i]});
   if (rows.empty()) {
     std::ostringstream m;
     m << dem.string() << ": no fragment of " << n << " rows has >= " << fragment_min_spheres(in)
       << " spheres (flyby.fragments.min_spheres) and mass >= " << selection.minimum_mass
       << " kg" << (selection.escaping_only ? " and escapes" : "")
-      << "; lower fragments.minimum_mass or set fragments.selection: all";
+      << "; lower fragments.minimum_mass or set fragments.escaping_only: false";
     throw std::runtime_error(m.str());
   }
   return rows;

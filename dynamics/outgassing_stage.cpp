@@ -42,7 +42,8 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
   if (in.b > in.a) body.fail("intermediate_axis", "exceeds semi_major_axis; allowed: a >= b >= c");
   if (in.c > in.b) body.fail("semi_minor_axis", "exceeds intermediate_axis; allowed: a >= b >= c");
   in.density = body.quantity("density", dim::density, 1000.0, Range::positive());
-  s.fragments = read_fragment_selection(o.child("fragments"), false);
+  ConfigNode fragments = o.child("fragments");
+  s.fragments = read_fragment_selection(fragments, FragmentSelection{false, 1e6});
 
   ConfigNode sub = o.child("sublimation");
   auto& p = in.sublimation;

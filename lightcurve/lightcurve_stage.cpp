@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/number_format.hpp"
 #include "core/constants.hpp"
+#include "core/fragment_rule.hpp"
 #include "core/log.hpp"
+#include "core/number_format.hpp"
 #include "lightcurve/comparison.hpp"
 #include "lightcurve/geometry.hpp"
 
@@ -25,9 +27,8 @@ struct IdealCase {
 
 struct FragmentChoice {
   bool enabled = true;
-  std::size_t max_count = 100;
-  long long min_particles = 10;
-  bool escaping_only = false;
+  FragmentSelection selection{false, 0.0, 100};  // core/fragment_rule.hpp
+  long long min_particles = 10;  // on top of the shared rule: smaller fragments' axes are noise
 };
 
 struct LightcurveSettings {
@@ -113,9 +114,8 @@ LightcurveSettings read_settings(ConfigNode l) {
 
   ConfigNode f = l.child("fragments");
   s.fragments.enabled = f.boolean("enabled", true);
-  s.fragments.max_count = static_cast<std::size_t>(f.integer("max_count", 100, 1, 1000000));
+  s.fragments.selection = read_fragment_selection(f, FragmentSelection{false, 0.0, 100});
   s.fragments.min_particles = f.integer("min_particles", 10, 3, 1LL << 40);
-  s.fragments.escaping_only = f.boolean("escaping_only", false);
 
   for (ConfigNode k : l.child_list("ideal")) {
     IdealCase ic;
@@ -137,7 +137,7 @@ std::vector<BodyModel> read_dem_bodies(const std::filesystem::path& path, const 
   ArtifactReader r(path, "tidalfrag.dem");
   for (const char* name : {"fragments/principal_moments", "fragments/principal_axes",
                            "fragments/angular_momentum", "fragments/a", "fragments/b", "fragments/c",
-                           "fragments/count", "fragments/escaping"})
+                           "fragments/count", "fragments/escaping", "fragments/mass"})
     if (!r.has(name))
       throw ArtifactError(path.string() + ": no dataset " + name +
                           " (dem.h5 written before the light-curve columns; rerun the flyby stage)");
@@ -153,9 +153,13 @@ std::vector<BodyModel> read_dem_bodies(const std::filesystem::path& path, const 
     throw ArtifactError(path.string() + ": fragments/ columns have inconsistent shapes");
   std::vector<BodyModel> bodies;
   std::size_t skipped_still = 0;
-  for (std::size_t i = 0; i < n && bodies.size() < choice.max_count; ++i) {
-    if (count[i] < choice.min_particles) continue;
-    if (choice.escaping_only && !escaping[i]) continue;
+  // max_count counts the bodies kept: a fragment skipped below (no spin) makes room.
+  FragmentSelection rows_wanted = choice.selection;
+  rows_wanted.max_count = std::numeric_limits<std::int64_t>::max();
+  for (const std::size_t i : select_fragment_rows(r, rows_wanted, [&](std::size_t k) {
+         return count[k] >= choice.min_particles;
+       })) {
+    if (static_cast<std::int64_t>(bodies.size()) >= choice.selection.max_count) break;
     BodyModel m;
     m.name = "fragment_" + std::to_string(i);
     m.source = "dem";

@@ -47,13 +47,11 @@ PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool format
                                                       : std::vector<std::string>{"start", "periastron"});
     if (out.exposure == "periastron" && !(out.start_time <= 0.0 && out.end_time > 0.0))
       p.fail("exposure", "'periastron' needs start_time <= 0 < end_time");
-    ConfigNode sel = p.child("selection");
+    ConfigNode sel = p.child("fragments");
     if (out.source == "fragments") {
-      out.selection.escaping_only = sel.boolean("escaping_only", true);
-      out.selection.min_mass = sel.quantity("min_mass", dim::mass, 1e6, Range::nonnegative());
-      out.selection.max_count = sel.integer("max_count", 8, 1, 100000);
+      out.fragments = read_fragment_selection(sel, FragmentSelection{true, 1e6, 8});
     } else if (sel.defined()) {
-      p.fail("selection", "applies only with 'source: fragments'");
+      p.fail("fragments", "applies only with 'source: fragments'");
     }
   } else {
     if (p.has("observation_span")) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/fragment_rule.hpp"
 #include "core/scene.hpp"
 #include "thermal/depth_grid.hpp"
 #include "thermal/front_tracking.hpp"
@@ -13,11 +14,6 @@
 
 namespace tidalfrag::thermal {
 
-struct FragmentSelection {
-  bool escaping_only = true;
-  double min_mass = 1e6;  // kg
-  long long max_count = 8;
-};
 
 // The host-star passage (formation) and the Solar System passage share this shape.
 struct PassageSettings {
@@ -28,7 +24,7 @@ struct PassageSettings {
   double initial_temperature = 10.0;
   std::string exposure = "start";   // start | periastron | fragment
   std::string source = "scene";     // scene | fragments (formation only)
-  FragmentSelection selection;
+  FragmentSelection fragments;      // source: fragments (core/fragment_rule.hpp)
   std::optional<std::pair<double, double>> observation_span;
 };
 

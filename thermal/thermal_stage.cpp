@@ -157,18 +157,11 @@ class ThermalStage final : public Stage {
                               "is 'fragments' but no dem.h5 artifact is available; add the flyby stage to "
                               "the scene, give inputs.dem, or use 'source: scene'");
         ArtifactReader dem(it->second, "tidalfrag.dem", 1);
-        const auto mass = dem.read_doubles("fragments/mass");
-        const auto escaping = dem.read_ints("fragments/escaping");
         const auto q = dem.read_doubles("fragments/periastron_distance");
         const auto e = dem.read_doubles("fragments/eccentricity");
         const auto exposure = dem.read_doubles("fragments/exposure_time");
         const std::vector<char> parent = parent_surface(dem, exposure);
-        const auto is_fragment_row = fragment_rows(dem);  // core/fragment_rule.hpp
-        for (std::size_t i = 0; i < mass.size(); ++i) {
-          if (static_cast<long long>(jobs.size()) >= f.selection.max_count) break;
-          if (!is_fragment_row.at(i)) continue;
-          if (mass[i] < f.selection.min_mass) continue;
-          if (f.selection.escaping_only && escaping[i] == 0) continue;
+        for (const std::size_t i : select_fragment_rows(dem, f.fragments)) {  // core/fragment_rule.hpp
           Job j;
           j.group = "formation/" + run_name(jobs.size());
           j.fragment_index = static_cast<long long>(i);
@@ -186,7 +179,7 @@ class ThermalStage final : public Stage {
           jobs.push_back(j);
         }
         if (jobs.empty())
-          log::warn("thermal stage: no fragment of dem.h5 passes thermal.formation.selection");
+          log::warn("thermal stage: no fragment of dem.h5 passes thermal.formation.fragments");
       }
     }
     if (s.passage) {

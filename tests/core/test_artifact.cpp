@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "core/artifact.hpp"
+#include "core/config.hpp"
+#include "core/fragment_rule.hpp"
 #include "core/subprocess.hpp"
 
 using namespace tidalfrag;
@@ -95,6 +97,37 @@ TEST(Artifact, EveryDatasetHasADescriptionAndEveryNumericAttributeItsUnit) {
   for (const std::string expected : {"k_N", "k_N_units", "stop_reason", "schema_version", "schema_version_units"})
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+}
+
+TEST(FragmentSelection, OneRuleAndOneSetOfKeysForEveryStage) {
+  // Rows sorted by mass as dem.h5 is: a 2-sphere group under a 3-sphere rule, a light
+  // fragment, bound and escaping ones.
+  fs::path path = scratch("selection_dem.h5");
+  {
+    ArtifactWriter w(path, prov());
+    w.write("fragments/mass", std::vector<double>{9e9, 5e9, 4e9, 3e9, 2e6, 1e5}, "kg", "test data");
+    w.write("fragments/count", std::vector<std::int64_t>{900, 2, 400, 300, 12, 11}, "1", "test data");
+    w.write("fragments/escaping", std::vector<std::int64_t>{0, 1, 1, 0, 1, 1}, "1", "test data");
+    w.set_attribute("/", kFragmentMinSpheresAttribute, std::int64_t{3}, "1");
+    w.commit();
+  }
+  ArtifactReader dem(path);
+  using Rows = std::vector<std::size_t>;
+  EXPECT_EQ(select_fragment_rows(dem, {}), (Rows{0, 2, 3, 4, 5}));  // row 1 is a group, not a fragment
+  EXPECT_EQ(select_fragment_rows(dem, {true, 1e6}), (Rows{2, 4}));
+  EXPECT_EQ(select_fragment_rows(dem, {false, 1e6, 2}), (Rows{0, 2}));  // the most massive first
+  EXPECT_EQ(select_fragment_rows(dem, {}, [](std::size_t i) { return i != 0; }), (Rows{2, 3, 4, 5}));
+
+  ConfigNode root = ConfigNode::load_string("fragments: {escaping_only: true, max_count: 3}\n", "sel.yaml");
+  ConfigNode node = root.child("fragments");
+  const FragmentSelection read = read_fragment_selection(node, FragmentSelection{false, 1e6, 8});
+  EXPECT_TRUE(read.escaping_only);
+  EXPECT_EQ(read.minimum_mass, 1e6);  // the stage's default
+  EXPECT_EQ(read.max_count, 3);
+  ConfigNode bad_root = ConfigNode::load_string("fragments: {selection: all}\n", "old.yaml");
+  ConfigNode bad = bad_root.child("fragments");
+  read_fragment_selection(bad, {});
+  EXPECT_THROW(bad_root.check_all_used(), ConfigError);  // the old drift key is no longer read
 }
 
 TEST(Artifact, UncommittedWriterLeavesNothing) {

@@ -99,7 +99,7 @@ drift:
   age: 1 Gyr
   output_points: 5
   body: {source: dem}
-  fragments: {selection: escaping, minimum_mass: 1e6 kg}
+  fragments: {escaping_only: true, minimum_mass: 1e6 kg}
 )"), dir, {{"dem", dir / "dem.h5"}});
   ArtifactReader in(path);
   const auto idx = in.read_ints("bodies/fragment_index");
@@ -139,7 +139,7 @@ std::filesystem::path dem_with_single_sphere(const std::string& name, std::int64
 
 TEST(DriftStage, SingleSpheresAreNotHandedOnAsBodies) {
   const std::string text = "drift:\n  age: 1 Gyr\n  output_points: 3\n  body: {source: dem}\n"
-                           "  fragments: {selection: escaping, minimum_mass: 1e6 kg}\n";
+                           "  fragments: {escaping_only: true, minimum_mass: 1e6 kg}\n";
   {  // the default rule (2 spheres): only the pair drifts
     const auto dir = dem_with_single_sphere("drift_single_default", 2);
     auto stage = make_drift_stage();

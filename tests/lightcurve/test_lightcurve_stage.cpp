@@ -117,6 +117,7 @@ TEST(LightcurveStage, ReadsFragmentsFromDem) {
     w.write("fragments/c", std::vector<double>{10}, "m", "test data");
     w.write("fragments/count", std::vector<std::int64_t>{500}, "1", "test data");
     w.write("fragments/escaping", std::vector<std::int64_t>{1}, "1", "test data");
+    w.write("fragments/mass", std::vector<double>{3e10}, "kg", "test data");  // the shared selection reads it
     w.commit();
   }
   const auto path = run(R"(

@@ -68,7 +68,7 @@ thermal:
   output: {samples: 200}
   formation:
     source: fragments
-    selection: {escaping_only: true, min_mass: 1e6 kg, max_count: 4}
+    fragments: {escaping_only: true, minimum_mass: 1e6 kg, max_count: 4}
     exposure: fragment
     start_time: -153000 d
     end_time: 110000 d

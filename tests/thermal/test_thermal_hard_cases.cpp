@@ -185,7 +185,7 @@ thermal:
     end_time: 2000 d
     initial_temperature: 20 K
     source: fragments
-    selection: {escaping_only: true, min_mass: 1e6 kg, max_count: 8}
+    fragments: {escaping_only: true, minimum_mass: 1e6 kg, max_count: 8}
 )", "fragments.yaml");
   auto header = read_scene_header(root, {"thermal"});
   auto stage = make_thermal_stage();
