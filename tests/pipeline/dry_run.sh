@@ -3,6 +3,8 @@
 # earlier stage of the same plan would write is not missing; nothing is computed.
 #   dry_run.sh TIDALFRAG SOURCE_DIR
 set -uo pipefail
+# Output is matched with here-strings, never `echo "$out" | grep -q`: under pipefail the
+# echo can die of SIGPIPE once grep has found its match and exited.
 tf=$1; src=$2
 dir=$(mktemp -d /tmp/tidalfrag_dry.XXXX)
 trap 'rm -rf "$dir"' EXIT
@@ -10,7 +12,7 @@ out=$("$tf" run "$src/configs/quickstart.yaml" --out "$dir/fresh" --dry-run 2>&1
 echo "$out"
 [ $rc -eq 0 ] || { echo "FAIL: run --dry-run on a fresh directory exited $rc"; exit 1; }
 for stage in aggregate flyby thermal drift outgassing lightcurve; do
-  echo "$out" | grep -q "^  $stage: would run" || { echo "FAIL: no 'would run' for $stage"; exit 1; }
+  grep -q "^  $stage: would run" <<< "$out" || { echo "FAIL: no 'would run' for $stage"; exit 1; }
 done
 ls "$dir/fresh"/*.h5 > /dev/null 2>&1 && { echo "FAIL: a dry run wrote an artifact"; exit 1; }
 cat > "$dir/sweep.yaml" <<YAML

@@ -39,7 +39,7 @@ expect_exit_2 "error found inside a stage" "stage_error.yaml:$line:5: key 'therm
   "$tf" -q run stage_error.yaml --out "$work/stage_out" --no-report
 
 out=$("$tf" validate "$src/configs/sweep_fig2a.yaml") || fail "validate on a sweep file: exit $?"
-echo "$out" | grep -q "sweep of 4 scenes" || fail "validate on a sweep file: $out"
+grep -q "sweep of 4 scenes" <<< "$out" || fail "validate on a sweep file: $out"
 [ ! -e out ] || fail "validate on a sweep file wrote $(ls out)"
 echo "ok: validate on a sweep file"
 

@@ -83,5 +83,6 @@ set -e
 grep -q "dem.h5" "$out/err.txt" || { cat "$out/err.txt"; fail "the error does not name dem.h5"; }
 mv "$out/dem.h5.moved" "$out/dem.h5"
 
-"$tf" info "$out/dem.h5" | grep -q "fragments" || fail "info dem.h5 shows no fragments"
+info_text=$("$tf" info "$out/dem.h5")  # not piped into grep -q: SIGPIPE under pipefail
+grep -q "fragments" <<< "$info_text" || fail "info dem.h5 shows no fragments"
 echo "quickstart end to end: ok"

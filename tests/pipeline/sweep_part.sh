@@ -10,7 +10,7 @@ make_sweep "$src" "$dir"
 out=$("$tf" sweep "$dir/sweep.yaml" --part 0/3 --dry-run 2>&1); rc=$?
 echo "$out"
 [ $rc -eq 0 ] || { echo "FAIL: --part 0/3 exited $rc"; exit 1; }
-echo "$out" | grep -q "4 scenes, part 0/3: 2 of them" || { echo "FAIL: part 0/3 should hold 2 of 4 scenes"; exit 1; }
+grep -q "4 scenes, part 0/3: 2 of them" <<< "$out" || { echo "FAIL: part 0/3 should hold 2 of 4 scenes"; exit 1; }
 n=$(echo "$out" | grep -c '^== ')
 [ "$n" -eq 2 ] || { echo "FAIL: part 0/3 planned $n scenes, expected 2 (scenes 0 and 3)"; exit 1; }
 for bad in 3/3 -1/2 1/0 x/2 1/2x 12; do
