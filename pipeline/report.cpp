@@ -57,6 +57,15 @@ std::optional<DrawnRecord> read_drawn(const fs::path& file) {
   return r;
 }
 
+// True when a plot script's log holds a line other than "wrote ..." (a warning).
+bool has_more_than_wrote_lines(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  for (std::size_t lines = 0; std::getline(in, line) && lines < 10000; ++lines)
+    if (!line.empty() && line.rfind("wrote ", 0) != 0) return true;
+  return false;
+}
+
 std::map<fs::path, fs::file_time_type> pngs_in(const fs::path& dir) {
   std::map<fs::path, fs::file_time_type> out;
   std::error_code ec;
@@ -175,9 +184,10 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
           md << "![" << png.stem().string() << "](plots/" << png.filename().string() << ")\n\n";
         }
       replace_file_atomically(drawn_file, record);
-      // A log is kept only when the script said something (warnings); an empty one is noise.
+      // A log is kept only when the script said something beyond the "wrote <png>"
+      // lines every script prints (the report lists the PNGs itself): warnings.
       std::error_code ec;
-      if (fs::is_regular_file(fs::symlink_status(log_path, ec)) && fs::file_size(log_path, ec) == 0)
+      if (fs::is_regular_file(fs::symlink_status(log_path, ec)) && !has_more_than_wrote_lines(log_path))
         fs::remove(log_path, ec);
     }
   }
