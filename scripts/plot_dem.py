@@ -17,12 +17,13 @@ For each file, named after the folder that holds it (out/fig1_dp3.5e8 -> fig1_dp
 
 With several files the scatter panels are also put side by side in
 spin_vs_shape_panels.png (Fig. 2 style). The whole debris stream (Fig. 1's main
-panel) is drawn by scripts/plot_flyby_figures.py. Uses only h5py, numpy and matplotlib (Agg).
+panel) is drawn by scripts/plot_flyby_figures.py. Reads the artifact through the tidalfrag
+Python package (python/tidalfrag, h5py underneath); numpy and matplotlib (Agg).
 """
 import argparse
 import os
+import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -31,6 +32,9 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Ellipse  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
 
 MIN_MASS = 1e6  # kg, the paper's threshold for Figs. 1-2
 DEFAULT_MIN_SPHERES = 2  # core/fragment_rule.hpp: kDefaultFragmentMinSpheres
@@ -45,22 +49,19 @@ def fragment_mask(d):
 
 
 def load(path):
-    with h5py.File(path, "r") as f:
-        schema = f.attrs.get("schema_name")
-        if isinstance(schema, bytes):
-            schema = schema.decode()
-        # dem.h5, or `tidalfrag fragments` of a snapshot or checkpoint (the same
-        # particles/ and fragments/ layout, the state's time in `time`).
-        if schema not in ("tidalfrag.dem", "tidalfrag.dem_fragments"):
-            raise SystemExit(f"{path}: expected schema tidalfrag.dem or tidalfrag.dem_fragments, found {schema!r}")
-        d = {k: f["fragments/" + k][()] for k in f["fragments"].keys()}
-        d["position"] = f["particles/position"][()]
-        d["radius"] = f["particles/radius"][()]
-        d["particle_mass"] = f["particles/mass"][()]
-        d["fragment"] = f["particles/fragment"][()]
-        d["end_time"] = float(f.attrs["end_time"] if "end_time" in f.attrs else f.attrs["time"])
-        d["periastron_distance"] = float(f.attrs["periastron_distance"])
-        d["min_spheres"] = int(f.attrs.get("fragment_min_spheres", DEFAULT_MIN_SPHERES))
+    art = tidalfrag.load(path)
+    # dem.h5, or `tidalfrag fragments` of a snapshot or checkpoint (the same particles/
+    # and fragments/ layout, the state's time in `time`).
+    if art.schema not in ("tidalfrag.dem", "tidalfrag.dem_fragments"):
+        raise SystemExit(f"{path}: expected schema tidalfrag.dem or tidalfrag.dem_fragments, found {art.schema!r}")
+    d = {name.split("/", 1)[1]: art[name] for name in art.names("fragments")}
+    d["position"] = art["particles/position"]
+    d["radius"] = art["particles/radius"]
+    d["particle_mass"] = art["particles/mass"]
+    d["fragment"] = art["particles/fragment"]
+    d["end_time"] = float(art.attrs["end_time"] if "end_time" in art.attrs else art.attrs["time"])
+    d["periastron_distance"] = float(art.attrs["periastron_distance"])
+    d["min_spheres"] = int(art.attrs.get("fragment_min_spheres", DEFAULT_MIN_SPHERES))
     d["is_fragment"] = fragment_mask(d)
     return d
 

@@ -10,12 +10,14 @@ outgassing.h5 -> outgassing_rates.png (Q_req and Q_max along the observed span).
 import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
 
 GYR = 3.15576e16
 DAY = 86400.0
@@ -57,9 +59,9 @@ def plot_drift(f, out):
     fig.savefig(os.path.join(out, "drift_speed.png"), dpi=120)
     plt.close(fig)
 
-    if "population" not in f:
+    if not f.names("population"):  # no population datasets: none was run
         return
-    p = f["population"]
+    p = f.group("population")
     c = p["c"][()]
     v = p["final_speed"][()] / 1e3
     edges = p["bin_edges"][()]
@@ -116,15 +118,13 @@ def main():
         sys.exit(__doc__)
     path, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
-    with h5py.File(path, "r") as f:
-        schema = f.attrs.get("schema_name", "")
-        schema = schema.decode() if isinstance(schema, bytes) else str(schema)
-        if schema == "tidalfrag.drift":
-            plot_drift(f, out)
-        elif schema == "tidalfrag.outgassing":
-            plot_outgassing(f, out)
-        else:
-            sys.exit(f"{path}: schema '{schema}' is not tidalfrag.drift or tidalfrag.outgassing")
+    f = tidalfrag.load(path)  # datasets as numpy arrays, strings as str
+    if f.schema == "tidalfrag.drift":
+        plot_drift(f, out)
+    elif f.schema == "tidalfrag.outgassing":
+        plot_outgassing(f, out)
+    else:
+        sys.exit(f"{path}: schema '{f.schema}' is not tidalfrag.drift or tidalfrag.outgassing")
 
 
 if __name__ == "__main__":

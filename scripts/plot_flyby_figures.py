@@ -19,8 +19,8 @@ fig2_spin_vs_shape.png (paper Fig. 2): effective spin period against c/a for the
 fragments of >= 1e6 kg under the recorded fragment rule, coloured by rotation index
 lambda, one panel per file.
 
-Uses only h5py, numpy and matplotlib (Agg); the loader and the fragment rule are those
-of plot_dem.py (core/fragment_rule.hpp).
+Uses numpy and matplotlib (Agg); the artifacts are read through plot_dem.py's loader
+(the tidalfrag Python package) and its fragment rule (core/fragment_rule.hpp).
 """
 import argparse
 import os

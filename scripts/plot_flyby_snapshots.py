@@ -9,13 +9,16 @@ tidalfrag.dem_snapshot); every snapshot found is drawn, x-y plane, equal aspect.
 import argparse
 import glob
 import os
+import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
 
 
 def main():
@@ -30,11 +33,11 @@ def main():
         raise SystemExit(f"plot_flyby_snapshots: no dem_snapshots/snapshot_*.h5 under {a.out_dir}")
     fig, axes = plt.subplots(1, len(files), figsize=(4 * len(files), 4.2), squeeze=False)
     for ax, path in zip(axes[0], files):
-        with h5py.File(path, "r") as f:
-            x = f["particles/position"][()]
-            m = f["particles/mass"][()]
-            g = f["particles/fragment"][()]
-            t = f.attrs["time"] / 3600.0
+        f = tidalfrag.load(path)
+        x = f["particles/position"]
+        m = f["particles/mass"]
+        g = f["particles/fragment"]
+        t = f.attrs["time"] / 3600.0
         x = x - np.average(x, axis=0, weights=m)
         ids, counts = np.unique(g, return_counts=True)
         colour = np.full(len(g), a.largest)

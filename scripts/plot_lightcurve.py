@@ -11,35 +11,33 @@ Usage: plot_lightcurve.py lightcurve.h5 OUTPUT_DIR
 import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
+
 HOUR = 3600.0
 
 
-def strings(ds):
-    return [x.decode() if isinstance(x, bytes) else str(x) for x in ds[()]]
-
-
 def load(path):
-    with h5py.File(path, "r") as f:
-        d = {
-            "t": f["geometry/time"][()] / HOUR,
-            "names": strings(f["bodies/name"]),
-            "source": strings(f["bodies/source"]),
-            "a": f["bodies/a"][()], "b": f["bodies/b"][()], "c": f["bodies/c"][()],
-            "f_amp": f["bodies/fraction_amplitude"][()],
-            "f_match": f["bodies/fraction_match"][()],
-            "lam": f["bodies/rotation_index"][()],
-            "amp": np.atleast_2d(f["draws/amplitude"][()]),
-            "deepest": np.atleast_2d(f["curves/deepest"][()]),
-            "threshold": float(f["amplitude_threshold"][()]),
-            "phase": f["geometry/phase_angle"][()],
-        }
+    f = tidalfrag.load(path)  # strings come back as str
+    d = {
+        "t": f["geometry/time"] / HOUR,
+        "names": list(f["bodies/name"]),
+        "source": list(f["bodies/source"]),
+        "a": f["bodies/a"], "b": f["bodies/b"], "c": f["bodies/c"],
+        "f_amp": f["bodies/fraction_amplitude"],
+        "f_match": f["bodies/fraction_match"],
+        "lam": f["bodies/rotation_index"],
+        "amp": np.atleast_2d(f["draws/amplitude"]),
+        "deepest": np.atleast_2d(f["curves/deepest"]),
+        "threshold": float(f["amplitude_threshold"]),
+        "phase": f["geometry/phase_angle"],
+    }
     d["ca"] = d["c"] / d["a"]
     d["ba"] = d["b"] / d["a"]
     return d
