@@ -108,7 +108,7 @@ void Json::write(std::string& out, int indent, int depth) const {
       for (std::size_t k = 0; k < members_.size(); ++k) {
         if (k) out += indent < 0 ? ", " : ",";
         newline(depth + 1);
-        out += json_quote(members_[k].first) + (indent < 0 ? ": " : ": ");
+        out += json_quote(members_[k].first) + ": ";
         members_[k].second.write(out, indent, depth + 1);
       }
       newline(depth);

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/artifact.hpp"
+#include "core/number_format.hpp"
 #include "core/safe_file.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/fragments.hpp"
@@ -13,13 +14,6 @@ namespace tidalfrag::dem {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string fmt(double v, int precision) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 void write_snapshot(const fs::path& path, const ParticleArrays& p,
                     const std::vector<std::int64_t>& labels, double t) {
@@ -45,8 +39,8 @@ void write_xdmf(const fs::path& path, const std::vector<SnapshotSeries::Entry>& 
       return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
              "\" Precision=\"8\" Format=\"HDF\">" + e.file + ":" + dataset + "</DataItem>";
     };
-    x << "   <Grid Name=\"t=" << fmt(e.time, 8) << " s\" GridType=\"Uniform\">\n"
-      << "    <Time Value=\"" << fmt(e.time, 12) << "\"/>\n"
+    x << "   <Grid Name=\"t=" << readable_number(e.time, 8) << " s\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << readable_number(e.time, 12) << "\"/>\n"
       << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
       << "    <Geometry GeometryType=\"XYZ\">" << item(n + " 3", "Float", "/particles/position")
       << "</Geometry>\n"

@@ -409,6 +409,26 @@ void assign_exposure_times(FragmentCatalogue& cat, const ParticleArrays& p, cons
   for (std::size_t k = 0; k < cat.fragments.size(); ++k) cat.fragments[k].exposure_time = median(times[k]);
 }
 
+// The reference orbit's frame at time t, for the fragments' heliocentric analysis.
+OrbitalFrame orbital_frame_at(const KeplerOrbit& orbit, const PlanetPotential& planet, double t) {
+  OrbitalFrame f;
+  f.reference = orbit.state_at(t);
+  f.gravitational_parameter = orbit.gravitational_parameter();
+  f.reference_energy = orbit.specific_energy();
+  f.planet = planet;
+  return f;
+}
+
+// The root attributes dem.h5 and a `tidalfrag fragments` file share: the star, the
+// orbit and the fragment rule the table was found under.
+void write_orbit_and_rule_attributes(ArtifactWriter& out, const FlybyConfig& cfg) {
+  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
+  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+}
+
 // How the run went, for dem.h5's root attributes.
 struct FlybyOutcome {
   double start = 0.0;         // s since periastron
@@ -433,9 +453,7 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
             "(exposed since before the encounter; thermal exposure 'fragment' starts it at "
             "formation.start_time), 0: freshly exposed at exposure_time");
   write_series(out, "diagnostics", rec.series);
-  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
-  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
-  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  write_orbit_and_rule_attributes(out, cfg);
   out.set_attribute("/", "end_time", o.end, "s");
   out.set_attribute("/", "stop_reason", o.stop_reason);
   if (o.convergence) {
@@ -458,8 +476,6 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   if (cfg.initial_spin)
     out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
               "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
-  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
-  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
   out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
   out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
   out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
@@ -533,14 +549,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
 
   // end_time: converged (dem/flyby_convergence.hpp): the fragment table is compared
   // every check_interval; the run stops once it has not changed for the window.
-  const auto frame_at = [&](double t) {
-    OrbitalFrame f;
-    f.reference = orbit.state_at(t);
-    f.gravitational_parameter = orbit.gravitational_parameter();
-    f.reference_energy = orbit.specific_energy();
-    f.planet = cfg.planet;
-    return f;
-  };
+  const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
   ConvergenceTracker convergence(cfg.convergence);
   if (cfg.end_converged) {
     if (!rec.convergence.empty()) convergence.restore(rec.convergence);
@@ -662,11 +671,7 @@ std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, 
   const double body_mass = p.total_mass();
   const KeplerOrbit orbit = make_reference_orbit(cfg.star.mass, body_mass, cfg.orbit.periastron_distance,
                                                  cfg.orbit.eccentricity);
-  OrbitalFrame frame;
-  frame.reference = orbit.state_at(t);
-  frame.gravitational_parameter = orbit.gravitational_parameter();
-  frame.reference_energy = orbit.specific_energy();
-  frame.planet = cfg.planet;
+  const OrbitalFrame frame = orbital_frame_at(orbit, cfg.planet, t);
   const FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * cfg.star.mass);
 
   Provenance prov;
@@ -679,13 +684,9 @@ std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, 
   out.set_attribute("/", "source", state.string());
   out.set_attribute("/", "source_schema", schema);
   out.set_attribute("/", "time", t, "s");
-  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
-  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
-  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  write_orbit_and_rule_attributes(out, cfg);
   out.set_attribute("/", "body_mass", body_mass, "kg");
   out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
-  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
-  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
   out.commit();
   return cat.fragments.size();
 }

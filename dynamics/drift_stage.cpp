@@ -82,8 +82,6 @@ DriftColumns drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>
   columns.vdrag_phase = Matrix{std::vector<double>(nb * np), nb, np};
   columns.valf_phase = Matrix{std::vector<double>(nb * np), nb, np};
   columns.spin_phase = Matrix{std::vector<double>(nb * np), nb, np};
-  auto& [mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris, spin_down, speed, vdrag_phase, valf_phase,
-         spin_phase, history_of_first, total_steps] = columns;
   ProgressReporter progress("drift", 10.0);
   for (std::size_t i = 0; i < nb; ++i) {
     const auto& f = bodies[i];
@@ -95,45 +93,45 @@ DriftColumns drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>
       throw std::runtime_error(e.what());
     }
     const DriftProblem pb = make_drift_problem(s, body, f.v_infinity, s.age, history_rng);
-    if (i == 0) history_of_first = pb.history;
+    if (i == 0) columns.history_of_first = pb.history;
     const auto res = integrate_drift(pb, s.integrator, times, s.terminal_tolerance);
-    total_steps += res.steps;
+    columns.total_steps += res.steps;
 
-    mass.push_back(pb.body.mass());
-    v0.push_back(f.v_infinity);
-    vfin.push_back(res.final_speed);
-    vterm.push_back(res.reference_terminal_speed);
-    ttterm.push_back(res.time_to_terminal);
-    for (std::size_t k = 0; k < nt; ++k) speed.data[i * nt + k] = res.speed[k];
+    columns.mass.push_back(pb.body.mass());
+    columns.v0.push_back(f.v_infinity);
+    columns.vfin.push_back(res.final_speed);
+    columns.vterm.push_back(res.reference_terminal_speed);
+    columns.ttterm.push_back(res.time_to_terminal);
+    for (std::size_t k = 0; k < nt; ++k) columns.speed.data[i * nt + k] = res.speed[k];
 
     // Closed forms per mechanism, in the residence-averaged medium and per phase,
     // whether or not the effect is switched on in the integration.
     const DriftEffects all{true, true, true};
     const auto mean = averaged_coefficients(pb.body, s.phases, s.drag_coefficient, all);
     const double g = s.heating.energy_gain_rate();
-    vdrag.push_back(combined_terminal_speed({mean.drag, 0.0}, g));
-    valf.push_back(combined_terminal_speed({0.0, mean.alfven}, g));
+    columns.vdrag.push_back(combined_terminal_speed({mean.drag, 0.0}, g));
+    columns.valf.push_back(combined_terminal_speed({0.0, mean.alfven}, g));
     double spin_rate = 0.0;  // residence-weighted 1/tau_omega
     for (std::size_t p = 0; p < np; ++p) {
       const auto& ph = s.phases[p];
-      vdrag_phase.data[i * np + p] =
+      columns.vdrag_phase.data[i * np + p] =
           ph.number_density > 0 ? gas_drag_terminal_speed(pb.body, ph.number_density,
                                                           s.drag_coefficient, s.heating)
                                 : std::numeric_limits<double>::infinity();
-      valf_phase.data[i * np + p] =
+      columns.valf_phase.data[i * np + p] =
           ph.magnetic_field > 0
               ? alfven_terminal_speed(pb.body, ph.magnetic_field, ph.alfven_speed, s.heating)
               : std::numeric_limits<double>::infinity();
       const double tau = alfven_spin_down_time(pb.body, ph.magnetic_field, ph.alfven_speed,
                                                s.inclination);
-      spin_phase.data[i * np + p] = tau;
+      columns.spin_phase.data[i * np + p] = tau;
       if (std::isfinite(tau)) spin_rate += ph.residence_fraction / tau;
     }
-    spin_down.push_back(spin_rate > 0 ? 1.0 / spin_rate : std::numeric_limits<double>::infinity());
-    period.push_back(f.spin_period);
-    harris.push_back(f.spin_period > 0 && std::isfinite(f.spin_period)
-                         ? harris_damping_time(f.spin_period, f.a, f.b, f.c, s.damping_constant)
-                         : std::numeric_limits<double>::infinity());
+    columns.spin_down.push_back(spin_rate > 0 ? 1.0 / spin_rate : std::numeric_limits<double>::infinity());
+    columns.period.push_back(f.spin_period);
+    columns.harris.push_back(f.spin_period > 0 && std::isfinite(f.spin_period)
+                                 ? harris_damping_time(f.spin_period, f.a, f.b, f.c, s.damping_constant)
+                                 : std::numeric_limits<double>::infinity());
     std::ostringstream detail;
     detail << i + 1 << "/" << nb << " bodies, v_final = " << res.final_speed / 1e3 << " km/s";
     progress.update(static_cast<double>(i + 1) / nb, detail.str());
@@ -145,8 +143,6 @@ DriftColumns drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>
 // The settings the run used: effects, ISM phases, the first body's history.
 void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const DriftColumns& c) {
   const std::size_t np = s.phases.size();
-  const auto& history_of_first = c.history_of_first;
-  const long long total_steps = c.total_steps;
   std::string effects;
   for (const auto& [on, n] : {std::pair{s.effects.galactic_heating, "galactic_heating"},
                               std::pair{s.effects.gas_drag, "gas_drag"},
@@ -156,7 +152,7 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
   out.set_attribute("/", "ism_history", choice_name(s.history));
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
   out.set_attribute("/", "stepper", s.integrator.stepper);
-  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(total_steps), "1");
+  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(c.total_steps), "1");
   out.write_scalar("age", s.age, "s", "time integrated since ejection");
   out.write_scalar("stellar_dispersion_speed", s.heating.dispersion_speed, "m/s", "v_d0");
   out.write_scalar("heating_time", s.heating.heating_time, "s", "tau_d0");
@@ -179,10 +175,10 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
   out.write("phases/magnetic_field", B, "T", "magnetic field strength of each phase");
   out.write("phases/alfven_speed", vA, "m/s", "Alfven speed of each phase");
   out.write("phases/residence_fraction", frac, "1", "fraction of the time spent in each phase");
-  if (!history_of_first.empty() && np > 0) {
+  if (!c.history_of_first.empty() && np > 0) {
     std::vector<double> start, end;
     Ints phase;
-    for (const auto& seg : history_of_first) {
+    for (const auto& seg : c.history_of_first) {
       start.push_back(seg.start);
       end.push_back(seg.end);
       phase.push_back(seg.phase);
@@ -190,7 +186,7 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
     out.write("history/start", start, "s", "segments of the first body's ISM history");
     out.write("history/end", end, "s", "end of each segment, since ejection");
     out.write("history/phase", phase, "1", "index into phases/, -1: averaged medium");
-    out.write("history/realised_fraction", realised_fractions(history_of_first, np), "1",
+    out.write("history/realised_fraction", realised_fractions(c.history_of_first, np), "1",
         "fraction of the history each phase actually took");
   }
 }
@@ -198,30 +194,27 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
 // One row per body (docs/artifacts.md, drift.h5 bodies/).
 void write_drift_bodies(ArtifactWriter& out, const std::vector<FragmentRow>& bodies,
                         const std::vector<double>& times, const DriftColumns& c) {
-  const auto& [mass, v0, vfin, vterm, ttterm, vdrag, valf, period, harris, spin_down, speed, vdrag_phase, valf_phase,
-               spin_phase, history_of_first, total_steps] = c;
-  (void)history_of_first, (void)total_steps;
   out.write("time", times, "s", "output times since ejection");
-  out.write_matrix("bodies/speed", speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
+  out.write_matrix("bodies/speed", c.speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
   write_body_columns(out, bodies);
-  out.write("bodies/drift_mass", mass, "kg", "pi rho a c^2 (the paper's normalisation)");
-  out.write("bodies/initial_speed", v0, "m/s", "speed relative to the LSR at ejection");
-  out.write("bodies/final_speed", vfin, "m/s", "speed relative to the LSR at the age");
-  out.write("bodies/terminal_speed", vterm, "m/s",
+  out.write("bodies/drift_mass", c.mass, "kg", "pi rho a c^2 (the paper's normalisation)");
+  out.write("bodies/initial_speed", c.v0, "m/s", "speed relative to the LSR at ejection");
+  out.write("bodies/final_speed", c.vfin, "m/s", "speed relative to the LSR at the age");
+  out.write("bodies/terminal_speed", c.vterm, "m/s",
             "combined terminal speed of the residence-averaged medium, active effects");
-  out.write("bodies/time_to_terminal", ttterm, "s",
+  out.write("bodies/time_to_terminal", c.ttterm, "s",
             "time after which |v/v_term - 1| stays within terminal_tolerance; NaN if never");
-  out.write("bodies/terminal_speed_gas_drag", vdrag, "m/s", "closed form, averaged medium");
-  out.write("bodies/terminal_speed_alfven", valf, "m/s", "closed form, averaged medium");
-  out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", vdrag_phase, "m/s",
+  out.write("bodies/terminal_speed_gas_drag", c.vdrag, "m/s", "closed form, averaged medium");
+  out.write("bodies/terminal_speed_alfven", c.valf, "m/s", "closed form, averaged medium");
+  out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", c.vdrag_phase, "m/s",
       "closed-form gas-drag terminal speed in each phase, n_bodies x n_phases");
-  out.write_matrix("bodies/terminal_speed_alfven_by_phase", valf_phase, "m/s",
+  out.write_matrix("bodies/terminal_speed_alfven_by_phase", c.valf_phase, "m/s",
       "closed-form Alfven-wing terminal speed in each phase, n_bodies x n_phases");
-  out.write("bodies/spin_period", period, "s", "spin period used for the spin-down times");
-  out.write("bodies/harris_damping_time", harris, "s", "Harris (1994) tumbling damping");
-  out.write("bodies/alfven_spin_down_time", spin_down, "s",
+  out.write("bodies/spin_period", c.period, "s", "spin period used for the spin-down times");
+  out.write("bodies/harris_damping_time", c.harris, "s", "Harris (1994) tumbling damping");
+  out.write("bodies/alfven_spin_down_time", c.spin_down, "s",
             "residence-weighted Alfven-wing spin-down time tau_omega");
-  out.write_matrix("bodies/alfven_spin_down_time_by_phase", spin_phase, "s",
+  out.write_matrix("bodies/alfven_spin_down_time_by_phase", c.spin_phase, "s",
       "Alfven-wing spin-down time in each phase, n_bodies x n_phases");
 }
 
