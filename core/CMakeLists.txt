@@ -14,6 +14,7 @@ add_library(tidalfrag_core
   interrupt.cpp
   ${TIDALFRAG_CODE_VERSION_CPP}
   fragment_rule.cpp
+  schema.cpp
 )
 add_dependencies(tidalfrag_core tidalfrag_code_version)
 target_include_directories(tidalfrag_core PUBLIC

@@ -7,15 +7,14 @@
 // the thermal, drift and outgassing stages use one rule only: a fragment has at least
 // `min_spheres` spheres. The scene sets it once, as flyby.fragments.min_spheres
 // (docs/scene_flyby.md); the flyby records it in dem.h5 as the root attribute
-// `fragment_min_spheres`, and every reader takes it from there through these
-// functions, so no stage can apply a different rule.
+// `fragment_min_spheres`, and every reader takes it from there through dem.h5's
+// typed reader (dem/schema/dem_artifact.hpp), so no stage can apply a different rule.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <vector>
 
-#include "core/artifact.hpp"
 #include "core/config.hpp"
 
 namespace tidalfrag {
@@ -32,12 +31,6 @@ inline bool is_fragment(std::int64_t sphere_count, std::int64_t min_spheres) {
   return sphere_count >= min_spheres;
 }
 
-// The rule recorded in a dem.h5 (the default when it predates the attribute).
-std::int64_t fragment_min_spheres(const ArtifactReader& dem);
-
-// Per row of dem.h5 fragments/: 1 if the row is a fragment under the recorded rule.
-std::vector<char> fragment_rows(const ArtifactReader& dem);
-
 // Which fragments of dem.h5 a stage takes as its bodies: the same scene keys in every
 // stage that does (thermal.formation.fragments, drift.fragments, outgassing.fragments,
 // lightcurve.fragments): `escaping_only`, `minimum_mass` and `max_count` (the most
@@ -51,10 +44,13 @@ struct FragmentSelection {
 // Reads those keys from `node` (a stage's `fragments:` section); absent keys keep `defaults`.
 FragmentSelection read_fragment_selection(ConfigNode& node, const FragmentSelection& defaults);
 
-// The rows of dem.h5 fragments/ a selection keeps, in table order: fragments under the
-// recorded rule, of at least minimum_mass, escaping when escaping_only, for which `also`
-// (a stage's own extra condition, when given) holds, at most max_count of them.
-std::vector<std::size_t> select_fragment_rows(const ArtifactReader& dem, const FragmentSelection& selection,
+// The rows of dem.h5's fragment table a selection keeps, in table order: fragments
+// under the rule (count >= min_spheres), of at least minimum_mass, escaping when
+// escaping_only, for which `also` (a stage's own extra condition, when given) holds, at
+// most max_count of them. The columns come from dem/schema/dem_artifact.hpp's reader.
+std::vector<std::size_t> select_fragment_rows(const std::vector<std::int64_t>& count, const std::vector<double>& mass,
+                                              const std::vector<std::int64_t>& escaping, std::int64_t min_spheres,
+                                              const FragmentSelection& selection,
                                               const std::function<bool(std::size_t)>& also = {});
 
 }  // namespace tidalfrag

@@ -25,4 +25,11 @@ inline std::string readable_number(double v, int significant = 4) {
   return buf;
 }
 
+// printf-style, for fixed layouts in summaries ("%.1f" -> "12.3").
+inline std::string printf_number(double v, const char* spec = "%.4g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, v);
+  return buf;
+}
+
 }  // namespace tidalfrag

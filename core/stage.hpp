@@ -11,6 +11,7 @@
 #include "core/artifact.hpp"
 #include "core/config.hpp"
 #include "core/scene.hpp"
+#include "core/schema.hpp"
 
 namespace tidalfrag {
 
@@ -42,23 +43,56 @@ struct ResourceEstimate {
   std::string work_detail;    // how it was estimated
 };
 
-class Stage {
- public:
-  virtual ~Stage() = default;
-  virtual std::string name() const = 0;            // "thermal"
-  virtual std::string description() const = 0;     // one line for `tidalfrag stages`
-  virtual std::string artifact() const = 0;        // output artifact name, file <name>.h5
-  virtual std::vector<std::string> inputs() const { return {}; }           // required
-  virtual std::vector<std::string> optional_inputs() const { return {}; }  // used if present
-  virtual std::vector<std::string> sections() const = 0;  // scene keys read, e.g. {"thermal"}
+// One file a stage writes and its contract: the schema (core/schema.hpp; null for a
+// stand-in, which then writes "tidalfrag.<artifact>" version 1) and a few lines of
+// physics for `tidalfrag info`, the run summary and the report (null: none).
+struct ArtifactContract {
+  const ArtifactSchema* schema = nullptr;
+  std::string (*summary)(const ArtifactReader&) = nullptr;
+};
+
+// What a stage is, in one constant beside its run() (docs/architecture.md, "Stage
+// contract"): everything the pipeline needs to plan, cache, verify and summarise it.
+struct StageDescriptor {
+  std::string name;         // "thermal"
+  std::string description;  // one line for `tidalfrag stages`
+  std::string artifact;     // output artifact name, file <name>.h5
+  std::vector<std::string> inputs;           // required artifacts
+  std::vector<std::string> optional_inputs;  // used if present
+  std::vector<std::string> sections;         // scene keys read, e.g. {"thermal"}
   // Shared top-level sections the result depends on (part of the cache hash). The
   // parent body does not depend on the orbit it will fly, so one aggregate serves
   // every scene that shares its section and seed.
-  virtual std::vector<std::string> header_sections() const { return {"star", "orbit", "seed"}; }
-  virtual std::vector<std::string> effects() const { return {}; }          // known effect names
+  std::vector<std::string> header_sections = {"star", "orbit", "seed"};
+  std::vector<std::string> effects;  // known effect names
+  ArtifactContract output;           // <artifact>.h5
+  // Files the stage writes beside its artifact that `tidalfrag info` and `verify` read
+  // too (the flyby's snapshots, checkpoint and `tidalfrag fragments` tables).
+  std::vector<ArtifactContract> side_outputs;
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual const StageDescriptor& descriptor() const = 0;
+
+  const std::string& name() const { return descriptor().name; }
+  const std::string& description() const { return descriptor().description; }
+  const std::string& artifact() const { return descriptor().artifact; }
+  const std::vector<std::string>& inputs() const { return descriptor().inputs; }
+  const std::vector<std::string>& optional_inputs() const { return descriptor().optional_inputs; }
+  const std::vector<std::string>& sections() const { return descriptor().sections; }
+  const std::vector<std::string>& header_sections() const { return descriptor().header_sections; }
+  const std::vector<std::string>& effects() const { return descriptor().effects; }
   // Schema stamped on the artifact; readers check it.
-  virtual std::string schema_name() const { return "tidalfrag." + artifact(); }
-  virtual int schema_version() const { return 1; }
+  std::string schema_name() const {
+    const ArtifactSchema* s = descriptor().output.schema;
+    return s ? s->name : "tidalfrag." + artifact();
+  }
+  int schema_version() const {
+    const ArtifactSchema* s = descriptor().output.schema;
+    return s ? s->version : 1;
+  }
 
   // Parses and validates the stage's sections (throws ConfigError). Called for every
   // stage whose section is present, whether it runs or not, so typos are caught.

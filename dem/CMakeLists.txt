@@ -18,6 +18,7 @@ add_library(tidalfrag_dem
   aggregate_io.cpp
   relax.cpp
   build_info.cpp
+  artifact_summaries.cpp
   ${TIDALFRAG_FLYBY_SOURCES}
 )
 target_link_libraries(tidalfrag_dem PUBLIC tidalfrag_core tidalfrag_gravity GSL::gsl OpenMP::OpenMP_CXX)

@@ -5,6 +5,8 @@
 #include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "dem/aggregate_builder.hpp"
+#include "dem/artifact_summaries.hpp"
+#include "dem/schema/aggregate_artifact.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -14,16 +16,26 @@ Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
   return stack_columns(a, b, c);
 }
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& aggregate_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "aggregate";
+    s.description = "build a settled self-gravitating rubble pile (power-law spheres) -> aggregate.h5";
+    s.artifact = "aggregate";
+    s.sections = {"aggregate"};
+    s.header_sections = {"seed"};
+    s.effects = engine_effect_names();
+    s.output = {&aggregate_artifact::schema(), &aggregate_summary};
+    return s;
+  }();
+  return descriptor;
+}
+
 class AggregateStage : public Stage {
  public:
-  std::string name() const override { return "aggregate"; }
-  std::string description() const override {
-    return "build a settled self-gravitating rubble pile (power-law spheres) -> aggregate.h5";
-  }
-  std::string artifact() const override { return "aggregate"; }
-  std::vector<std::string> sections() const override { return {"aggregate"}; }
-  std::vector<std::string> header_sections() const override { return {"seed"}; }
-  std::vector<std::string> effects() const override { return engine_effect_names(); }
+  const StageDescriptor& descriptor() const override { return aggregate_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {
     ConfigNode a = root.child("aggregate");

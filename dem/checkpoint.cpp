@@ -7,11 +7,11 @@
 #include "dem/contact_engine.hpp"
 #include "dem/simulation.hpp"
 #include "dem/spatial_order.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dem {
 namespace {
 
-constexpr const char* kSchema = "tidalfrag.dem_checkpoint";
 
 Matrix columns(const std::vector<double>& a, const std::vector<double>& b,
                const std::vector<double>& c) {
@@ -33,7 +33,7 @@ void Simulation::restore_contact_state(const ContactState& state) {
 
 void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   Provenance prov;
-  prov.schema_name = kSchema;
+  prov.schema_name = dem_artifact::checkpoint_schema().name;
   ArtifactWriter w(path, prov);
   // Everything in the caller's order: a restart sorts its own slots, and no result
   // depends on that order.
@@ -84,7 +84,7 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
 Simulation Simulation::read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
                                        SimulationOptions options,
                                        std::vector<std::shared_ptr<const ExternalField>> fields) {
-  ArtifactReader r(path, kSchema, 1);
+  ArtifactReader r(path, dem_artifact::checkpoint_schema().name, dem_artifact::checkpoint_schema().version);
   ParticleArrays p;
   split(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position");
   split(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, "particles/velocity");

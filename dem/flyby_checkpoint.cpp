@@ -5,6 +5,7 @@
 #include "core/artifact.hpp"
 #include "core/log.hpp"
 #include "core/safe_file.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dem {
 
@@ -29,7 +30,7 @@ void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::st
   create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
   sim.write_checkpoint(files.simulation);
   Provenance prov;
-  prov.schema_name = kFlybyStateSchema;
+  prov.schema_name = dem_artifact::checkpoint_state_schema().name;
   ArtifactWriter w(files.state, prov);
   w.set_attribute("/", "run_key", key);
   w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
@@ -47,7 +48,7 @@ std::optional<RunRecord> read_checkpoint_state(const CheckpointFiles& files, con
                                                std::uint64_t* steps) {
   if (!fs::exists(files.simulation) || !fs::exists(files.state)) return std::nullopt;
   try {
-    ArtifactReader r(files.state, kFlybyStateSchema, 1);
+    ArtifactReader r(files.state, dem_artifact::checkpoint_state_schema().name, dem_artifact::checkpoint_state_schema().version);
     if (r.attribute("/", "run_key") != key) {
       log::warn("flyby: ignoring checkpoint " + files.simulation.string() +
                 ": it was written for a different scene or aggregate");

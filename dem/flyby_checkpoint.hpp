@@ -18,8 +18,6 @@ struct CheckpointFiles {
   std::filesystem::path simulation, state;
 };
 
-inline constexpr const char* kFlybyStateSchema = "tidalfrag.flyby_checkpoint_state";
-
 // The two files under `output_dir`/flyby_checkpoint/.
 CheckpointFiles checkpoint_files(const std::filesystem::path& output_dir);
 

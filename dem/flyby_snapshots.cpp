@@ -8,6 +8,7 @@
 #include "core/safe_file.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/fragments.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dem {
 
@@ -19,10 +20,10 @@ void write_snapshot(const fs::path& path, const ParticleArrays& p,
                     const std::vector<std::int64_t>& labels, double t) {
   create_directories_no_symlinks(path.parent_path().parent_path(), path.parent_path().filename());
   Provenance prov;
-  prov.schema_name = kSnapshotSchema;
+  prov.schema_name = dem_artifact::snapshot_schema().name;
   ArtifactWriter w(path, prov);
   write_particles(w, "particles", p);
-  w.write("particles/fragment", labels, "1", "touching group (friends-of-friends, no merging)");
+  write(w, dem_artifact::snapshot_group, labels);
   w.set_attribute("/", "time", t, "s");
   w.commit();
 }
@@ -60,7 +61,7 @@ void write_xdmf(const fs::path& path, const std::vector<SnapshotSeries::Entry>& 
 // nominal time), for the XDMF after a resume; `nominal` if it cannot be read.
 double snapshot_time(const fs::path& path, double nominal) {
   try {
-    ArtifactReader r(path, kSnapshotSchema, 1);
+    ArtifactReader r(path, dem_artifact::snapshot_schema().name, dem_artifact::snapshot_schema().version);
     return r.attribute_double("/", "time");
   } catch (const std::exception&) {
     return nominal;

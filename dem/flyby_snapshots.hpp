@@ -12,8 +12,6 @@
 
 namespace tidalfrag::dem {
 
-inline constexpr const char* kSnapshotSchema = "tidalfrag.dem_snapshot";
-
 class SnapshotSeries {
  public:
   // `times` (sorted, s since periastron) at or before `now` are past: not taken again,

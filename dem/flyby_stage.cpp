@@ -32,6 +32,8 @@
 #include "dem/relax.hpp"
 #include "dem/simulation.hpp"
 #include "dem/tidal_field.hpp"
+#include "dem/schema/dem_artifact.hpp"
+#include "dem/artifact_summaries.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -264,16 +266,30 @@ double flyby_start_time(const FlybyConfig& cfg, const KeplerOrbit& orbit, double
 
 // --- the stage -----------------------------------------------------------------------
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& flyby_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "flyby";
+    s.description = "DEM tidal flyby of the rubble pile past the star, sintering, fragment statistics";
+    s.artifact = "dem";
+    s.inputs = {"aggregate"};
+    s.sections = {"flyby"};
+    s.effects = known_effects();
+    s.output = {&dem_artifact::schema(), &dem_summary};
+    s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
+                      {&dem_artifact::fragments_schema(), &fragments_summary},
+                      {&dem_artifact::checkpoint_schema(), nullptr},
+                      {&dem_artifact::checkpoint_state_schema(), nullptr}};
+    return s;
+  }();
+  return descriptor;
+}
+
 class FlybyStage final : public Stage {
  public:
-  std::string name() const override { return "flyby"; }
-  std::string description() const override {
-    return "DEM tidal flyby of the rubble pile past the star, sintering, fragment statistics";
-  }
-  std::string artifact() const override { return "dem"; }
-  std::vector<std::string> inputs() const override { return {"aggregate"}; }
-  std::vector<std::string> sections() const override { return {"flyby"}; }
-  std::vector<std::string> effects() const override { return known_effects(); }
+  const StageDescriptor& descriptor() const override { return flyby_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {
     config_ = read_flyby_config(root.child("flyby"), scene);
@@ -444,14 +460,10 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
                         const FragmentCatalogue& cat, const RunRecord& rec, const OrbitalFrame& frame,
                         const StoredAggregate& agg, double body_mass, const FlybyOutcome& o) {
   write_particles(out, "particles", sim.particles());
-  out.write("particles/fragment", cat.particle_fragment, "1", "fragment id (row of fragments/), 0 = the largest");
-  out.write("particles/exposure_time", rec.exposure, "s",
-            "time since periastron at which the particle was first on a surface");
+  write(out, dem_artifact::particle_fragment, cat.particle_fragment);
+  write(out, dem_artifact::particle_exposure_time, rec.exposure);
   write_fragment_table(out, cat.fragments);
-  out.write("fragments/parent_surface", parent_surface_flags(cat.fragments, o.start), "1",
-            "1: the fragment's surface was already on the parent's surface at the flyby start "
-            "(exposed since before the encounter; thermal exposure 'fragment' starts it at "
-            "formation.start_time), 0: freshly exposed at exposure_time");
+  write(out, dem_artifact::parent_surface, parent_surface_flags(cat.fragments, o.start));
   write_series(out, "diagnostics", rec.series);
   write_orbit_and_rule_attributes(out, cfg);
   out.set_attribute("/", "end_time", o.end, "s");
@@ -663,9 +675,10 @@ std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, 
   const FlybyConfig& cfg = *stage->config();
   ArtifactReader r(state);
   const std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
-  if (schema != kSnapshotSchema && schema != "tidalfrag.dem" && schema != "tidalfrag.dem_checkpoint")
+  if (schema != dem_artifact::snapshot_schema().name && schema != dem_artifact::schema().name &&
+      schema != dem_artifact::checkpoint_schema().name)
     throw ArtifactError(state.string() + ": schema '" + schema + "' holds no flyby state; give a snapshot (" +
-                        kSnapshotSchema + "), a flyby checkpoint (flyby_checkpoint/simulation.h5) or dem.h5");
+                        dem_artifact::snapshot_schema().name + "), a flyby checkpoint (flyby_checkpoint/simulation.h5) or dem.h5");
   const ParticleArrays p = read_particle_state(r, "particles");
   const double t = state_time(r);
   const double body_mass = p.total_mass();
@@ -675,11 +688,11 @@ std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, 
   const FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * cfg.star.mass);
 
   Provenance prov;
-  prov.schema_name = kStateFragmentsSchema;
+  prov.schema_name = dem_artifact::fragments_schema().name;
   prov.resolved_scene_yaml = cfg.resolved;
   ArtifactWriter out(out_path, prov);
   write_particles(out, "particles", p);
-  out.write("particles/fragment", cat.particle_fragment, "1", "fragment id (row of fragments/), 0 = the largest");
+  write(out, dem_artifact::particle_fragment, cat.particle_fragment);
   write_fragment_table(out, cat.fragments);
   out.set_attribute("/", "source", state.string());
   out.set_attribute("/", "source_schema", schema);

@@ -15,8 +15,6 @@ namespace tidalfrag::dem {
 // Stage "flyby": artifact "dem", input "aggregate", scene section "flyby".
 std::unique_ptr<tidalfrag::Stage> make_flyby_stage();
 
-inline constexpr const char* kStateFragmentsSchema = "tidalfrag.dem_fragments";
-
 // `tidalfrag fragments SCENE STATE`: the fragment table of a particle state the flyby
 // wrote (a snapshot, its checkpoint or dem.h5) under `flyby`'s configuration (a
 // configured flyby stage): what dem.h5 would hold had the run ended at that state's

@@ -8,6 +8,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "dem/schema/dem_artifact.hpp"
+
 namespace tidalfrag::dem {
 namespace {
 
@@ -301,76 +303,49 @@ void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& frag
     return m;
   };
   using F = const Fragment&;
-  out.write("fragments/mass", column([](F f) { return f.body.mass; }), "kg",
-            "fragment mass, rows sorted by mass (largest first)");
+  namespace d = dem_artifact;  // the dem.h5 contract: names, units, descriptions
+  write(out, d::mass, column([](F f) { return f.body.mass; }));
   std::vector<std::int64_t> count(n), escaping(n);
   for (std::size_t k = 0; k < n; ++k) {
     count[k] = static_cast<std::int64_t>(fragments[k].body.count);
     escaping[k] = fragments[k].escaping ? 1 : 0;
   }
-  out.write("fragments/count", count, "1", "number of particles");
-  out.write("fragments/a", column([](F f) { return f.body.a; }), "m",
-            "equivalent-ellipsoid long semi-axis, a = sqrt(5 (B + C - A)/(2 M))");
-  out.write("fragments/b", column([](F f) { return f.body.b; }), "m", "intermediate semi-axis");
-  out.write("fragments/c", column([](F f) { return f.body.c; }), "m", "short semi-axis");
-  out.write("fragments/b_over_a", column([](F f) { return f.body.b / f.body.a; }), "1", "b/a");
-  out.write("fragments/c_over_a", column([](F f) { return f.body.c / f.body.a; }), "1", "c/a");
-  out.write("fragments/bulk_density", column([](F f) { return f.body.bulk_density; }), "kg/m^3",
-            "M / (4/3 pi a b c)");
-  out.write_matrix("fragments/spin", vectors([](F f) { return f.body.angular_velocity; }), "rad/s",
-                   "spin_vector: angular velocity I^-1 L about the centre of mass (n x 3)");
-  out.write("fragments/effective_spin_period",
-            column([](F f) { return f.body.effective_spin_period; }), "s",
-            "2 pi / omega_e, omega_e = 2 T_rot/|L| (Scheeres et al. 2000)");
-  out.write("fragments/dynamic_inertia", column([](F f) { return f.body.dynamic_inertia; }),
-            "kg m^2", "I_D = |L|^2 / (2 T_rot)");
-  out.write("fragments/rotation_index", column([](F f) { return f.body.rotation_index; }), "1",
-            "lambda: 1 short-axis, 0 intermediate, -1 long-axis principal rotation");
-  out.write("fragments/orbital_energy", column([](F f) { return f.orbital_energy; }), "J/kg",
-            "heliocentric specific orbital energy E' (reference orbit + centre-of-mass offset)");
-  out.write("fragments/energy_change_fraction",
-            column([](F f) { return f.energy_change_fraction; }), "1",
-            "f_E = (E' - E_0)/|E_0|; NaN for a parabolic reference orbit (E_0 = 0)");
-  out.write("fragments/escaping", escaping, "1", "1 if E' exceeds the escape energy (0, or G M_J/a_J)");
-  out.write("fragments/v_infinity", column([](F f) { return f.v_infinity; }), "m/s",
-            "speed at infinity, 0 when bound");
-  out.write("fragments/periastron_distance",
-            column([](F f) { return f.periastron_distance; }), "m",
-            "periastron of the fragment's osculating heliocentric orbit at the end time");
-  out.write("fragments/eccentricity", column([](F f) { return f.eccentricity; }), "1",
-            "eccentricity of the osculating heliocentric orbit");
-  out.write("fragments/exposure_time", column([](F f) { return f.exposure_time; }), "s",
-            "time since periastron at which the fragment's surface was first exposed "
-            "(median over its surface particles; the flyby start for the parent surface)");
-  out.write_matrix("fragments/centre_of_mass",
-                   vectors([](F f) { return f.body.centre_of_mass; }), "m",
-                   "centre of mass relative to the reference centre of mass (n x 3)");
-  out.write_matrix("fragments/velocity", vectors([](F f) { return f.body.velocity; }), "m/s",
-                   "centre-of-mass velocity relative to the reference orbit (n x 3)");
-  out.write_matrix("fragments/principal_moments",
-                   vectors([](F f) { return f.body.principal_moments; }), "kg m^2",
-                   "principal moments A <= B <= C (n x 3)");
+  write(out, d::count, count);
+  write(out, d::a, column([](F f) { return f.body.a; }));
+  write(out, d::b, column([](F f) { return f.body.b; }));
+  write(out, d::c, column([](F f) { return f.body.c; }));
+  write(out, d::b_over_a, column([](F f) { return f.body.b / f.body.a; }));
+  write(out, d::c_over_a, column([](F f) { return f.body.c / f.body.a; }));
+  write(out, d::bulk_density, column([](F f) { return f.body.bulk_density; }));
+  write(out, d::spin, vectors([](F f) { return f.body.angular_velocity; }));
+  write(out, d::effective_spin_period, column([](F f) { return f.body.effective_spin_period; }));
+  write(out, d::dynamic_inertia, column([](F f) { return f.body.dynamic_inertia; }));
+  write(out, d::rotation_index, column([](F f) { return f.body.rotation_index; }));
+  write(out, d::orbital_energy, column([](F f) { return f.orbital_energy; }));
+  write(out, d::energy_change_fraction, column([](F f) { return f.energy_change_fraction; }));
+  write(out, d::escaping, escaping);
+  write(out, d::v_infinity, column([](F f) { return f.v_infinity; }));
+  write(out, d::periastron_distance, column([](F f) { return f.periastron_distance; }));
+  write(out, d::eccentricity, column([](F f) { return f.eccentricity; }));
+  write(out, d::exposure_time, column([](F f) { return f.exposure_time; }));
+  write(out, d::centre_of_mass, vectors([](F f) { return f.body.centre_of_mass; }));
+  write(out, d::velocity, vectors([](F f) { return f.body.velocity; }));
+  write(out, d::principal_moments, vectors([](F f) { return f.body.principal_moments; }));
 
   // Rotation state for the light-curve stage (docs/artifacts.md, dem.h5): the principal
   // axes as a rotation matrix and the angular momentum about the centre of mass.
-  {
-    Matrix axes;
-    axes.rows = n;
-    axes.cols = 9;
-    axes.data.resize(9 * n);
-    for (std::size_t k = 0; k < n; ++k) {
-      Eigen::Matrix3d R = fragments[k].body.principal_axes;
-      if (R.determinant() < 0) R.col(2) = -R.col(2);  // an axis's sign is free: keep det R = +1
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) axes.data[9 * k + 3 * r + c] = R(r, c);
-    }
-    out.write_matrix("fragments/principal_axes", axes, "1",
-                     "rotation matrix R (body -> dem frame), row-major R00 R01 R02 R10 ... per row; "
-                     "column j is the principal axis of principal_moments[j] (n x 9)");
-    out.write_matrix("fragments/angular_momentum",
-                     vectors([](F f) { return f.body.angular_momentum; }), "kg m^2/s",
-                     "angular momentum about the centre of mass, particle spins included (n x 3)");
+  Matrix axes;
+  axes.rows = n;
+  axes.cols = 9;
+  axes.data.resize(9 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Matrix3d R = fragments[k].body.principal_axes;
+    if (R.determinant() < 0) R.col(2) = -R.col(2);  // an axis's sign is free: keep det R = +1
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) axes.data[9 * k + 3 * r + c] = R(r, c);
   }
+  write(out, d::principal_axes, axes);
+  write(out, d::angular_momentum, vectors([](F f) { return f.body.angular_momentum; }));
 }
 
 }  // namespace tidalfrag::dem

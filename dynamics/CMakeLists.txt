@@ -14,5 +14,6 @@ add_library(tidalfrag_dynamics
   outgassing_check.cpp
   thermal_depths.cpp
   outgassing_stage.cpp
+  artifact_summaries.cpp
 )
 target_link_libraries(tidalfrag_dynamics PUBLIC tidalfrag_core GSL::gsl OpenMP::OpenMP_CXX)

@@ -13,6 +13,8 @@
 #include "dynamics/gsl_handles.hpp"
 #include "dynamics/population.hpp"
 #include "dynamics/spin_timescales.hpp"
+#include "dynamics/artifact_summaries.hpp"
+#include "dynamics/schema/drift_artifact.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -20,16 +22,26 @@ namespace {
 
 using Ints = std::vector<std::int64_t>;
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& drift_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "drift";
+    s.description = "ISO drift to terminal speed (heating, gas drag, Alfven wing), spin time scales, population";
+    s.artifact = "drift";
+    s.optional_inputs = {"dem"};
+    s.sections = {"drift"};
+    s.effects = drift_effect_names();
+    s.output = {&drift_artifact::schema(), &drift_summary};
+    return s;
+  }();
+  return descriptor;
+}
+
 class DriftStage final : public Stage {
  public:
-  std::string name() const override { return "drift"; }
-  std::string description() const override {
-    return "ISO drift to terminal speed (heating, gas drag, Alfven wing), spin time scales, population";
-  }
-  std::string artifact() const override { return "drift"; }
-  std::vector<std::string> optional_inputs() const override { return {"dem"}; }
-  std::vector<std::string> sections() const override { return {"drift"}; }
-  std::vector<std::string> effects() const override { return drift_effect_names(); }
+  const StageDescriptor& descriptor() const override { return drift_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {
     settings_ = read_drift_settings(root.child("drift"));

@@ -5,33 +5,24 @@
 
 #include "core/artifact.hpp"
 #include "core/fragment_rule.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dynamics {
 
 std::vector<FragmentRow> read_fragments(const std::filesystem::path& dem,
                                         const FragmentSelection& selection) {
-  ArtifactReader in(dem, "tidalfrag.dem", 1);
-  const auto mass = in.read_doubles("fragments/mass");
-  const auto a = in.read_doubles("fragments/a");
-  const auto b = in.read_doubles("fragments/b");
-  const auto c = in.read_doubles("fragments/c");
-  const auto rho = in.read_doubles("fragments/bulk_density");
-  const auto vinf = in.read_doubles("fragments/v_infinity");
-  const auto esc = in.read_ints("fragments/escaping");
-  const auto period = in.read_doubles("fragments/effective_spin_period");
-  const std::size_t n = mass.size();
-  for (const auto* col : {&a, &b, &c, &rho, &vinf, &period})
-    if (col->size() != n)
-      throw ArtifactError(dem.string() + ": fragments/ columns differ in length (mass has " +
-                          std::to_string(n) + " rows)");
-  if (esc.size() != n)
-    throw ArtifactError(dem.string() + ": fragments/escaping has the wrong length");
+  const ArtifactSchema& schema = dem_artifact::schema();
+  ArtifactReader in(dem, schema.name, schema.version);
+  const dem_artifact::FragmentTable t =
+      dem_artifact::read_fragment_table(
+      in, dem_artifact::shape_columns | dem_artifact::density_column | dem_artifact::motion_columns);
   std::vector<FragmentRow> rows;
-  for (const std::size_t i : select_fragment_rows(in, selection))  // core/fragment_rule.hpp
-    rows.push_back({static_cast<long long>(i), mass[i], a[i], b[i], c[i], rho[i], vinf[i], esc[i] != 0, period[i]});
+  for (const std::size_t i : dem_artifact::select_rows(t, selection))
+    rows.push_back({static_cast<long long>(i), t.mass[i], t.a[i], t.b[i], t.c[i], t.bulk_density[i],
+                    t.v_infinity[i], t.escaping[i] != 0, t.effective_spin_period[i]});
   if (rows.empty()) {
     std::ostringstream m;
-    m << dem.string() << ": no fragment of " << n << " rows has >= " << fragment_min_spheres(in)
+    m << dem.string() << ": no fragment of " << t.rows() << " rows has >= " << t.min_spheres
       << " spheres (flyby.fragments.min_spheres) and mass >= " << selection.minimum_mass
       << " kg" << (selection.escaping_only ? " and escapes" : "")
       << "; lower fragments.minimum_mass or set fragments.escaping_only: false";

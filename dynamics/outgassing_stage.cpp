@@ -12,6 +12,8 @@
 #include "dynamics/gsl_handles.hpp"
 #include "dynamics/outgassing_check.hpp"
 #include "dynamics/thermal_depths.hpp"
+#include "dynamics/artifact_summaries.hpp"
+#include "dynamics/schema/drift_artifact.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -99,15 +101,25 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
   return s;
 }
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& outgassing_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "outgassing";
+    s.description = "H2O outgassing check: required vs sublimation-limited Q, ice inventory verdict";
+    s.artifact = "outgassing";
+    s.optional_inputs = {"thermal", "dem"};
+    s.sections = {"outgassing"};
+    s.output = {&outgassing_artifact::schema(), &outgassing_summary};
+    return s;
+  }();
+  return descriptor;
+}
+
 class OutgassingStage final : public Stage {
  public:
-  std::string name() const override { return "outgassing"; }
-  std::string description() const override {
-    return "H2O outgassing check: required vs sublimation-limited Q, ice inventory verdict";
-  }
-  std::string artifact() const override { return "outgassing"; }
-  std::vector<std::string> optional_inputs() const override { return {"thermal", "dem"}; }
-  std::vector<std::string> sections() const override { return {"outgassing"}; }
+  const StageDescriptor& descriptor() const override { return outgassing_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader&) override {
     settings_ = read_outgassing_settings(root.child("outgassing"));

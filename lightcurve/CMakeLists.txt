@@ -6,5 +6,6 @@ add_library(tidalfrag_lightcurve
   periodogram.cpp
   comparison.cpp
   lightcurve_stage.cpp
+  lightcurve_summary.cpp
 )
 target_link_libraries(tidalfrag_lightcurve PUBLIC tidalfrag_core GSL::gsl OpenMP::OpenMP_CXX)

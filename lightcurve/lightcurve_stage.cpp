@@ -9,9 +9,12 @@
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
+#include "dem/schema/dem_artifact.hpp"
 #include "core/number_format.hpp"
 #include "lightcurve/comparison.hpp"
 #include "lightcurve/geometry.hpp"
+#include "lightcurve/lightcurve_summary.hpp"
+#include "lightcurve/schema/lightcurve_artifact.hpp"
 
 namespace tidalfrag::lightcurve {
 
@@ -134,20 +137,18 @@ LightcurveSettings read_settings(ConfigNode l) {
 }
 
 std::vector<BodyModel> read_dem_bodies(const std::filesystem::path& path, const FragmentChoice& choice) {
-  ArtifactReader r(path, "tidalfrag.dem");
-  for (const char* name : {"fragments/principal_moments", "fragments/principal_axes",
-                           "fragments/angular_momentum", "fragments/a", "fragments/b", "fragments/c",
-                           "fragments/count", "fragments/escaping", "fragments/mass"})
-    if (!r.has(name))
-      throw ArtifactError(path.string() + ": no dataset " + name +
+  namespace d = dem_artifact;
+  ArtifactReader r(path, d::schema().name);
+  for (const DatasetSpec* spec : {&d::principal_moments, &d::principal_axes, &d::angular_momentum, &d::a, &d::b,
+                                  &d::c, &d::count, &d::escaping, &d::mass})
+    if (!r.has(spec->name))
+      throw ArtifactError(path.string() + ": no dataset " + spec->name +
                           " (dem.h5 written before the light-curve columns; rerun the flyby stage)");
-  const Matrix moments = r.read_matrix("fragments/principal_moments");
-  const Matrix axes = r.read_matrix("fragments/principal_axes");
-  const Matrix L = r.read_matrix("fragments/angular_momentum");
-  const auto a = r.read_doubles("fragments/a"), b = r.read_doubles("fragments/b"),
-             cc = r.read_doubles("fragments/c");
-  const auto count = r.read_ints("fragments/count"), escaping = r.read_ints("fragments/escaping");
-  const std::size_t n = a.size();
+  const d::FragmentTable t = d::read_fragment_table(r, d::shape_columns);
+  const Matrix moments = r.read_matrix(d::principal_moments.name);
+  const Matrix axes = r.read_matrix(d::principal_axes.name);
+  const Matrix L = r.read_matrix(d::angular_momentum.name);
+  const std::size_t n = t.rows();
   if (moments.rows != n || moments.cols != 3 || axes.rows != n || axes.cols != 9 || L.rows != n ||
       L.cols != 3)
     throw ArtifactError(path.string() + ": fragments/ columns have inconsistent shapes");
@@ -156,17 +157,17 @@ std::vector<BodyModel> read_dem_bodies(const std::filesystem::path& path, const 
   // max_count counts the bodies kept: a fragment skipped below (no spin) makes room.
   FragmentSelection rows_wanted = choice.selection;
   rows_wanted.max_count = std::numeric_limits<std::int64_t>::max();
-  for (const std::size_t i : select_fragment_rows(r, rows_wanted, [&](std::size_t k) {
-         return count[k] >= choice.min_particles;
+  for (const std::size_t i : d::select_rows(t, rows_wanted, [&](std::size_t k) {
+         return t.count[k] >= choice.min_particles;
        })) {
     if (static_cast<std::int64_t>(bodies.size()) >= choice.selection.max_count) break;
     BodyModel m;
     m.name = "fragment_" + std::to_string(i);
     m.source = "dem";
     m.fragment_index = static_cast<long long>(i);
-    m.a = a[i];
-    m.b = b[i];
-    m.c = cc[i];
+    m.a = t.a[i];
+    m.b = t.b[i];
+    m.c = t.c[i];
     m.moments = Eigen::Vector3d(moments(i, 0), moments(i, 1), moments(i, 2));
     Eigen::Matrix3d R;
     for (int rr = 0; rr < 3; ++rr)
@@ -187,17 +188,27 @@ std::vector<BodyModel> read_dem_bodies(const std::filesystem::path& path, const 
   return bodies;
 }
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& lightcurve_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "lightcurve";
+    s.description = "light curves of fragments and ideal ellipsoids vs 'Oumuamua: amplitude, dominant period, match fraction";
+    s.artifact = "lightcurve";
+    s.optional_inputs = {"dem"};
+    s.sections = {"lightcurve"};
+    s.header_sections = {"seed"};
+    s.effects = lightcurve_effect_names();
+    s.output = {&lightcurve_artifact::schema(), &lightcurve_summary};
+    return s;
+  }();
+  return descriptor;
+}
+
 class LightcurveStage final : public Stage {
  public:
-  std::string name() const override { return "lightcurve"; }
-  std::string description() const override {
-    return "light curves of fragments and ideal ellipsoids vs 'Oumuamua: amplitude, dominant period, match fraction";
-  }
-  std::string artifact() const override { return "lightcurve"; }
-  std::vector<std::string> optional_inputs() const override { return {"dem"}; }
-  std::vector<std::string> sections() const override { return {"lightcurve"}; }
-  std::vector<std::string> header_sections() const override { return {"seed"}; }
-  std::vector<std::string> effects() const override { return lightcurve_effect_names(); }
+  const StageDescriptor& descriptor() const override { return lightcurve_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {
     settings_ = read_settings(root.child("lightcurve"));

@@ -1,5 +1,7 @@
 #include "pipeline/registry.hpp"
 
+#include <algorithm>
+
 #include "pipeline/stage_table.hpp"  // generated from pipeline/CMakeLists.txt
 #include "pipeline/runner.hpp"
 
@@ -33,6 +35,35 @@ std::string producer_of(const std::string& artifact) {
   for (const auto& [name, written] : generated::kKnownStages)
     if (artifact == written) return name;
   return "";
+}
+
+namespace {
+// The stages of this build, made once: their descriptors are constants.
+const std::vector<std::unique_ptr<Stage>>& build_stages() {
+  static const std::vector<std::unique_ptr<Stage>> stages = make_available_stages();
+  return stages;
+}
+}  // namespace
+
+KnownSchema find_schema(const std::string& schema_name) {
+  for (const auto& stage : build_stages()) {
+    const StageDescriptor& d = stage->descriptor();
+    if (stage->schema_name() == schema_name) return {&d.output, d.name};
+    for (const ArtifactContract& side : d.side_outputs)
+      if (side.schema && schema_name == side.schema->name) return {&side, d.name};
+  }
+  return {};
+}
+
+std::vector<std::string> known_schema_names() {
+  std::vector<std::string> names;
+  for (const auto& stage : build_stages()) {
+    names.push_back(stage->schema_name());
+    for (const ArtifactContract& side : stage->descriptor().side_outputs)
+      if (side.schema) names.emplace_back(side.schema->name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,

@@ -24,6 +24,17 @@ std::vector<std::unique_ptr<Stage>> make_available_stages();
 // The stage that writes artifact `artifact` ("dem" -> "flyby"), empty if none.
 std::string producer_of(const std::string& artifact);
 
+// A file's contract by its schema name, from the descriptors of this build's stages
+// (their artifacts and the files they write beside them), and the stage that writes
+// it; null when no stage of this build writes that schema.
+struct KnownSchema {
+  const ArtifactContract* contract = nullptr;
+  std::string producer;  // stage name
+};
+KnownSchema find_schema(const std::string& schema_name);
+// Every schema name this build reads, sorted.
+std::vector<std::string> known_schema_names();
+
 // `tidalfrag fragments SCENE STATE`: the flyby's fragment table of a snapshot, a
 // checkpoint or dem.h5 under the plan's flyby section (dem/flyby_stage.hpp), written
 // to `out`; the number of rows. UsageError when the scene has no flyby section or this

@@ -171,43 +171,27 @@ void verify_artifact(const std::filesystem::path& path) {
   const int version = reader.has_attribute("/", "schema_version")
                           ? static_cast<int>(reader.attribute_double("/", "schema_version"))
                           : -1;
-  // The stages' artifacts, and the flyby's own checkpoint files (dem/checkpoint.cpp,
-  // dem/flyby_stage.cpp) and snapshots, which `tidalfrag info` may be pointed at too.
-  std::map<std::string, std::pair<int, std::string>> known = {
-      {"tidalfrag.dem_checkpoint", {1, "flyby"}},
-      {"tidalfrag.flyby_checkpoint_state", {1, "flyby"}},
-      {"tidalfrag.dem_snapshot", {1, "flyby"}},
-      {"tidalfrag.dem_fragments", {1, "flyby"}}};
-  for (const auto& stage : make_available_stages())
-    known[stage->schema_name()] = {stage->schema_version(), stage->name()};
-  auto it = known.find(schema);
-  if (it == known.end()) {
+  // The stages' artifacts and the files they write beside them (the flyby's snapshots,
+  // checkpoint and fragment tables), which `tidalfrag info` may be pointed at too: each
+  // checked against its stage's schema (core/schema.hpp).
+  const KnownSchema known = find_schema(schema);
+  if (!known.contract) {
     std::string list;
-    for (const auto& [name, entry] : known) list += (list.empty() ? "" : ", ") + name;
+    for (const auto& name : known_schema_names()) list += (list.empty() ? "" : ", ") + name;
     throw ArtifactError(path.string() + ": unknown schema '" + schema + "'; this build reads " + list);
   }
-  if (version != it->second.first)
+  const int expected_version = known.contract->schema ? known.contract->schema->version : 1;
+  if (version != expected_version)
     throw ArtifactError(path.string() + ": schema '" + schema + "' version " + std::to_string(version) +
-                        ", this build reads version " + std::to_string(it->second.first) +
-                        " (rerun stage '" + it->second.second + "' to rewrite it)");
+                        ", this build reads version " + std::to_string(expected_version) + " (rerun stage '" +
+                        known.producer + "' to rewrite it)");
   // What the next stages read (docs/artifacts.md): absent means damaged or hand-made.
-  static const std::map<std::string, std::vector<std::string>> required = {
-      {"tidalfrag.aggregate", {"particles/position", "particles/velocity", "particles/spin", "particles/radius",
-                               "particles/mass"}},
-      {"tidalfrag.dem", {"fragments/mass", "fragments/a", "fragments/b", "fragments/c", "fragments/bulk_density",
-                         "fragments/escaping", "fragments/v_infinity", "fragments/effective_spin_period",
-                         "fragments/periastron_distance", "fragments/eccentricity", "fragments/exposure_time"}},
-      {"tidalfrag.drift", {"time", "bodies/speed"}},
-      {"tidalfrag.outgassing", {"bodies/verdict"}},
-      {"tidalfrag.dem_snapshot", {"particles/position", "particles/radius", "particles/mass", "particles/fragment"}},
-  };
-  auto needed = required.find(schema);
-  if (needed != required.end())
-    for (const auto& name : needed->second)
-      if (!reader.has(name))
-        throw ArtifactError(path.string() + ": dataset '" + name + "' is missing (schema '" + schema +
-                            "' has it; the file is damaged or was not written by stage '" + it->second.second +
-                            "')");
+  if (known.contract->schema) {
+    const std::string missing = first_missing_dataset(reader, *known.contract->schema);
+    if (!missing.empty())
+      throw ArtifactError(path.string() + ": dataset '" + missing + "' is missing (schema '" + schema +
+                          "' has it; the file is damaged or was not written by stage '" + known.producer + "')");
+  }
   check_artifact_content(path);  // finite, positive where physical
   // Every dataset must read (the file checksum passed; this catches what HDF5 rejects).
   // Bounded: HDF5 hard links can form a cycle, which `info`'s recursive walk must not meet.

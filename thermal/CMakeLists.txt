@@ -11,5 +11,6 @@ add_library(tidalfrag_thermal
   thermal_settings.cpp
   thermal_output.cpp
   thermal_stage.cpp
+  thermal_summary.cpp
 )
 target_link_libraries(tidalfrag_thermal PUBLIC tidalfrag_core tidalfrag_sundials OpenMP::OpenMP_CXX)

@@ -14,10 +14,13 @@
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
+#include "dem/schema/dem_artifact.hpp"
 #include "thermal/flux_history.hpp"
 #include "thermal/thermal_output.hpp"
 #include "thermal/thermal_run.hpp"
 #include "thermal/thermal_settings.hpp"
+#include "thermal/schema/thermal_artifact.hpp"
+#include "thermal/thermal_summary.hpp"
 
 namespace tidalfrag {
 namespace {
@@ -43,32 +46,37 @@ std::string run_name(std::size_t i) {
 // the flyby began) rather than one the flyby opened? dem.h5 says so in
 // fragments/parent_surface (docs/artifacts.md); files without that column are judged by
 // exposure_time <= the flyby's start_time attribute, and without either, not at all.
-std::vector<char> parent_surface(const ArtifactReader& dem, const std::vector<double>& exposure) {
-  std::vector<char> parent(exposure.size(), 0);
-  if (dem.has("fragments/parent_surface")) {
-    const auto flags = dem.read_ints("fragments/parent_surface");
-    if (flags.size() != exposure.size())
-      throw std::runtime_error("thermal stage: dem.h5 fragments/parent_surface has " +
-                               std::to_string(flags.size()) + " rows, fragments/exposure_time " +
-                               std::to_string(exposure.size()));
-    for (std::size_t i = 0; i < flags.size(); ++i) parent[i] = flags[i] != 0;
+std::vector<char> parent_surface(const ArtifactReader& dem, const dem_artifact::FragmentTable& t) {
+  std::vector<char> parent(t.rows(), 0);
+  if (!t.parent_surface.empty()) {
+    for (std::size_t i = 0; i < t.rows(); ++i) parent[i] = t.parent_surface[i] != 0;
   } else if (dem.has_attribute("/", "start_time")) {
     const double flyby_start = dem.attribute_double("/", "start_time");
-    for (std::size_t i = 0; i < exposure.size(); ++i) parent[i] = exposure[i] <= flyby_start;
+    for (std::size_t i = 0; i < t.rows(); ++i) parent[i] = t.exposure_time[i] <= flyby_start;
   }
   return parent;
 }
 
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& thermal_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "thermal";
+    s.description = "1-D heat conduction (CVODE) and sublimation fronts along the host-star and Solar System passages";
+    s.artifact = "thermal";
+    s.optional_inputs = {"dem"};
+    s.sections = {"thermal"};
+    s.effects = known_thermal_effects();
+    s.output = {&thermal_artifact::schema(), &thermal_summary};
+    return s;
+  }();
+  return descriptor;
+}
+
 class ThermalStage final : public Stage {
  public:
-  std::string name() const override { return "thermal"; }
-  std::string description() const override {
-    return "1-D heat conduction (CVODE) and sublimation fronts along the host-star and Solar System passages";
-  }
-  std::string artifact() const override { return "thermal"; }
-  std::vector<std::string> optional_inputs() const override { return {"dem"}; }
-  std::vector<std::string> sections() const override { return {"thermal"}; }
-  std::vector<std::string> effects() const override { return known_thermal_effects(); }
+  const StageDescriptor& descriptor() const override { return thermal_descriptor(); }
 
   void configure(ConfigNode& root, const SceneHeader& scene) override {
     settings_ = read_thermal_settings(root.child("thermal"), scene);
@@ -156,21 +164,20 @@ class ThermalStage final : public Stage {
           context.scene_error("thermal.formation.source",
                               "is 'fragments' but no dem.h5 artifact is available; add the flyby stage to "
                               "the scene, give inputs.dem, or use 'source: scene'");
-        ArtifactReader dem(it->second, "tidalfrag.dem", 1);
-        const auto q = dem.read_doubles("fragments/periastron_distance");
-        const auto e = dem.read_doubles("fragments/eccentricity");
-        const auto exposure = dem.read_doubles("fragments/exposure_time");
-        const std::vector<char> parent = parent_surface(dem, exposure);
-        for (const std::size_t i : select_fragment_rows(dem, f.fragments)) {  // core/fragment_rule.hpp
+        const ArtifactSchema& schema = dem_artifact::schema();
+        ArtifactReader dem(it->second, schema.name, schema.version);
+        const dem_artifact::FragmentTable table = dem_artifact::read_fragment_table(dem, dem_artifact::orbit_columns);
+        const std::vector<char> parent = parent_surface(dem, table);
+        for (const std::size_t i : dem_artifact::select_rows(table, f.fragments)) {
           Job j;
           j.group = "formation/" + run_name(jobs.size());
           j.fragment_index = static_cast<long long>(i);
           j.gravitational_parameter = mu;
-          j.periastron_distance = q[i];
-          j.eccentricity = e[i];
+          j.periastron_distance = table.periastron_distance[i];
+          j.eccentricity = table.eccentricity[i];
           j.flux_1AU = f.star.flux_1AU;
           // The parent's original surface has been exposed since formation.start_time.
-          j.start_time = f.exposure == "fragment" && parent[i] ? f.start_time : start_for(exposure[i]);
+          j.start_time = f.exposure == "fragment" && parent[i] ? f.start_time : start_for(table.exposure_time[i]);
           j.end_time = f.end_time;
           j.initial_temperature = f.initial_temperature;
           if (!(j.end_time > j.start_time))

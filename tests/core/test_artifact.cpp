@@ -12,6 +12,7 @@
 #include "core/config.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/subprocess.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 using namespace tidalfrag;
 namespace fs = std::filesystem;

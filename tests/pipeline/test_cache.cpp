@@ -26,14 +26,15 @@ class CountingStage : public Stage {
  public:
   CountingStage(std::string name, std::string artifact, std::vector<std::string> inputs,
                 std::vector<std::string> optional = {})
-      : name_(std::move(name)), artifact_(std::move(artifact)), inputs_(std::move(inputs)),
-        optional_(std::move(optional)) {}
-  std::string name() const override { return name_; }
-  std::string description() const override { return "stand-in"; }
-  std::string artifact() const override { return artifact_; }
-  std::vector<std::string> inputs() const override { return inputs_; }
-  std::vector<std::string> optional_inputs() const override { return optional_; }
-  std::vector<std::string> sections() const override { return {name_}; }
+      : name_(name), inputs_(inputs) {
+    descriptor_.name = std::move(name);
+    descriptor_.description = "stand-in";
+    descriptor_.artifact = std::move(artifact);
+    descriptor_.inputs = std::move(inputs);
+    descriptor_.optional_inputs = std::move(optional);
+    descriptor_.sections = {descriptor_.name};
+  }
+  const StageDescriptor& descriptor() const override { return descriptor_; }
   void configure(ConfigNode& root, const SceneHeader&) override {
     value_ = root.child(name_).quantity("value", dim::dimensionless, 1.0);
   }
@@ -45,8 +46,9 @@ class CountingStage : public Stage {
   }
 
  private:
-  std::string name_, artifact_;
-  std::vector<std::string> inputs_, optional_;
+  StageDescriptor descriptor_;
+  std::string name_;
+  std::vector<std::string> inputs_;
   double value_ = 0;
 };
 

@@ -46,11 +46,18 @@ int runs_of_reader = 0;
 // Reads "aggregate" and writes one number: stands in for the flyby.
 class Reader : public Stage {
  public:
-  std::string name() const override { return "flyby"; }
-  std::string description() const override { return "stand-in"; }
-  std::string artifact() const override { return "dem"; }
-  std::vector<std::string> inputs() const override { return {"aggregate"}; }
-  std::vector<std::string> sections() const override { return {"flyby"}; }
+  const StageDescriptor& descriptor() const override {
+    static const StageDescriptor d = [] {
+      StageDescriptor s;
+      s.name = "flyby";
+      s.description = "stand-in";
+      s.artifact = "dem";
+      s.inputs = {"aggregate"};
+      s.sections = {"flyby"};
+      return s;
+    }();
+    return d;
+  }
   void configure(ConfigNode& root, const SceneHeader&) override {
     value_ = root.child("flyby").quantity("value", dim::dimensionless, 1.0);
   }
@@ -67,10 +74,17 @@ class Reader : public Stage {
 // The producer of "aggregate" (not run here: the scenes take the pile from inputs:).
 class Producer : public Stage {
  public:
-  std::string name() const override { return "aggregate"; }
-  std::string description() const override { return "stand-in"; }
-  std::string artifact() const override { return "aggregate"; }
-  std::vector<std::string> sections() const override { return {"aggregate"}; }
+  const StageDescriptor& descriptor() const override {
+    static const StageDescriptor d = [] {
+      StageDescriptor s;
+      s.name = "aggregate";
+      s.description = "stand-in";
+      s.artifact = "aggregate";
+      s.sections = {"aggregate"};
+      return s;
+    }();
+    return d;
+  }
   void configure(ConfigNode&, const SceneHeader&) override {}
   void run(const StageContext&, ArtifactWriter&) override { throw std::logic_error("not run in these tests"); }
 };

@@ -1,0 +1,28 @@
+#pragma once
+// The contract of aggregate.h5 (schema tidalfrag.aggregate), written by the aggregate
+// stage (dem/aggregate_stage.cpp) and read by the flyby and the pipeline
+// (docs/artifacts.md). Header-only, core only (core/schema.hpp).
+#include "core/schema.hpp"
+
+namespace tidalfrag::aggregate_artifact {
+
+inline const DatasetSpec position{"particles/position", "m", "sphere centres, centre of mass at the origin",
+                                  ValueRule::finite};
+inline const DatasetSpec velocity{"particles/velocity", "m/s", "zero: the pile is at rest", ValueRule::finite};
+inline const DatasetSpec spin{"particles/spin", "rad/s", "zero: the pile is at rest", ValueRule::finite};
+// Its description names the size law, so the writer gives it (units and rule from here).
+inline const DatasetSpec radius{"particles/radius", "m", "sphere radii", ValueRule::positive};
+inline const DatasetSpec mass{"particles/mass", "kg", "sphere masses at particle_density", ValueRule::positive};
+
+inline const ArtifactSchema& schema() {
+  static const ArtifactSchema s{"tidalfrag.aggregate",
+                                1,
+                                {position, velocity, spin, radius, mass},
+                                {position, velocity, spin, radius, mass},
+                                {{"body_radius", "m", ValueRule::positive},
+                                 {"bulk_density", "kg/m^3", ValueRule::positive},
+                                 {"particle_density", "kg/m^3", ValueRule::positive}}};
+  return s;
+}
+
+}  // namespace tidalfrag::aggregate_artifact

@@ -1,0 +1,28 @@
+#include "lightcurve/lightcurve_summary.hpp"
+
+#include <sstream>
+
+#include "lightcurve/schema/lightcurve_artifact.hpp"
+
+namespace tidalfrag::lightcurve {
+
+std::string lightcurve_summary(const ArtifactReader& r) {
+  namespace l = lightcurve_artifact;
+  std::ostringstream out;
+  if (!r.has(l::fraction_match.name)) return "";
+  const auto names = r.read_strings(l::name.name);
+  const auto amp = r.read_doubles(l::fraction_amplitude.name);
+  const auto match = r.read_doubles(l::fraction_match.name);
+  const auto p50 = r.read_doubles(l::amplitude_p50.name);
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < match.size(); ++i)
+    if (match[i] > match[best] || (match[i] == match[best] && amp[i] > amp[best])) best = i;
+  out.precision(3);
+  out << names.size() << " bodies; most 'Oumuamua-like: " << (names.empty() ? "" : names[best])
+      << " with P(amplitude) = " << (amp.empty() ? 0.0 : amp[best])
+      << ", P(amplitude and period) = " << (match.empty() ? 0.0 : match[best])
+      << ", median amplitude " << (p50.empty() ? 0.0 : p50[best]) << " mag\n";
+  return out.str();
+}
+
+}  // namespace tidalfrag::lightcurve
