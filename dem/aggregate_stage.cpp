@@ -96,16 +96,16 @@ class AggregateStage : public Stage {
     options.threads = context.threads > 0 ? context.threads : threads_;
     const AggregateResult r = build_aggregate(spec_, material_, options);
     const ParticleArrays& p = r.particles;
-    out.write_matrix("particles/position", columns(p.x, p.y, p.z), "m",
-        "sphere centres, centre of mass at the origin");
-    out.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s", "zero: the pile is at rest");
-    out.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s", "zero: the pile is at rest");
-    out.write("particles/radius", p.radius, "m",
+    namespace g = aggregate_artifact;
+    write(out, g::position, columns(p.x, p.y, p.z));
+    write(out, g::velocity, columns(p.vx, p.vy, p.vz));
+    write(out, g::spin, columns(p.wx, p.wy, p.wz));
+    out.write(g::radius.name, p.radius, g::radius.units,
               spec_.size_law == SizeLaw::cumulative ? "sphere radii, N(>r) ~ r^size_index"
                                                     : "sphere radii, dN/dr ~ r^size_index");
     out.set_attribute("/", "size_index", spec_.size_index, "1");
     out.set_attribute("/", "size_distribution", choice_name(spec_.size_law));
-    out.write("particles/mass", p.mass, "kg", "sphere masses at particle_density");
+    write(out, g::mass, p.mass);
     out.set_attribute("/", "bulk_density", r.bulk_density, "kg/m^3");
     out.set_attribute("/", "body_radius", r.body_radius, "m");
     out.set_attribute("/", "particle_density", r.particle_density, "kg/m^3");

@@ -165,11 +165,11 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
   out.set_attribute("/", "stepper", s.integrator.stepper);
   out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(c.total_steps), "1");
-  out.write_scalar("age", s.age, "s", "time integrated since ejection");
+  out.write_scalar(drift_artifact::age.name, s.age, drift_artifact::age.units, drift_artifact::age.description);
   out.write_scalar("stellar_dispersion_speed", s.heating.dispersion_speed, "m/s", "v_d0");
   out.write_scalar("heating_time", s.heating.heating_time, "s", "tau_d0");
-  out.write_scalar("stellar_dispersion_at_age", s.heating.dispersion_at(s.age), "m/s",
-                   "v_d(age) = v_d0 (age/tau_d0)^(1/2)");
+  out.write_scalar(drift_artifact::stellar_dispersion_at_age.name, s.heating.dispersion_at(s.age),
+                   drift_artifact::stellar_dispersion_at_age.units, drift_artifact::stellar_dispersion_at_age.description);
   out.write_scalar("terminal_tolerance", s.terminal_tolerance, "1",
                    "band |v/v_term - 1| that defines reaching terminal speed");
 
@@ -206,24 +206,24 @@ void write_drift_settings(ArtifactWriter& out, const DriftSettings& s, const Dri
 // One row per body (docs/artifacts.md, drift.h5 bodies/).
 void write_drift_bodies(ArtifactWriter& out, const std::vector<FragmentRow>& bodies,
                         const std::vector<double>& times, const DriftColumns& c) {
-  out.write("time", times, "s", "output times since ejection");
-  out.write_matrix("bodies/speed", c.speed, "m/s", "speed relative to the LSR, n_bodies x n_time");
+  write(out, drift_artifact::time, times);
+  write(out, drift_artifact::speed, c.speed);
   write_body_columns(out, bodies);
   out.write("bodies/drift_mass", c.mass, "kg", "pi rho a c^2 (the paper's normalisation)");
   out.write("bodies/initial_speed", c.v0, "m/s", "speed relative to the LSR at ejection");
-  out.write("bodies/final_speed", c.vfin, "m/s", "speed relative to the LSR at the age");
+  write(out, drift_artifact::final_speed, c.vfin);
   out.write("bodies/terminal_speed", c.vterm, "m/s",
             "combined terminal speed of the residence-averaged medium, active effects");
   out.write("bodies/time_to_terminal", c.ttterm, "s",
             "time after which |v/v_term - 1| stays within terminal_tolerance; NaN if never");
-  out.write("bodies/terminal_speed_gas_drag", c.vdrag, "m/s", "closed form, averaged medium");
-  out.write("bodies/terminal_speed_alfven", c.valf, "m/s", "closed form, averaged medium");
+  write(out, drift_artifact::terminal_speed_gas_drag, c.vdrag);
+  write(out, drift_artifact::terminal_speed_alfven, c.valf);
   out.write_matrix("bodies/terminal_speed_gas_drag_by_phase", c.vdrag_phase, "m/s",
       "closed-form gas-drag terminal speed in each phase, n_bodies x n_phases");
   out.write_matrix("bodies/terminal_speed_alfven_by_phase", c.valf_phase, "m/s",
       "closed-form Alfven-wing terminal speed in each phase, n_bodies x n_phases");
   out.write("bodies/spin_period", c.period, "s", "spin period used for the spin-down times");
-  out.write("bodies/harris_damping_time", c.harris, "s", "Harris (1994) tumbling damping");
+  write(out, drift_artifact::harris_damping_time, c.harris);
   out.write("bodies/alfven_spin_down_time", c.spin_down, "s",
             "residence-weighted Alfven-wing spin-down time tau_omega");
   out.write_matrix("bodies/alfven_spin_down_time_by_phase", c.spin_phase, "s",

@@ -6,6 +6,7 @@
 #include "core/artifact.hpp"
 #include "core/fragment_rule.hpp"
 #include "dem/schema/dem_artifact.hpp"
+#include "dynamics/schema/drift_artifact.hpp"
 
 namespace tidalfrag::dynamics {
 
@@ -41,11 +42,11 @@ void write_body_columns(ArtifactWriter& out, const std::vector<FragmentRow>& bod
     c.push_back(f.c);
     density.push_back(f.density);
   }
-  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1: scene body");
-  out.write("bodies/a", a, "m", "longest semi-axis");
-  out.write("bodies/b", b, "m", "intermediate semi-axis");
-  out.write("bodies/c", c, "m", "shortest semi-axis");
-  out.write("bodies/density", density, "kg/m^3", "bulk density");
+  write(out, body_columns::fragment_index, index);
+  write(out, body_columns::a, a);
+  write(out, body_columns::b, b);
+  write(out, body_columns::c, c);
+  write(out, body_columns::density, density);
 }
 
 }  // namespace tidalfrag::dynamics

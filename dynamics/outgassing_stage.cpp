@@ -319,7 +319,7 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write("bodies/break_even_ice_fraction", break_even, "1", "ice fraction for margin 1");
   out.write("bodies/rate_sufficient", rate_ok, "1", "1: Q_max >= Q_req over the whole span");
   out.write("bodies/inventory_sufficient", inv_ok, "1", "1: inventory >= required_mass_span");
-  out.write_strings("bodies/verdict", verdicts, "verdict with the numbers that decided it");
+  write(out, outgassing_artifact::verdict, verdicts);
 }
 
 }  // namespace

@@ -4,13 +4,16 @@
 #include <cmath>
 
 #include "core/artifact.hpp"
+#include "thermal/schema/thermal_artifact.hpp"
 
 namespace tidalfrag::dynamics {
+
+namespace t = thermal_artifact;
 
 namespace {
 std::size_t species_column(const ArtifactReader& in, const std::string& run,
                            const std::string& species) {
-  const auto names = in.read_strings(run + "/species_names");
+  const auto names = in.read_strings(t::in_run(run, t::species_names));
   const auto it = std::find(names.begin(), names.end(), species);
   if (it == names.end()) {
     std::string known;
@@ -23,31 +26,32 @@ std::size_t species_column(const ArtifactReader& in, const std::string& run,
 }  // namespace
 
 ThermalDepths read_thermal_depths(const std::filesystem::path& thermal, const std::string& species) {
-  ArtifactReader in(thermal, "tidalfrag.thermal", 1);
+  ArtifactReader in(thermal, t::schema().name, t::schema().version);
   ThermalDepths d;
-  if (in.has("formation")) {
-    for (const auto& run : in.list("formation")) {
-      const std::string g = "formation/" + run;
+  if (in.has(t::kFormation)) {
+    for (const auto& run : in.list(t::kFormation)) {
+      const std::string g = std::string(t::kFormation) + "/" + run;
       const auto col = species_column(in, g, species);
-      d.formation_dry_depth.push_back(in.read_doubles(g + "/deepest_front_depth").at(col));
+      d.formation_dry_depth.push_back(in.read_doubles(t::in_run(g, t::deepest_front_depth)).at(col));
       d.formation_fragment.push_back(
-          in.has_attribute(g, "fragment_index")
-              ? static_cast<long long>(std::llround(in.attribute_double(g, "fragment_index")))
+          in.has_attribute(g, t::kFragmentIndexAttribute)
+              ? static_cast<long long>(std::llround(in.attribute_double(g, t::kFragmentIndexAttribute)))
               : -1);
     }
   }
-  const std::string p = "passage/run_000";
-  if (in.has(p) && in.has(p + "/observation_front_depth")) {
+  const std::string p = std::string(t::kPassage) + "/run_000";
+  if (in.has(p) && in.has(t::in_run(p, t::observation_front_depth))) {
     const auto col = species_column(in, p, species);
-    d.observation_depth = in.read_doubles(p + "/observation_front_depth").at(col);
-    if (in.has(p + "/observation_start_front_depth"))
-      d.observation_start_depth = in.read_doubles(p + "/observation_start_front_depth").at(col);
-    if (in.has(p + "/observation_span")) {
-      const auto span = in.read_doubles(p + "/observation_span");
+    d.observation_depth = in.read_doubles(t::in_run(p, t::observation_front_depth)).at(col);
+    if (in.has(t::in_run(p, t::observation_start_front_depth)))
+      d.observation_start_depth = in.read_doubles(t::in_run(p, t::observation_start_front_depth)).at(col);
+    if (in.has(t::in_run(p, t::observation_span))) {
+      const auto span = in.read_doubles(t::in_run(p, t::observation_span));
       if (span.size() == 2) d.observation_span = std::make_pair(span[0], span[1]);
     }
   }
-  if (in.has_attribute("/", "mean_illumination")) d.mean_illumination = in.attribute_double("/", "mean_illumination");
+  if (in.has_attribute("/", t::kMeanIlluminationAttribute))
+    d.mean_illumination = in.attribute_double("/", t::kMeanIlluminationAttribute);
   return d;
 }
 

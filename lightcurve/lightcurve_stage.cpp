@@ -9,8 +9,8 @@
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
-#include "dem/schema/dem_artifact.hpp"
 #include "core/number_format.hpp"
+#include "dem/schema/dem_artifact.hpp"
 #include "lightcurve/comparison.hpp"
 #include "lightcurve/geometry.hpp"
 #include "lightcurve/lightcurve_summary.hpp"
@@ -317,7 +317,7 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
                    "unit vector body -> Sun, ecliptic J2000 (n_time x 3)");
   out.write_matrix("geometry/observer_direction", stack_columns(ox, oy, oz), "1",
                    "unit vector body -> Earth, ecliptic J2000 (n_time x 3)");
-  out.write_strings("bodies/name", names, "fragment_<row> or the ideal case's name");
+  write(out, lightcurve_artifact::name, names);
   out.write_strings("bodies/source", sources, "dem or ideal");
   out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1 for ideal bodies");
   out.write("bodies/a", a, "m", "semi-axes along the principal axes (ideal bodies: a = 1)");
@@ -327,11 +327,11 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   out.write("bodies/rotation_index", lambda, "1", "Scheeres lambda of the rotation used");
   out.write("bodies/rotation_period", p_psi, "s", "P_psi = 4 K(k) / lambda_rate");
   out.write("bodies/precession_period", p_phi, "s", "P_phi = 2 pi / <dphi/dt>");
-  out.write("bodies/fraction_amplitude", f_amp, "1", "draws with amplitude >= threshold");
+  write(out, lightcurve_artifact::fraction_amplitude, f_amp);
   out.write("bodies/fraction_period", f_per, "1", "draws with dominant period in the band");
-  out.write("bodies/fraction_match", f_match, "1", "draws with both");
+  write(out, lightcurve_artifact::fraction_match, f_match);
   out.write("bodies/amplitude_p16", p16, "mag", "16th percentile of the amplitude over the draws");
-  out.write("bodies/amplitude_p50", p50, "mag", "median amplitude over the draws");
+  write(out, lightcurve_artifact::amplitude_p50, p50);
   out.write("bodies/amplitude_p84", p84, "mag", "84th percentile of the amplitude over the draws");
   out.write("bodies/amplitude_max", pmax, "mag", "largest amplitude over the draws");
   out.write_matrix("draws/amplitude", amp, "mag", "peak-to-peak amplitude, n_bodies x n_draws");

@@ -3,24 +3,28 @@
 #include <cstdio>
 #include <sstream>
 
+#include "thermal/schema/thermal_artifact.hpp"
+
 namespace tidalfrag::thermal {
+
+namespace t = thermal_artifact;
 
 void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
   const std::string g = d.group + "/";
   out.write(g + "time", r.time, "s", "output times since periastron");
-  out.set_attribute(d.group, "fragment_index", static_cast<std::int64_t>(d.fragment_index), "1");
+  out.set_attribute(d.group, t::kFragmentIndexAttribute, static_cast<std::int64_t>(d.fragment_index), "1");
   out.set_attribute(d.group, "start_time", d.start_time, "s");
   out.set_attribute(d.group, "end_time", d.end_time, "s");
   out.set_attribute(d.group, "initial_temperature", d.initial_temperature, "K");
   std::vector<std::string> names;
   std::vector<double> temps;
   for (const auto& s : d.species) names.push_back(s.name), temps.push_back(s.temperature);
-  out.write_strings(g + "species_names", names, "species, in the column order of front_depth");
+  out.write_strings(t::in_run(d.group, t::species_names), names, t::species_names.description);
   out.write(g + "species_temperature", temps, "K", "sublimation (melting) temperature");
-  out.write(g + "deepest_front_depth", r.deepest_front_depth, "m",
-            "deepest depth ever at or above the species temperature; ice below survives");
-  out.write_scalar(g + "peak_surface_temperature", r.peak_surface_temperature, "K",
-      "highest surface temperature of the run");
+  out.write(t::in_run(d.group, t::deepest_front_depth), r.deepest_front_depth, t::deepest_front_depth.units,
+            t::deepest_front_depth.description);
+  out.write_scalar(t::in_run(d.group, t::peak_surface_temperature), r.peak_surface_temperature,
+                   t::peak_surface_temperature.units, t::peak_surface_temperature.description);
   out.write_scalar(g + "peak_surface_time", r.peak_surface_time, "s", "since periastron");
   out.write(g + "surface_temperature", r.surface_temperature, "K", "T at z = 0");
   out.write(g + "depths", d.depths, "m", "depths of the temperature columns");
@@ -29,13 +33,13 @@ void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r)
   out.write_matrix(g + "front_depth", Matrix{r.front_depth, r.time.size(), d.species.size()}, "m",
                    "deepest z with T >= species temperature: n_time x n_species");
   if (d.passage) {
-    out.write(g + "observation_span", std::vector<double>{d.observation_span.first, d.observation_span.second}, "s",
-              "since perihelion");
-    out.write(g + "observation_front_depth", r.observation_front_depth, "m",
-              "deepest front depth reached by the end of the observation span");
-    out.write(g + "observation_start_front_depth", r.observation_start_front_depth, "m",
-              "deepest front depth reached by the start of the observation span (ice above it "
-              "sublimated before the observations)");
+    const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
+    out.write(in_run(t::observation_span), std::vector<double>{d.observation_span.first, d.observation_span.second},
+              t::observation_span.units, t::observation_span.description);
+    out.write(in_run(t::observation_front_depth), r.observation_front_depth, t::observation_front_depth.units,
+              t::observation_front_depth.description);
+    out.write(in_run(t::observation_start_front_depth), r.observation_start_front_depth,
+              t::observation_start_front_depth.units, t::observation_start_front_depth.description);
   }
   out.write(g + "grid/centre", d.grid->centre, "m", "cell centres");
   out.write(g + "grid/width", d.grid->width, "m", "cell widths");
@@ -79,7 +83,7 @@ void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r)
 std::string summarize_thermal_artifact(const ArtifactReader& in) {
   std::ostringstream s;
   char buf[256];
-  for (const std::string top : {"formation", "passage"}) {
+  for (const std::string top : {t::kFormation, t::kPassage}) {
     if (!in.has(top)) continue;
     for (const auto& run : in.list(top)) {
       const std::string g = top + "/" + run + "/";

@@ -132,7 +132,7 @@ class ThermalStage final : public Stage {
     // Time-mean mu of the column: mu0, or mu0/pi for the spinning equatorial element
     // (mean of max(0, cos)); the outgassing check matches its inventory area to it.
     const Illumination& il = s.column.illumination;
-    out.set_attribute("/", "mean_illumination", il.spinning() ? il.factor / constants::pi : il.factor, "1");
+    out.set_attribute("/", thermal_artifact::kMeanIlluminationAttribute, il.spinning() ? il.factor / constants::pi : il.factor, "1");
     out.set_attribute("/", "column_depth", s.grid.depth(), "m");
   }
 
@@ -149,7 +149,7 @@ class ThermalStage final : public Stage {
       };
       if (f.source == "scene") {
         Job j;
-        j.group = "formation/" + run_name(0);
+        j.group = std::string(thermal_artifact::kFormation) + "/" + run_name(0);
         j.gravitational_parameter = mu;
         j.periastron_distance = f.orbit.periastron_distance;
         j.eccentricity = f.orbit.eccentricity;
@@ -170,7 +170,7 @@ class ThermalStage final : public Stage {
         const std::vector<char> parent = parent_surface(dem, table);
         for (const std::size_t i : dem_artifact::select_rows(table, f.fragments)) {
           Job j;
-          j.group = "formation/" + run_name(jobs.size());
+          j.group = std::string(thermal_artifact::kFormation) + "/" + run_name(jobs.size());
           j.fragment_index = static_cast<long long>(i);
           j.gravitational_parameter = mu;
           j.periastron_distance = table.periastron_distance[i];
@@ -192,7 +192,7 @@ class ThermalStage final : public Stage {
     if (s.passage) {
       const PassageSettings& p = *s.passage;
       Job j;
-      j.group = "passage/" + run_name(0);
+      j.group = std::string(thermal_artifact::kPassage) + "/" + run_name(0);
       j.gravitational_parameter = constants::G * p.star.mass;
       j.periastron_distance = p.orbit.periastron_distance;
       j.eccentricity = p.orbit.eccentricity;

@@ -5,6 +5,17 @@
 // (docs/artifacts.md). Header-only, core only.
 #include "core/schema.hpp"
 
+// The body columns drift.h5 and outgassing.h5 share, one row per body.
+namespace tidalfrag::body_columns {
+
+inline const DatasetSpec fragment_index{"bodies/fragment_index", "1", "row in dem.h5 fragments/, -1: scene body"};
+inline const DatasetSpec a{"bodies/a", "m", "longest semi-axis"};
+inline const DatasetSpec b{"bodies/b", "m", "intermediate semi-axis"};
+inline const DatasetSpec c{"bodies/c", "m", "shortest semi-axis"};
+inline const DatasetSpec density{"bodies/density", "kg/m^3", "bulk density"};
+
+}  // namespace tidalfrag::body_columns
+
 namespace tidalfrag::drift_artifact {
 
 inline const DatasetSpec time{"time", "s", "output times since ejection"};
