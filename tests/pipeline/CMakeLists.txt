@@ -1,5 +1,5 @@
 tidalfrag_test(NAME test_pipeline
-  SOURCES test_cache.cpp test_sweep.cpp test_security.cpp test_summary.cpp
+  SOURCES test_cache.cpp test_sweep.cpp test_security.cpp test_summary.cpp test_descriptors.cpp
   LIBS tidalfrag_pipeline
   LABELS unit)
 if(TARGET tidalfrag)
