@@ -1,5 +1,7 @@
 #include "core/config.hpp"
+
 #include "core/number_format.hpp"
+#include "core/yaml_path.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -213,13 +215,18 @@ struct ConfigNode::State {
   std::map<std::string, Entry> maps;  // key path of the map -> entry
 };
 
+struct ConfigNode::Nodes {
+  YAML::Node node;
+  YAML::Node resolved;
+};
+
 ConfigNode::ConfigNode(std::shared_ptr<State> state, YAML::Node node, YAML::Node resolved,
                        std::string path)
-    : state_(std::move(state)), node_(std::move(node)), resolved_(std::move(resolved)),
+    : state_(std::move(state)), nodes_(std::make_shared<Nodes>(Nodes{std::move(node), std::move(resolved)})),
       path_(std::move(path)) {
-  if (node_.IsDefined() && node_.IsMap()) {
+  if (nodes_->node.IsDefined() && nodes_->node.IsMap()) {
     auto& entry = state_->maps[path_];
-    entry.node = node_;
+    entry.node = nodes_->node;
   }
 }
 
@@ -279,11 +286,11 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::string& n
 
 const std::string& ConfigNode::file() const { return state_->file; }
 
-bool ConfigNode::defined() const { return node_.IsDefined() && !node_.IsNull(); }
+bool ConfigNode::defined() const { return nodes_->node.IsDefined() && !nodes_->node.IsNull(); }
 
 bool ConfigNode::has(const std::string& key) const {
-  if (!node_.IsDefined() || !node_.IsMap()) return false;
-  YAML::Node v = node_[key];
+  if (!nodes_->node.IsDefined() || !nodes_->node.IsMap()) return false;
+  YAML::Node v = nodes_->node[key];
   return v.IsDefined();
 }
 
@@ -293,11 +300,11 @@ std::string ConfigNode::key_path(const std::string& key) const {
 }
 
 YAML::Node ConfigNode::lookup(const std::string& key) const {
-  if (!node_.IsDefined() || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  if (!nodes_->node.IsDefined() || !nodes_->node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
   auto it = state_->maps.find(path_);
   if (it != state_->maps.end()) it->second.asked.insert(key);
   // operator[] on a const node does not insert.
-  const YAML::Node& const_node = node_;
+  const YAML::Node& const_node = nodes_->node;
   return const_node[key];
 }
 
@@ -306,15 +313,15 @@ void ConfigNode::reject_empty(const YAML::Node& value, const std::string& key) c
   if (!value.IsDefined() || !value.IsNull()) return;
   const std::string message = "has no value (empty or null); give a value, or remove the key to take the default";
   // The key's own position: an empty value's mark is where the next token starts.
-  if (node_.IsMap())
-    for (auto it = node_.begin(); it != node_.end(); ++it)
+  if (nodes_->node.IsMap())
+    for (auto it = nodes_->node.begin(); it != nodes_->node.end(); ++it)
       if (it->first.IsScalar() && it->first.Scalar() == key && !it->first.Mark().is_null())
         throw error_at(key_path(key), it->first.Mark().line + 1, it->first.Mark().column + 1, message);
   fail(key, message);
 }
 
 void ConfigNode::record(const std::string& key, const YAML::Node& value) {
-  resolved_[key] = value;
+  nodes_->resolved[key] = value;
 }
 
 ConfigError ConfigNode::error_at(const std::string& path, int line, int column, const std::string& message) const {
@@ -328,10 +335,10 @@ ConfigError ConfigNode::error_at(const std::string& path, int line, int column, 
 
 void ConfigNode::fail(const std::string& key, const std::string& message) const {
   int line = 0, column = 0;
-  if (node_.IsDefined()) {
-    const YAML::Node& const_node = node_;
-    const YAML::Node value = (!key.empty() && node_.IsMap()) ? const_node[key] : YAML::Node();
-    YAML::Mark mark = (value.IsDefined() && !key.empty()) ? value.Mark() : node_.Mark();
+  if (nodes_->node.IsDefined()) {
+    const YAML::Node& const_node = nodes_->node;
+    const YAML::Node value = (!key.empty() && nodes_->node.IsMap()) ? const_node[key] : YAML::Node();
+    YAML::Mark mark = (value.IsDefined() && !key.empty()) ? value.Mark() : nodes_->node.Mark();
     if (!mark.is_null()) {
       line = mark.line + 1;
       column = mark.column + 1;
@@ -341,7 +348,7 @@ void ConfigNode::fail(const std::string& key, const std::string& message) const 
 }
 
 void ConfigNode::apply_override(const std::string& dotted_key, const std::string& value) {
-  if (!node_.IsMap()) fail("", "cannot override keys of a section that is not a map");
+  if (!nodes_->node.IsMap()) fail("", "cannot override keys of a section that is not a map");
   const std::vector<std::string> parts = split_key_path(dotted_key);
   for (const auto& p : parts)
     if (p.empty())
@@ -352,7 +359,7 @@ void ConfigNode::apply_override(const std::string& dotted_key, const std::string
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + dotted_key + "=" + value, 0, 0, dotted_key, "the value is not valid YAML: " + e.msg);
   }
-  set_yaml_path(node_, dotted_key, parsed);
+  detail::set_yaml_path(nodes_->node, dotted_key, parsed);
   state_->overrides[path_.empty() ? dotted_key : path_ + "." + dotted_key] = value;
 }
 
@@ -367,7 +374,7 @@ std::vector<std::string> split_key_path(const std::string& dotted_key) {
   return parts;
 }
 
-void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
+void detail::set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value) {
   const std::vector<std::string> parts = split_key_path(dotted_key);
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -561,10 +568,10 @@ ConfigNode ConfigNode::child(const std::string& key) {
   if (v.IsDefined() && !v.IsNull() && !v.IsMap())
     fail(key, "expected a map of keys (a section), found a " +
                   std::string(v.IsSequence() ? "list" : "value"));
-  YAML::Node resolved_child = resolved_[key];
+  YAML::Node resolved_child = nodes_->resolved[key];
   if (!resolved_child.IsMap()) {
     resolved_child = YAML::Node(YAML::NodeType::Map);
-    resolved_[key] = resolved_child;
+    nodes_->resolved[key] = resolved_child;
   }
   YAML::Node section = (v.IsDefined() && !v.IsNull()) ? v : YAML::Node(YAML::NodeType::Undefined);
   return ConfigNode(state_, section, resolved_child, key_path(key));
@@ -582,9 +589,9 @@ std::vector<ConfigNode> ConfigNode::child_list(const std::string& key) {
     YAML::Node r(YAML::NodeType::Map);
     resolved_list.push_back(r);
   }
-  resolved_[key] = resolved_list;
+  nodes_->resolved[key] = resolved_list;
   for (std::size_t i = 0; i < v.size(); ++i)
-    out.push_back(ConfigNode(state_, v[i], resolved_[key][i], key_path(key) + "[" + std::to_string(i) + "]"));
+    out.push_back(ConfigNode(state_, v[i], nodes_->resolved[key][i], key_path(key) + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -605,12 +612,30 @@ void ConfigNode::check_all_used() const {
   }
 }
 
-YAML::Node ConfigNode::resolved() const { return resolved_; }
-
 std::string ConfigNode::resolved_yaml() const {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
-  out << resolved_;
+  out << nodes_->resolved;
+  return out.c_str();
+}
+
+std::string ConfigNode::resolved_sections_yaml(const std::vector<std::string>& sections,
+                                               const std::vector<std::string>& dropped) const {
+  // yaml-cpp keeps insertion order, which is the order the stage read its keys: stable.
+  YAML::Node subset(YAML::NodeType::Map);
+  for (const auto& key : sections) {
+    YAML::Node v = nodes_->resolved[key];
+    if (v.IsDefined()) subset[key] = YAML::Clone(v);
+  }
+  for (const auto& dotted : dropped) {
+    const auto dot = dotted.find('.');
+    if (dot == std::string::npos) continue;
+    YAML::Node section = subset[dotted.substr(0, dot)];
+    if (section.IsMap()) section.remove(dotted.substr(dot + 1));
+  }
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << subset;
   return out.c_str();
 }
 

@@ -3,8 +3,6 @@
 // that knows its file, line, column and key path, converts units, checks ranges,
 // records the resolved (SI, defaults filled in) value for provenance, and reports
 // unknown keys with a did-you-mean.
-#include <yaml-cpp/yaml.h>
-
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -13,6 +11,10 @@
 
 #include "core/choice.hpp"
 #include "core/units.hpp"
+
+namespace YAML {
+class Node;  // yaml-cpp stays inside core/config.cpp and core/scene_tree.cpp
+}
 
 namespace tidalfrag {
 
@@ -116,9 +118,13 @@ class ConfigNode {
   // Error at `key` of this node (or the node itself for an empty key).
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
-  // The resolved values read so far (SI numbers, defaults filled in).
-  YAML::Node resolved() const;
+  // The resolved values read so far (SI numbers, defaults filled in), as YAML text
+  // (17 significant digits; keys in the order they were read).
   std::string resolved_yaml() const;
+  // The same for the top-level sections `sections` only (absent ones skipped), less the
+  // dotted keys `dropped` ("flyby.checkpoint"): the text a stage's cache key is taken over.
+  std::string resolved_sections_yaml(const std::vector<std::string>& sections,
+                                     const std::vector<std::string>& dropped) const;
 
  private:
   struct State;
@@ -129,9 +135,9 @@ class ConfigNode {
   std::string key_path(const std::string& key) const;
   ConfigError error_at(const std::string& path, int line, int column, const std::string& message) const;
 
+  struct Nodes;                   // the YAML node and its resolved twin (core/config.cpp)
   std::shared_ptr<State> state_;  // file name, used-key bookkeeping
-  YAML::Node node_;
-  YAML::Node resolved_;
+  std::shared_ptr<Nodes> nodes_;
   std::string path_;
 };
 
@@ -144,9 +150,6 @@ std::optional<ConfigNode> effect_section(ConfigNode& node, const std::string& ke
 
 // "flyby.material.preset" -> {"flyby", "material", "preset"} (empty parts kept).
 std::vector<std::string> split_key_path(const std::string& dotted_key);
-
-// Sets a dotted key path ("flyby.material.preset") in a YAML tree, creating maps.
-void set_yaml_path(YAML::Node root, const std::string& dotted_key, const YAML::Node& value);
 
 // Closest candidate by edit distance, empty when none is close.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);

@@ -26,29 +26,6 @@ std::filesystem::path Plan::artifact_path(const std::string& artifact) const {
   return output_dir / (artifact + ".h5");
 }
 
-namespace {
-// The resolved sections one stage reads, as YAML text (stable: yaml-cpp keeps
-// insertion order, which is the order the stage reads its keys), less the keys that
-// cannot change its results (result_neutral_keys).
-std::string sections_yaml(const YAML::Node& resolved, const std::vector<std::string>& sections) {
-  YAML::Node subset(YAML::NodeType::Map);
-  for (const auto& key : sections) {
-    YAML::Node v = resolved[key];
-    if (v.IsDefined()) subset[key] = YAML::Clone(v);
-  }
-  for (const auto& dotted : result_neutral_keys()) {
-    const auto dot = dotted.find('.');
-    if (dot == std::string::npos) continue;
-    YAML::Node section = subset[dotted.substr(0, dot)];
-    if (section.IsMap()) section.remove(dotted.substr(dot + 1));
-  }
-  YAML::Emitter out;
-  out.SetDoublePrecision(17);
-  out << subset;
-  return out.c_str();
-}
-}  // namespace
-
 const std::vector<std::string>& result_neutral_keys() {
   // How often progress is printed and when the flyby checkpoints (a resume is bit-exact,
   // docs/artifacts.md "Faults"): neither changes a number in an artifact.
@@ -115,11 +92,11 @@ Plan load_plan(const std::string& scene_file, const std::string& output_override
   // A stage's config is the shared sections it depends on (Stage::header_sections:
   // star and orbit set the flux, the tide and the fragments' orbits; the aggregate
   // needs only the seed) plus its own sections.
-  const YAML::Node resolved = root.resolved();
   for (auto& planned : plan.stages) {
     std::vector<std::string> keys = planned.stage->header_sections();
     for (const auto& s : planned.stage->sections()) keys.push_back(s);
-    planned.config_yaml = sections_yaml(resolved, keys);
+    // Less the keys that cannot change its results (result_neutral_keys).
+    planned.config_yaml = root.resolved_sections_yaml(keys, result_neutral_keys());
     planned.config_hash = content_hash(planned.config_yaml);
     for (const auto& input : planned.stage->inputs()) planned.inputs.push_back(input);
     for (const auto& input : planned.stage->optional_inputs()) {
@@ -152,10 +129,7 @@ Plan load_plan(const std::string& scene_file, const std::string& output_override
                                               "; drop the key or add a stage that reads it");
     }
   }
-  YAML::Emitter out;
-  out.SetDoublePrecision(17);
-  out << resolved;
-  plan.resolved_scene_yaml = out.c_str();
+  plan.resolved_scene_yaml = root.resolved_yaml();
   return plan;
 }
 

@@ -20,10 +20,10 @@ TEST(Sweep, ExpandsTheCartesianProduct) {
   auto points = expand_sweep((dir / "sweep.yaml").string());
   ASSERT_EQ(points.size(), 6u);
   EXPECT_EQ(points[0].name, "base__periastron_distance=3.5e8_m__x=1");
-  auto node = YAML::LoadFile(points[5].scene_file);
-  EXPECT_EQ(node["orbit"]["periastron_distance"].as<std::string>(), "6e8 m");
-  EXPECT_EQ(node["thermal"]["x"].as<int>(), 2);
-  EXPECT_EQ(node["output_dir"].as<std::string>(), (dir / "out" / points[5].name).string());
+  tidalfrag::ConfigNode node = tidalfrag::ConfigNode::load_file(points[5].scene_file);
+  EXPECT_EQ(node.child("orbit").string("periastron_distance"), "6e8 m");
+  EXPECT_EQ(node.child("thermal").integer("x"), 2);
+  EXPECT_EQ(node.string("output_dir"), (dir / "out" / points[5].name).string());
   std::ofstream(dir / "bad.yaml") << "base: nothere.yaml\ngrid: {a: [1]}\n";
   EXPECT_THROW(expand_sweep((dir / "bad.yaml").string()), tidalfrag::ConfigError);
 }
