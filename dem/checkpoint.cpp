@@ -31,7 +31,8 @@ void Simulation::restore_contact_state(const ContactState& state) {
   contacts_->restore_history(state, ids_);
 }
 
-void Simulation::write_checkpoint(const std::filesystem::path& path) const {
+void Simulation::write_checkpoint(const std::filesystem::path& path,
+                                  const std::function<void(ArtifactWriter&)>& also) const {
   Provenance prov;
   prov.schema_name = dem_artifact::checkpoint_schema().name;
   ArtifactWriter w(path, prov);
@@ -73,6 +74,7 @@ void Simulation::write_checkpoint(const std::filesystem::path& path) const {
   w.set_attribute("/", "k_S", material_.k_S, "N/m");
   w.set_attribute("/", "cohesion", material_.input.cohesion, "Pa");
   w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0), "1");
+  if (also) also(w);
   w.commit();
 }
 

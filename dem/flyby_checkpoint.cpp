@@ -11,60 +11,58 @@ namespace tidalfrag::dem {
 
 namespace fs = std::filesystem;
 
-CheckpointFiles checkpoint_files(const fs::path& output_dir) {
-  return {output_dir / "flyby_checkpoint" / "simulation.h5",
-          output_dir / "flyby_checkpoint" / "state.h5"};
-}
+namespace {
+// The group of the checkpoint file that holds the stage's record.
+constexpr const char* kRunGroup = "run";
+std::string in_run(const std::string& name) { return std::string(kRunGroup) + "/" + name; }
+}  // namespace
 
-void remove_checkpoint_files(const CheckpointFiles& files) {
-  const fs::path dir = files.simulation.parent_path();
+fs::path checkpoint_file(const fs::path& output_dir) { return output_dir / "flyby_checkpoint" / "simulation.h5"; }
+
+void remove_checkpoint_file(const fs::path& file) {
+  const fs::path dir = file.parent_path();
   std::error_code ec;
   if (fs::is_symlink(dir, ec) || !fs::is_directory(fs::symlink_status(dir, ec))) return;
-  for (const auto& f : {files.simulation, files.state}) ::unlink(f.c_str());
+  ::unlink(file.c_str());
+  ::unlink((dir / "state.h5").c_str());  // the record's own file before the two were merged
   ::rmdir(dir.c_str());  // fails, harmlessly, when anything else is in it
 }
 
-void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key,
-                      const CheckpointFiles& files) {
-  const fs::path dir = files.simulation.parent_path();
+void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key, const fs::path& file) {
+  const fs::path dir = file.parent_path();
   create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
-  sim.write_checkpoint(files.simulation);
-  Provenance prov;
-  prov.schema_name = dem_artifact::checkpoint_state_schema().name;
-  ArtifactWriter w(files.state, prov);
-  w.set_attribute("/", "run_key", key);
-  w.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
-  w.set_attribute("/", "time", sim.time(), "s");
-  w.set_attribute("/", "next_exposure", rec.next_exposure, "s");
-  w.set_attribute("/", "next_diagnostic", rec.next_diagnostic, "s");
-  w.write("exposure", rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
-  write_series(w, "series", rec.series);
-  write_start_record(w, rec);
-  write_convergence_state(w, rec);
-  w.commit();
+  sim.write_checkpoint(file, [&](ArtifactWriter& w) {
+    w.set_attribute(kRunGroup, "run_key", key);
+    w.set_attribute(kRunGroup, "next_exposure", rec.next_exposure, "s");
+    w.set_attribute(kRunGroup, "next_diagnostic", rec.next_diagnostic, "s");
+    w.write(in_run("exposure"), rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
+    write_series(w, in_run("series"), rec.series);
+    write_start_record(w, rec, kRunGroup);
+    write_convergence_state(w, rec, kRunGroup);
+  });
 }
 
-std::optional<RunRecord> read_checkpoint_state(const CheckpointFiles& files, const std::string& key,
-                                               std::uint64_t* steps) {
-  if (!fs::exists(files.simulation) || !fs::exists(files.state)) return std::nullopt;
+std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const std::string& key, std::uint64_t* steps) {
+  if (!fs::exists(file)) return std::nullopt;
   try {
-    ArtifactReader r(files.state, dem_artifact::checkpoint_state_schema().name, dem_artifact::checkpoint_state_schema().version);
-    if (r.attribute("/", "run_key") != key) {
-      log::warn("flyby: ignoring checkpoint " + files.simulation.string() +
-                ": it was written for a different scene or aggregate");
+    const ArtifactSchema& schema = dem_artifact::checkpoint_schema();
+    ArtifactReader r(file, schema.name, schema.version);
+    if (!r.has(kRunGroup) || r.attribute(kRunGroup, "run_key") != key) {
+      log::warn("flyby: ignoring checkpoint " + file.string() +
+                ": it was written for a different scene, aggregate or build");
       return std::nullopt;
     }
     RunRecord rec;
     *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
-    rec.next_exposure = r.attribute_double("/", "next_exposure");
-    rec.next_diagnostic = r.attribute_double("/", "next_diagnostic");
-    rec.exposure = r.read_doubles("exposure");
-    rec.series = read_series(r, "series");
-    read_start_record(r, rec);
-    if (r.has("convergence_state")) rec.convergence = r.read_doubles("convergence_state");
+    rec.next_exposure = r.attribute_double(kRunGroup, "next_exposure");
+    rec.next_diagnostic = r.attribute_double(kRunGroup, "next_diagnostic");
+    rec.exposure = r.read_doubles(in_run("exposure"));
+    rec.series = read_series(r, in_run("series"));
+    read_start_record(r, rec, kRunGroup);
+    if (r.has(in_run("convergence_state"))) rec.convergence = r.read_doubles(in_run("convergence_state"));
     return rec;
   } catch (const std::exception& e) {
-    log::warn("flyby: ignoring unreadable checkpoint state " + files.state.string() + ": " + e.what());
+    log::warn("flyby: ignoring unreadable checkpoint " + file.string() + ": " + e.what());
     return std::nullopt;
   }
 }

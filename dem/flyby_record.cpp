@@ -96,34 +96,34 @@ std::map<std::string, double> start_values(const StartReport& report) {
   return values;
 }
 
-void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values) {
+void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values, const std::string& object) {
   for (const auto& q : start_quantities()) {
     auto it = values.find(q.name);
-    if (it != values.end()) w.set_attribute("/", q.name, it->second, q.unit);
+    if (it != values.end()) w.set_attribute(object, q.name, it->second, q.unit);
   }
 }
 
-std::map<std::string, double> read_start_values(const ArtifactReader& r) {
+std::map<std::string, double> read_start_values(const ArtifactReader& r, const std::string& object) {
   std::map<std::string, double> values;
   for (const auto& q : start_quantities())
-    if (r.has_attribute("/", q.name)) values[q.name] = r.attribute_double("/", q.name);
+    if (r.has_attribute(object, q.name)) values[q.name] = r.attribute_double(object, q.name);
   return values;
 }
 
-void write_start_record(ArtifactWriter& w, const RunRecord& rec) {
-  write_start_values(w, rec.start);
-  if (!rec.relax_stop_reason.empty()) w.set_attribute("/", "relax_stop_reason", rec.relax_stop_reason);
+void write_start_record(ArtifactWriter& w, const RunRecord& rec, const std::string& object) {
+  write_start_values(w, rec.start, object);
+  if (!rec.relax_stop_reason.empty()) w.set_attribute(object, "relax_stop_reason", rec.relax_stop_reason);
 }
 
-void write_convergence_state(ArtifactWriter& w, const RunRecord& rec) {
+void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std::string& group) {
   if (!rec.convergence.empty())
-    w.write("convergence_state", rec.convergence, "1",
+    w.write(group.empty() ? "convergence_state" : group + "/convergence_state", rec.convergence, "1",
         "ConvergenceTracker state (resumes end_time: converged)");
 }
 
-void read_start_record(const ArtifactReader& r, RunRecord& rec) {
-  rec.start = read_start_values(r);
-  if (r.has_attribute("/", "relax_stop_reason")) rec.relax_stop_reason = r.attribute("/", "relax_stop_reason");
+void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::string& object) {
+  rec.start = read_start_values(r, object);
+  if (r.has_attribute(object, "relax_stop_reason")) rec.relax_stop_reason = r.attribute(object, "relax_stop_reason");
 }
 
 void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,

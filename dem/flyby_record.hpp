@@ -49,8 +49,9 @@ SeriesColumns read_series(const ArtifactReader& r, const std::string& group);
 
 // The settled start as name -> value, and as root attributes with units.
 std::map<std::string, double> start_values(const StartReport& report);
-void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values);
-std::map<std::string, double> read_start_values(const ArtifactReader& r);
+void write_start_values(ArtifactWriter& w, const std::map<std::string, double>& values,
+                        const std::string& object = "/");
+std::map<std::string, double> read_start_values(const ArtifactReader& r, const std::string& object = "/");
 
 // Everything the flyby accumulates besides the simulation itself; kept in the
 // checkpoint state (dem/flyby_checkpoint.hpp) so that a resume is exact.
@@ -65,9 +66,9 @@ struct RunRecord {
 };
 
 // The settled start and the convergence state as root attributes / a dataset.
-void write_start_record(ArtifactWriter& w, const RunRecord& rec);
-void read_start_record(const ArtifactReader& r, RunRecord& rec);
-void write_convergence_state(ArtifactWriter& w, const RunRecord& rec);
+void write_start_record(ArtifactWriter& w, const RunRecord& rec, const std::string& object = "/");
+void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::string& object = "/");
+void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std::string& group = "");
 
 // Appends one diagnostics sample of `sim` (touching groups at `link_fraction`).
 void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction, RunRecord& rec);

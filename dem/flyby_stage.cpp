@@ -280,8 +280,7 @@ const StageDescriptor& flyby_descriptor() {
     s.output = {&dem_artifact::schema(), &dem_summary};
     s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
                       {&dem_artifact::fragments_schema(), &fragments_summary},
-                      {&dem_artifact::checkpoint_schema(), nullptr},
-                      {&dem_artifact::checkpoint_state_schema(), nullptr}};
+                      {&dem_artifact::checkpoint_schema(), nullptr}};
     return s;
   }();
   return descriptor;
@@ -365,18 +364,18 @@ struct FlybyStart {
 
 FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const SimulationOptions& options,
                            const std::vector<std::shared_ptr<const ExternalField>>& fields,
-                           const CheckpointFiles& files, const std::string& key, double start) {
+                           const fs::path& checkpoint, const std::string& key, double start) {
   FlybyStart s;
   const std::size_t n = agg.particles.size();
   if (cfg.resume) {
     std::uint64_t saved_steps = 0;
-    if (auto saved = read_checkpoint_state(files, key, &saved_steps)) {
-      Simulation restored = Simulation::read_checkpoint(files.simulation, cfg.material, options, fields);
+    if (auto saved = read_checkpoint_record(checkpoint, key, &saved_steps)) {
+      Simulation restored = Simulation::read_checkpoint(checkpoint, cfg.material, options, fields);
       if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
         s.sim.emplace(std::move(restored));
         s.rec = std::move(*saved);
         s.resumed = true;
-        log::info("flyby: resuming from " + files.simulation.string() + " at t = " +
+        log::info("flyby: resuming from " + checkpoint.string() + " at t = " +
                   fmt(s.sim->time() / constants::hour, 4) + " h (step " + std::to_string(s.sim->step_count()) +
                   ")");
         return s;
@@ -521,10 +520,10 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   options.start_time = start;
 
   const std::string run_key = checkpoint_key(cfg, agg, body_mass);
-  const CheckpointFiles files = checkpoint_files(context.output_dir);
+  const fs::path checkpoint = checkpoint_file(context.output_dir);
   std::vector<std::shared_ptr<const ExternalField>> fields;
   if (contains(cfg.effects, "stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
-  FlybyStart begun = start_or_resume(cfg, agg, options, fields, files, run_key, start);
+  FlybyStart begun = start_or_resume(cfg, agg, options, fields, checkpoint, run_key, start);
   Simulation& sim = *begun.sim;
   RunRecord& rec = begun.rec;
   const bool resumed = begun.resumed;
@@ -590,7 +589,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   auto last_checkpoint_wall = wall_start;
   auto last_detail_wall = wall_start - std::chrono::hours(1);
   double next_checkpoint_time = cfg.checkpoint_interval > 0.0 ? sim.time() + cfg.checkpoint_interval : kInf;
-  bool wrote_checkpoint = false;  // the checkpoint files are this run's to remove at the end
+  bool wrote_checkpoint = false;  // the checkpoint file is this run's to remove at the end
   const std::uint64_t first_step = sim.step_count();
   const auto interval = static_cast<std::uint64_t>(std::max(1, options.gravity_interval));
   std::string detail;
@@ -617,7 +616,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
       const double wall_since = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall).count();
       const bool due = t >= next_checkpoint_time || wall_since >= cfg.checkpoint_wall_interval;
       if (signals.pending() != 0 || (cfg.checkpoints && due)) {
-        write_checkpoint(sim, rec, run_key, files);
+        write_checkpoint(sim, rec, run_key, checkpoint);
         wrote_checkpoint = true;
         last_checkpoint_wall = Clock::now();
         while (next_checkpoint_time <= t) next_checkpoint_time += cfg.checkpoint_interval;
@@ -625,7 +624,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
       if (signals.pending() != 0)
         throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
                                  " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
-                                 files.simulation.string() + "; run the scene again to resume");
+                                 checkpoint.string() + "; run the scene again to resume");
     }
     if ((sim.step_count() & 63u) == 0) {
       const auto now = Clock::now();
@@ -653,7 +652,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   log_fragment_summary(cat.fragments, cfg, body_mass, sim.step_count(), outcome.wall_time);
 
   // A finished run has no use for its checkpoint (the artifact cache takes over).
-  if (wrote_checkpoint || resumed) remove_checkpoint_files(files);
+  if (wrote_checkpoint || resumed) remove_checkpoint_file(checkpoint);
 }
 
 // The time a particle state was taken: `time` of a snapshot or checkpoint, `end_time`

@@ -20,6 +20,10 @@
 #include "dem/material.hpp"
 #include "dem/particles.hpp"
 
+namespace tidalfrag {
+class ArtifactWriter;
+}
+
 namespace tidalfrag::dem {
 
 class GravitySolver;
@@ -171,8 +175,11 @@ class Simulation {
 
   // Full state (particles, clock, step count, contact history, resolved material) as
   // HDF5 (schema tidalfrag.dem_checkpoint); best written at a multiple of
-  // gravity_interval steps so the restart is exact.
-  void write_checkpoint(const std::filesystem::path& path) const;
+  // gravity_interval steps so the restart is exact. `also`, when given, writes the
+  // caller's own state into the same file before it is committed (the flyby's run
+  // record, dem/flyby_checkpoint.hpp): one file, so the two can never disagree.
+  void write_checkpoint(const std::filesystem::path& path,
+                        const std::function<void(ArtifactWriter&)>& also = {}) const;
   static Simulation read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
                                     SimulationOptions options);
   // The same, with the external fields the checkpointed run had: they are attached

@@ -106,14 +106,11 @@ inline const ArtifactSchema& snapshot_schema() {
       "tidalfrag.dem_snapshot", 1, {particle_position, particle_radius, particle_mass, snapshot_group}, {}, {}};
   return s;
 }
-// flyby_checkpoint/simulation.h5 (the engine's state) and state.h5 (the run's record).
+// flyby_checkpoint/simulation.h5: the engine's state, and in group run/ the flyby's
+// record so far (dem/flyby_checkpoint.hpp).
 inline const ArtifactSchema& checkpoint_schema() {
   static const ArtifactSchema s{"tidalfrag.dem_checkpoint", 1, {particle_position, particle_radius, particle_mass},
                                 {}, {}};
-  return s;
-}
-inline const ArtifactSchema& checkpoint_state_schema() {
-  static const ArtifactSchema s{"tidalfrag.flyby_checkpoint_state", 1, {}, {}, {}};
   return s;
 }
 

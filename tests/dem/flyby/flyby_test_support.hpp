@@ -113,7 +113,7 @@ inline ResumePair interrupted_and_whole_runs(
   run_stage(scene(whole, extra), "flyby", whole);
   std::atomic<bool> done{false};
   std::thread interrupter([&] {
-    const auto state = cut / "flyby_checkpoint" / "state.h5";
+    const auto state = cut / "flyby_checkpoint" / "simulation.h5";  // renamed into place when complete
     while (!done && !std::filesystem::exists(state)) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     if (!done) std::raise(SIGINT);
   });
