@@ -23,6 +23,7 @@
 #include "core/version.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/flyby_checkpoint.hpp"
+#include "dem/flyby_config.hpp"
 #include "dem/flyby_convergence.hpp"
 #include "dem/flyby_record.hpp"
 #include "dem/flyby_snapshots.hpp"
@@ -43,15 +44,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Effects handled by this stage on top of the engine's (engine_effect_names()).
-const std::vector<std::string> kStageEffects = {"stellar_tide", "sintering", "planet"};
-
-std::vector<std::string> known_effects() {
-  std::vector<std::string> all = engine_effect_names();
-  all.insert(all.end(), kStageEffects.begin(), kStageEffects.end());
-  return all;
-}
-
 bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
@@ -61,123 +53,6 @@ std::string fmt(double v, int precision = 3) {
   s.precision(precision);
   s << v;
   return s.str();
-}
-
-// --- configuration -----------------------------------------------------------------
-
-struct FlybyConfig {
-  std::vector<std::string> effects;
-  MaterialParameters material;
-  SimulationOptions integration;
-  std::optional<double> start_time;   // s since periastron; default from the tidal onset
-  double start_tidal_fraction = 0.01;
-  double end_time = constants::day;    // s since periastron (the cap with end_time: converged)
-  bool end_converged = false;          // end_time: converged (dem/flyby_convergence.hpp)
-  ConvergenceOptions convergence;
-  bool sintering = false;
-  double sintering_time = 3.0 * constants::hour;
-  double sintering_cohesion = 400.0;   // c_p (Pa), paper: C = 5.2 Pa
-  PlanetPotential planet;
-  FragmentOptions fragments;
-  std::int64_t fragment_min_spheres = kDefaultFragmentMinSpheres;  // core/fragment_rule.hpp
-  double statistics_min_mass = 1e6;    // kg, the paper's Fig. 1-2 threshold (log summary only)
-  std::vector<double> snapshot_times;  // s since periastron
-  bool checkpoints = true;
-  double checkpoint_interval = 0.0;    // simulated s between checkpoints; 0 = only by wall time
-  double checkpoint_wall_interval = 1800.0;  // wall s between checkpoints
-  bool resume = true;
-  double exposure_interval = 1800.0;   // simulated s between surface-exposure samples
-  double diagnostic_interval = 0.0;    // simulated s; 0 = (end - start) / 200
-  double progress_interval = 10.0;     // wall s between plain progress lines
-  bool relax = true;                   // settle at the flyby's k_N first (dem/relax.hpp)
-  SettleCriterion relax_criterion;
-  std::optional<SpinVector> initial_spin;  // rigid rotation at the start (dem/initial_spin.hpp)
-  HostStar star;
-  OrbitSpec orbit;
-  std::string resolved;                // resolved section YAML, for the checkpoint key
-};
-
-// end_time: a time since periastron, or `converged` with a `convergence:` section.
-void read_end_time(ConfigNode& node, FlybyConfig& c) {
-  if (node.has("end_time") && node.string("end_time", std::string()) == "converged") {
-    c.end_converged = true;
-    c.convergence = read_convergence_options(node.child("convergence"));
-    c.end_time = c.convergence.max_time;
-    return;
-  }
-  c.end_time = node.quantity("end_time", dim::time, constants::day);
-  if (node.has("convergence")) node.fail("convergence", "given, but end_time is not 'converged'");
-}
-
-FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
-  FlybyConfig c;
-  c.star = scene.star;
-  c.orbit = scene.orbit;
-  c.effects = node.string_list("effects",
-                               std::vector<std::string>{"self_gravity", "friction", "rolling",
-                                                        "twisting", "stellar_tide"},
-                               known_effects());
-  const auto has = [&](const std::string& e) { return contains(c.effects, e); };
-  c.material = read_material(node.child("material"));
-  c.integration = read_integration(node.child("integration"), c.effects);
-
-  if (node.has("start_time")) c.start_time = node.quantity("start_time", dim::time);
-  c.start_tidal_fraction =
-      node.quantity("start_tidal_fraction", dim::dimensionless, 0.01, Range::open(0.0, 1.0));
-  read_end_time(node, c);
-  c.relax_criterion = read_settle_criterion(node.child("relax"), &c.relax);
-  c.initial_spin = read_initial_spin(node.child("initial_spin"));
-  if (c.start_time && !(*c.start_time < c.end_time))
-    node.fail("end_time", "must be later than start_time (" + fmt(*c.start_time) + " s)");
-
-  c.sintering = has("sintering");
-  if (auto section = effect_section(node, "sintering", c.sintering, "flyby.effects")) {
-    ConfigNode& s = *section;
-    c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
-    std::string preset = s.string("cohesion_preset", std::string("C5.2"), cohesion_preset_names());
-    c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset),
-                                      Range::positive());
-  }
-  if (auto section = effect_section(node, "planet", has("planet"), "flyby.effects")) {
-    ConfigNode& pl = *section;
-    c.planet.mass = pl.quantity("mass", dim::mass, constants::M_jupiter, Range::positive());
-    c.planet.semi_major_axis =
-        pl.quantity("semi_major_axis", dim::length, 5.2 * constants::AU, Range::positive());
-  }
-
-  ConfigNode f = node.child("fragments");
-  c.fragments.link_fraction =
-      f.quantity("link_fraction", dim::dimensionless, 0.02, Range::closed(0.0, 1.0));
-  c.fragments.merge_bound = f.boolean("merge_bound", false);
-  c.statistics_min_mass = f.quantity("statistics_min_mass", dim::mass, 1e6, Range::nonnegative());
-  c.fragment_min_spheres = f.integer("min_spheres", static_cast<long long>(kDefaultFragmentMinSpheres), 1, 1000000000);
-
-  ConfigNode snap = node.child("snapshots");
-  c.snapshot_times = snap.quantity_list("times", dim::time, std::vector<double>{});
-  std::sort(c.snapshot_times.begin(), c.snapshot_times.end());
-  // A snapshot outside the run would silently never be written.
-  for (double t : c.snapshot_times) {
-    if (t > c.end_time)
-      snap.fail("times", "snapshot time " + fmt(t) + " s is after end_time " + fmt(c.end_time) +
-                             " s; allowed: times within the run (seconds since periastron)");
-    if (c.start_time && t < *c.start_time)
-      snap.fail("times", "snapshot time " + fmt(t) + " s is before start_time " + fmt(*c.start_time) +
-                             " s; allowed: times within the run (seconds since periastron)");
-  }
-
-  ConfigNode ck = node.child("checkpoint");
-  c.checkpoints = ck.boolean("enabled", true);
-  c.checkpoint_interval = ck.quantity("interval", dim::time, 0.0, Range::nonnegative());
-  c.checkpoint_wall_interval =
-      ck.quantity("wall_interval", dim::time, 1800.0, Range::positive());
-  c.resume = ck.boolean("resume", true);
-
-  c.exposure_interval = node.quantity("exposure_interval", dim::time, 1800.0, Range::positive());
-  c.diagnostic_interval =
-      node.quantity("diagnostic_interval", dim::time, 0.0, Range::nonnegative());
-  c.progress_interval = node.quantity("progress_interval", dim::time, 10.0, Range::positive());
-  c.resolved = node.resolved_yaml();
-  return c;
 }
 
 // --- signals -----------------------------------------------------------------------
@@ -276,7 +151,7 @@ const StageDescriptor& flyby_descriptor() {
     s.artifact = "dem";
     s.inputs = {"aggregate"};
     s.sections = {"flyby"};
-    s.effects = known_effects();
+    s.effects = flyby_effect_names();
     s.output = {&dem_artifact::schema(), &dem_summary};
     s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
                       {&dem_artifact::fragments_schema(), &fragments_summary},
@@ -493,6 +368,190 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   out.set_attribute("/", "wall_time", o.wall_time, "s");
 }
 
+// --- the stepping loop and its events -----------------------------------------------
+
+// The run's events between steps, each at its own time: sintering (cohesion switched on
+// at flyby.sintering.time), surface-exposure samples, diagnostics and snapshots. Run
+// after every step, so a checkpoint written afterwards captures them and a resume
+// continues with the same sequence.
+class FlybyEvents {
+ public:
+  FlybyEvents(const FlybyConfig& cfg, const KeplerOrbit& orbit, Simulation& sim, RunRecord& rec,
+              SnapshotSeries& snapshots, double start)
+      : cfg_(cfg),
+        orbit_(orbit),
+        sim_(sim),
+        rec_(rec),
+        snapshots_(snapshots),
+        diagnostic_interval_(cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval
+                                                           : (cfg.end_time - start) / 200.0),
+        sintered_(cfg.sintering && sim.time() >= cfg.sintering_time) {}
+
+  // A fresh start takes the events due at the start time (a resumed run took them
+  // before its checkpoint, and its cohesion came back with it).
+  void begin(bool resumed) {
+    if (resumed) return;
+    if (cfg_.sintering && sim_.time() >= cfg_.sintering_time) sinter_now();
+    process();
+  }
+
+  void process() {
+    const double t = sim_.time();
+    if (cfg_.sintering && !sintered_ && t >= cfg_.sintering_time) sinter_now();
+    if (t >= rec_.next_exposure) {
+      sample_exposure(sim_.particles(), touching_groups(sim_.particles(), cfg_.fragments.link_fraction), t,
+                      rec_.exposure);
+      while (rec_.next_exposure <= t) rec_.next_exposure += cfg_.exposure_interval;
+    }
+    if (t >= rec_.next_diagnostic) {
+      record_diagnostics(sim_, orbit_, cfg_.fragments.link_fraction, rec_);
+      while (rec_.next_diagnostic <= t) rec_.next_diagnostic += diagnostic_interval_;
+    }
+    snapshots_.take_due(t, sim_.particles(), cfg_.fragments.link_fraction);
+  }
+
+ private:
+  void sinter_now() {
+    sim_.set_cohesion(cfg_.sintering_cohesion);
+    sintered_ = true;
+    log::info("flyby: sintering at t = " + fmt(sim_.time() / constants::hour, 4) + " h: cohesion c_p = " +
+              fmt(cfg_.sintering_cohesion) + " Pa");
+  }
+
+  const FlybyConfig& cfg_;
+  const KeplerOrbit& orbit_;
+  Simulation& sim_;
+  RunRecord& rec_;
+  SnapshotSeries& snapshots_;
+  double diagnostic_interval_;
+  bool sintered_;
+};
+
+// end_time: converged (dem/flyby_convergence.hpp): the fragment table is compared every
+// check_interval; the run stops once it has not changed for the window.
+class ConvergenceCheck {
+ public:
+  ConvergenceCheck(const FlybyConfig& cfg, const KeplerOrbit& orbit, RunRecord& rec, double now)
+      : cfg_(cfg), orbit_(orbit), rec_(rec), tracker_(cfg.convergence) {
+    if (!cfg.end_converged) return;
+    if (!rec.convergence.empty())
+      tracker_.restore(rec.convergence);
+    else
+      tracker_.set_next_check(std::max(now, cfg.convergence.after));
+  }
+  const ConvergenceTracker& tracker() const { return tracker_; }
+
+  // True once the table has stopped changing; checks only when one is due.
+  bool converged(const Simulation& sim) {
+    const double t = sim.time();
+    if (!cfg_.end_converged || t < tracker_.next_check()) return false;
+    const FragmentCatalogue now = find_fragments(sim.particles(), cfg_.fragments,
+                                                 orbital_frame_at(orbit_, cfg_.planet, t),
+                                                 constants::G * cfg_.star.mass);
+    const bool done = tracker_.check(t, fragment_signature(now, cfg_.fragment_min_spheres));
+    double next = tracker_.next_check();
+    while (next <= t) next += cfg_.convergence.check_interval;
+    tracker_.set_next_check(next);
+    rec_.convergence = tracker_.state();
+    return done;
+  }
+
+ private:
+  const FlybyConfig& cfg_;
+  const KeplerOrbit& orbit_;
+  RunRecord& rec_;
+  ConvergenceTracker tracker_;
+};
+
+// When the loop writes a checkpoint: every checkpoint.interval simulated seconds, every
+// checkpoint.wall_interval wall seconds, and on SIGINT or SIGTERM.
+class CheckpointSchedule {
+ public:
+  CheckpointSchedule(const FlybyConfig& cfg, double now)
+      : cfg_(cfg),
+        last_wall_(Clock::now()),
+        next_time_(cfg.checkpoint_interval > 0.0 ? now + cfg.checkpoint_interval : kInf) {}
+  bool due(double t) const {
+    const double wall_since = std::chrono::duration<double>(Clock::now() - last_wall_).count();
+    return cfg_.checkpoints && (t >= next_time_ || wall_since >= cfg_.checkpoint_wall_interval);
+  }
+  void written(double t) {
+    last_wall_ = Clock::now();
+    while (next_time_ <= t) next_time_ += cfg_.checkpoint_interval;
+  }
+
+ private:
+  const FlybyConfig& cfg_;
+  Clock::time_point last_wall_;
+  double next_time_;
+};
+
+struct LoopResult {
+  std::string stop_reason;  // end_time, converged or cap
+  double wall_time = 0.0;   // s
+  bool wrote_checkpoint = false;
+};
+
+// Steps from the current time to the end (end_time, or convergence, or its cap), with
+// the events after every step, and the convergence checks and checkpoints at
+// gravity-interval boundaries, where a restart is exact; a progress line as it goes.
+LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbit& orbit, double start,
+                       FlybyEvents& events, ConvergenceCheck& convergence, const RunRecord& rec,
+                       const std::string& run_key, const fs::path& checkpoint) {
+  LoopResult result;
+  result.stop_reason = cfg.end_converged ? "cap" : "end_time";
+  const double end = cfg.end_time;
+  const SignalGuard signals;
+  CheckpointSchedule schedule(cfg, sim.time());
+  ProgressReporter progress("flyby", cfg.progress_interval);
+  const auto wall_start = Clock::now();
+  auto last_detail_wall = wall_start - std::chrono::hours(1);
+  const std::uint64_t first_step = sim.step_count();
+  const auto interval = static_cast<std::uint64_t>(std::max(1, cfg.integration.gravity_interval));
+  std::string detail;
+  const auto progress_detail = [&](double t) {
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
+    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
+           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s";
+  };
+
+  while (sim.time() + 0.5 * sim.time_step() < end) {
+    sim.step();
+    events.process();
+    const double t = sim.time();
+    if (sim.step_count() % interval == 0 && convergence.converged(sim)) {
+      result.stop_reason = "converged";
+      log::info("flyby: the fragment table has not changed since t = " +
+                fmt(convergence.tracker().last_change() / constants::hour, 4) + " h; stopping at t = " +
+                fmt(t / constants::hour, 4) + " h");
+      break;
+    }
+    if (sim.step_count() % interval == 0) {
+      if (signals.pending() != 0 || schedule.due(t)) {
+        write_checkpoint(sim, rec, run_key, checkpoint);
+        result.wrote_checkpoint = true;
+        schedule.written(t);
+      }
+      if (signals.pending() != 0)
+        throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
+                                 " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
+                                 checkpoint.string() + "; run the scene again to resume");
+    }
+    if ((sim.step_count() & 63u) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
+        detail = progress_detail(t);
+        last_detail_wall = now;
+      }
+      progress.update((t - start) / (end - start), detail);
+    }
+  }
+  result.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  progress.finish(progress_detail(sim.time()));  // at the final time, not the last update's
+  return result;
+}
+
 void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   if (!config_) throw std::logic_error("flyby: run() called before configure()");
   const FlybyConfig& cfg = *config_;
@@ -528,115 +587,19 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   RunRecord& rec = begun.rec;
   const bool resumed = begun.resumed;
 
-  const double end = cfg.end_time;
-  const double diag_interval = cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval : (end - start) / 200.0;
-  bool sintered = cfg.sintering && sim.time() >= cfg.sintering_time;
-  const auto sinter_now = [&] {
-    sim.set_cohesion(cfg.sintering_cohesion);
-    sintered = true;
-    log::info("flyby: sintering at t = " + fmt(sim.time() / constants::hour, 4) + " h: cohesion c_p = " +
-              fmt(cfg.sintering_cohesion) + " Pa");
-  };
-  if (cfg.sintering && !resumed && sim.time() >= cfg.sintering_time) sinter_now();
   SnapshotSeries snapshots(context.output_dir, cfg.snapshot_times, n, sim.time(), resumed);
-
-  // Events due at the current time; run after every step so a checkpoint written
-  // afterwards captures them, and a resume continues with the same sequence.
-  const auto process_events = [&] {
-    const double t = sim.time();
-    if (cfg.sintering && !sintered && t >= cfg.sintering_time) sinter_now();
-    if (t >= rec.next_exposure) {
-      sample_exposure(sim.particles(), touching_groups(sim.particles(), cfg.fragments.link_fraction), t,
-                      rec.exposure);
-      while (rec.next_exposure <= t) rec.next_exposure += cfg.exposure_interval;
-    }
-    if (t >= rec.next_diagnostic) {
-      record_diagnostics(sim, orbit, cfg.fragments.link_fraction, rec);
-      while (rec.next_diagnostic <= t) rec.next_diagnostic += diag_interval;
-    }
-    snapshots.take_due(t, sim.particles(), cfg.fragments.link_fraction);
-  };
-  if (!resumed) process_events();
-
-  // end_time: converged (dem/flyby_convergence.hpp): the fragment table is compared
-  // every check_interval; the run stops once it has not changed for the window.
-  const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
-  ConvergenceTracker convergence(cfg.convergence);
-  if (cfg.end_converged) {
-    if (!rec.convergence.empty()) convergence.restore(rec.convergence);
-    else convergence.set_next_check(std::max(sim.time(), cfg.convergence.after));
-  }
+  FlybyEvents events(cfg, orbit, sim, rec, snapshots, start);
+  events.begin(resumed);
+  ConvergenceCheck convergence(cfg, orbit, rec, sim.time());
   FlybyOutcome outcome;
   outcome.start = start;
-  outcome.stop_reason = cfg.end_converged ? "cap" : "end_time";
-  outcome.convergence = cfg.end_converged ? &convergence : nullptr;
+  outcome.convergence = cfg.end_converged ? &convergence.tracker() : nullptr;
   outcome.resumed = resumed;
-  const auto converged_now = [&] {
-    const double t = sim.time();
-    if (!cfg.end_converged || t < convergence.next_check()) return false;
-    const FragmentCatalogue now = find_fragments(sim.particles(), cfg.fragments, frame_at(t), constants::G * star_mass);
-    const bool done = convergence.check(t, fragment_signature(now, cfg.fragment_min_spheres));
-    double next = convergence.next_check();
-    while (next <= t) next += cfg.convergence.check_interval;
-    convergence.set_next_check(next);
-    rec.convergence = convergence.state();
-    return done;
-  };
-
-  const SignalGuard signals;
-  ProgressReporter progress("flyby", cfg.progress_interval);
-  const auto wall_start = Clock::now();
-  auto last_checkpoint_wall = wall_start;
-  auto last_detail_wall = wall_start - std::chrono::hours(1);
-  double next_checkpoint_time = cfg.checkpoint_interval > 0.0 ? sim.time() + cfg.checkpoint_interval : kInf;
-  bool wrote_checkpoint = false;  // the checkpoint file is this run's to remove at the end
-  const std::uint64_t first_step = sim.step_count();
-  const auto interval = static_cast<std::uint64_t>(std::max(1, options.gravity_interval));
-  std::string detail;
-  const auto progress_detail = [&](double t) {
-    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-    const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
-    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
-           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s";
-  };
-
-  while (sim.time() + 0.5 * sim.time_step() < end) {
-    sim.step();
-    process_events();
-    const double t = sim.time();
-    if (sim.step_count() % interval == 0 && converged_now()) {
-      outcome.stop_reason = "converged";
-      log::info("flyby: the fragment table has not changed since t = " +
-                fmt(convergence.last_change() / constants::hour, 4) + " h; stopping at t = " +
-                fmt(t / constants::hour, 4) + " h");
-      break;
-    }
-    // Checkpoints only between gravity intervals, where a restart is exact.
-    if (sim.step_count() % interval == 0) {
-      const double wall_since = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall).count();
-      const bool due = t >= next_checkpoint_time || wall_since >= cfg.checkpoint_wall_interval;
-      if (signals.pending() != 0 || (cfg.checkpoints && due)) {
-        write_checkpoint(sim, rec, run_key, checkpoint);
-        wrote_checkpoint = true;
-        last_checkpoint_wall = Clock::now();
-        while (next_checkpoint_time <= t) next_checkpoint_time += cfg.checkpoint_interval;
-      }
-      if (signals.pending() != 0)
-        throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
-                                 " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
-                                 checkpoint.string() + "; run the scene again to resume");
-    }
-    if ((sim.step_count() & 63u) == 0) {
-      const auto now = Clock::now();
-      if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
-        detail = progress_detail(t);
-        last_detail_wall = now;
-      }
-      progress.update((t - start) / (end - start), detail);
-    }
-  }
-  outcome.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  progress.finish(progress_detail(sim.time()));  // at the final time, not the last update's
+  const LoopResult loop = step_to_end(sim, cfg, orbit, start, events, convergence, rec, run_key, checkpoint);
+  outcome.stop_reason = loop.stop_reason;
+  outcome.wall_time = loop.wall_time;
+  const bool wrote_checkpoint = loop.wrote_checkpoint;
+  const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
 
   // Fragments at the end time.
   outcome.end = sim.time();
