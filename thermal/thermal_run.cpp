@@ -131,13 +131,166 @@ double golden_section_maximum(const F& f, double a, double b) {
 
 }  // namespace
 
+namespace {
+
+// What a run records as it goes (RunResult): samples at the output times (which feed
+// the temperature envelope), profiles at the profile times, the deepest fronts at the
+// observation span's boundaries, the envelope itself and the peak surface temperature
+// (located inside a step by golden section when spec.locate_peak).
+class RunRecorder {
+ public:
+  RunRecorder(const HeatColumn& column, const RunSpec& spec, std::vector<DepthProbe> probes, RunResult& r)
+      : column_(column),
+        spec_(spec),
+        grid_(column.grid()),
+        probes_(std::move(probes)),
+        r_(r),
+        envelope_(grid_.size()),
+        work_(column.state_size()),
+        rate_(column.state_size()) {
+    r_.time.reserve(spec.output_times.size());
+    // Span boundaries still to record: the start (observation_start_front_depth; a start
+    // before the run is recorded from the initial state) and the end.
+    if (spec.observation_span) {
+      const double span_end = spec.observation_span->second;
+      if (!(span_end >= spec.start_time && span_end <= spec.end_time)) {
+        std::ostringstream m;
+        m << "thermal run: observation span end " << span_end << " s lies outside the run";
+        throw std::invalid_argument(m.str());
+      }
+      span_marks_.push_back({std::max(spec.start_time, spec.observation_span->first),
+                             &r_.observation_start_front_depth});
+      span_marks_.push_back({span_end, &r_.observation_front_depth});
+    }
+  }
+
+  // Events at the start time come from the initial state.
+  void start(const double* y0) {
+    const double t0 = spec_.start_time;
+    envelope_.update(surface_T(t0, y0), y0 + HeatColumn::kFirstCell);
+    r_.peak_surface_temperature = surface_T(t0, y0);
+    r_.peak_surface_time = t0;
+    while (next_out_ < spec_.output_times.size() && spec_.output_times[next_out_] <= t0)
+      record_sample(t0, y0), ++next_out_;
+    while (next_profile_ < spec_.profile_times.size() && spec_.profile_times[next_profile_] <= t0)
+      record_profile(t0, y0), ++next_profile_;
+    while (next_mark_ < span_marks_.size() && span_marks_[next_mark_].time <= t0)
+      deepest_by(t0, y0, *span_marks_[next_mark_++].into);
+  }
+
+  // After the step [t_prev, t] that ended in state y: what fell inside it, from the
+  // integrator's interpolating polynomial.
+  void after_step(CvodeIntegrator& integrator, double t_prev, double t, const double* y) {
+    // Output samples and span marks inside this step, in time order, so a mark sees no
+    // sample taken after it.
+    const auto state_at = [&](double when) -> const double* {
+      if (when == t) return y;
+      integrator.interpolate(when, work_.data());
+      return work_.data();
+    };
+    for (;;) {
+      constexpr double never = std::numeric_limits<double>::infinity();
+      const double t_out = next_out_ < spec_.output_times.size() && spec_.output_times[next_out_] <= t
+                               ? spec_.output_times[next_out_]
+                               : never;
+      const double t_mark =
+          next_mark_ < span_marks_.size() && span_marks_[next_mark_].time <= t ? span_marks_[next_mark_].time : never;
+      if (t_out == never && t_mark == never) break;
+      if (t_mark <= t_out) {
+        deepest_by(t_mark, state_at(t_mark), *span_marks_[next_mark_++].into);
+      } else {
+        record_sample(t_out, state_at(t_out));
+        ++next_out_;
+      }
+    }
+    while (next_profile_ < spec_.profile_times.size() && spec_.profile_times[next_profile_] <= t) {
+      const double tp = spec_.profile_times[next_profile_++];
+      if (tp == t) {
+        record_profile(t, y);
+      } else {
+        integrator.interpolate(tp, work_.data());
+        record_profile(tp, work_.data());
+      }
+    }
+    const double Ts = surface_T(t, y);
+    envelope_.update(Ts, y + HeatColumn::kFirstCell);
+    if (Ts > r_.peak_surface_temperature) {
+      r_.peak_surface_temperature = Ts;
+      r_.peak_surface_time = t;
+    }
+    // [t_prev, t] lies inside the last step, where the polynomial is valid.
+    const auto surface_rate = [&](double tt) {
+      integrator.interpolate(tt, work_.data());
+      integrator.interpolate_derivative(tt, rate_.data());
+      return column_.surface_temperature_rate(tt, work_.data(), rate_.data());
+    };
+    const auto interpolated_surface = [&](double tt) {
+      integrator.interpolate(tt, work_.data());
+      return surface_T(tt, work_.data());
+    };
+    if (spec_.locate_peak && t > t_prev && surface_rate(t_prev) > 0.0 && surface_rate(t) <= 0.0) {
+      const double tm = golden_section_maximum(interpolated_surface, t_prev, t);
+      const double Tm = interpolated_surface(tm);
+      if (Tm > r_.peak_surface_temperature) {
+        r_.peak_surface_temperature = Tm;
+        r_.peak_surface_time = tm;
+      }
+      envelope_.update(Tm, work_.data() + HeatColumn::kFirstCell);
+    }
+  }
+
+  // The envelope's results at the end of the run.
+  void finish() {
+    r_.max_cell_temperature = envelope_.cell_max();
+    for (const auto& s : spec_.species) r_.deepest_front_depth.push_back(envelope_.deepest_front(grid_, s.temperature));
+  }
+
+ private:
+  struct SpanMark {
+    double time;
+    std::vector<double>* into;
+  };
+
+  double surface_T(double t, const double* y) const { return column_.surface(t, y[HeatColumn::kFirstCell]).temperature; }
+  void record_sample(double t, const double* y) {
+    const double* T = y + HeatColumn::kFirstCell;
+    const double Ts = surface_T(t, y);
+    r_.time.push_back(t);
+    r_.surface_temperature.push_back(Ts);
+    for (const auto& p : probes_) r_.probe_temperature.push_back(p.temperature(Ts, T));
+    for (const auto& s : spec_.species) r_.front_depth.push_back(front_depth(grid_, Ts, T, s.temperature));
+    envelope_.update(Ts, T);
+  }
+  void record_profile(double t, const double* y) {
+    r_.profile_time.push_back(t);
+    r_.profile_temperature.insert(r_.profile_temperature.end(), y + HeatColumn::kFirstCell,
+                                  y + HeatColumn::kFirstCell + grid_.size());
+  }
+  // The deepest front reached by a span boundary: the envelope so far plus the state then.
+  void deepest_by(double t, const double* y, std::vector<double>& into) const {
+    TemperatureEnvelope e = envelope_;
+    e.update(surface_T(t, y), y + HeatColumn::kFirstCell);
+    for (const auto& s : spec_.species) into.push_back(e.deepest_front(grid_, s.temperature));
+  }
+
+  const HeatColumn& column_;
+  const RunSpec& spec_;
+  const DepthGrid& grid_;
+  std::vector<DepthProbe> probes_;
+  RunResult& r_;
+  TemperatureEnvelope envelope_;
+  std::vector<double> work_, rate_;
+  std::vector<SpanMark> span_marks_;
+  std::size_t next_out_ = 0, next_profile_ = 0, next_mark_ = 0;
+};
+
+}  // namespace
+
 RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
   validate(spec);
 
-  const DepthGrid& grid = column.grid();
-  const std::size_t n = grid.size();
   std::vector<DepthProbe> probes;
-  for (double z : spec.probe_depths) probes.push_back(make_probe(grid, z));
+  for (double z : spec.probe_depths) probes.push_back(make_probe(column.grid(), z));
   const std::size_t P = probes.size(), S = spec.species.size();
 
   const std::vector<double> y0 = initial_state(column, spec);
@@ -149,129 +302,17 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
   CvodeIntegrator integrator(thermal_system, spec.start_time, y0, solver);
 
   RunResult r;
-  r.time.reserve(spec.output_times.size());
-  TemperatureEnvelope envelope(n);
-  std::vector<double> work(column.state_size());
-
-  auto surface_T = [&](double t, const double* y) {
-    return column.surface(t, y[HeatColumn::kFirstCell]).temperature;
-  };
-  auto record_sample = [&](double t, const double* y) {
-    const double* T = y + HeatColumn::kFirstCell;
-    const double Ts = surface_T(t, y);
-    r.time.push_back(t);
-    r.surface_temperature.push_back(Ts);
-    for (const auto& p : probes) r.probe_temperature.push_back(p.temperature(Ts, T));
-    for (const auto& s : spec.species) r.front_depth.push_back(front_depth(grid, Ts, T, s.temperature));
-    envelope.update(Ts, T);
-  };
-  auto record_profile = [&](double t, const double* y) {
-    r.profile_time.push_back(t);
-    r.profile_temperature.insert(r.profile_temperature.end(), y + HeatColumn::kFirstCell,
-                                 y + HeatColumn::kFirstCell + n);
-  };
-  // The deepest front reached by a span boundary: the envelope so far plus the state then.
-  auto deepest_by = [&](double t, const double* y, std::vector<double>& into) {
-    TemperatureEnvelope e = envelope;
-    e.update(surface_T(t, y), y + HeatColumn::kFirstCell);
-    for (const auto& s : spec.species) into.push_back(e.deepest_front(grid, s.temperature));
-  };
-  // Span boundaries still to record: the start (observation_start_front_depth; a start
-  // before the run is recorded from the initial state) and the end.
-  struct SpanMark {
-    double time;
-    std::vector<double>* into;
-  };
-  std::vector<SpanMark> span_marks;
-  if (spec.observation_span) {
-    const double span_end = spec.observation_span->second;
-    if (!(span_end >= spec.start_time && span_end <= spec.end_time)) {
-      std::ostringstream m;
-      m << "thermal run: observation span end " << span_end << " s lies outside the run";
-      throw std::invalid_argument(m.str());
-    }
-    span_marks.push_back({std::max(spec.start_time, spec.observation_span->first),
-                          &r.observation_start_front_depth});
-    span_marks.push_back({span_end, &r.observation_front_depth});
-  }
-  std::size_t next_out = 0, next_profile = 0, next_mark = 0;
-  // Events at the start time come from the initial state.
-  envelope.update(surface_T(spec.start_time, y0.data()), y0.data() + HeatColumn::kFirstCell);
-  r.peak_surface_temperature = surface_T(spec.start_time, y0.data());
-  r.peak_surface_time = spec.start_time;
-  while (next_out < spec.output_times.size() && spec.output_times[next_out] <= spec.start_time)
-    record_sample(spec.start_time, y0.data()), ++next_out;
-  while (next_profile < spec.profile_times.size() && spec.profile_times[next_profile] <= spec.start_time)
-    record_profile(spec.start_time, y0.data()), ++next_profile;
-  while (next_mark < span_marks.size() && span_marks[next_mark].time <= spec.start_time)
-    deepest_by(spec.start_time, y0.data(), *span_marks[next_mark++].into);
+  RunRecorder recorder(column, spec, probes, r);
+  recorder.start(y0.data());
 
   const std::vector<double> stops = stop_times(spec);
   std::size_t stop_index = 0;
-
-  std::vector<double> rate(column.state_size());
-  auto surface_rate = [&](double tt) {
-    integrator.interpolate(tt, work.data());
-    integrator.interpolate_derivative(tt, rate.data());
-    return column.surface_temperature_rate(tt, work.data(), rate.data());
-  };
-  auto interpolated_surface = [&](double tt) {
-    integrator.interpolate(tt, work.data());
-    return surface_T(tt, work.data());
-  };
   double t = spec.start_time;
   while (t < spec.end_time) {
-    const double t_stop = stops[stop_index];
-    const auto event = integrator.advance(t_stop);
+    const auto event = integrator.advance(stops[stop_index]);
     const double t_prev = t;
     t = integrator.time();
-    const double* y = integrator.state().data();
-    // Output samples (which feed the envelope) and span marks inside this step, in time
-    // order, so a mark sees no sample taken after it.
-    const auto state_at = [&](double when) -> const double* {
-      if (when == t) return y;
-      integrator.interpolate(when, work.data());
-      return work.data();
-    };
-    for (;;) {
-      constexpr double never = std::numeric_limits<double>::infinity();
-      const double t_out =
-          next_out < spec.output_times.size() && spec.output_times[next_out] <= t ? spec.output_times[next_out] : never;
-      const double t_mark =
-          next_mark < span_marks.size() && span_marks[next_mark].time <= t ? span_marks[next_mark].time : never;
-      if (t_out == never && t_mark == never) break;
-      if (t_mark <= t_out) {
-        deepest_by(t_mark, state_at(t_mark), *span_marks[next_mark++].into);
-      } else {
-        record_sample(t_out, state_at(t_out));
-        ++next_out;
-      }
-    }
-    while (next_profile < spec.profile_times.size() && spec.profile_times[next_profile] <= t) {
-      const double tp = spec.profile_times[next_profile++];
-      if (tp == t) {
-        record_profile(t, y);
-      } else {
-        integrator.interpolate(tp, work.data());
-        record_profile(tp, work.data());
-      }
-    }
-    const double Ts = surface_T(t, y);
-    envelope.update(Ts, y + HeatColumn::kFirstCell);
-    if (Ts > r.peak_surface_temperature) {
-      r.peak_surface_temperature = Ts;
-      r.peak_surface_time = t;
-    }
-    // [t_prev, t] lies inside the last step, where the polynomial is valid.
-    if (spec.locate_peak && t > t_prev && surface_rate(t_prev) > 0.0 && surface_rate(t) <= 0.0) {
-      const double tm = golden_section_maximum(interpolated_surface, t_prev, t);
-      const double Tm = interpolated_surface(tm);
-      if (Tm > r.peak_surface_temperature) {
-        r.peak_surface_temperature = Tm;
-        r.peak_surface_time = tm;
-      }
-      envelope.update(Tm, work.data() + HeatColumn::kFirstCell);
-    }
+    recorder.after_step(integrator, t_prev, t, integrator.state().data());
     if (event == CvodeIntegrator::Event::root) {
       const auto& found = integrator.roots_found();
       for (std::size_t j = 0; j < found.size(); ++j) {
@@ -282,9 +323,9 @@ RunResult run_thermal(const HeatColumn& column, const RunSpec& spec) {
     if (event == CvodeIntegrator::Event::stop && stop_index + 1 < stops.size()) ++stop_index;
   }
 
+  recorder.finish();
   const double* y = integrator.state().data();
-  r.max_cell_temperature = envelope.cell_max();
-  for (const auto& s : spec.species) r.deepest_front_depth.push_back(envelope.deepest_front(grid, s.temperature));
+  const std::size_t n = column.grid().size();
   r.net_surface_energy = y[HeatColumn::kLedger];
   r.stored_heat_change = column.stored_heat(y + HeatColumn::kFirstCell) - initial_heat;
   r.final_profile.assign(y + HeatColumn::kFirstCell, y + HeatColumn::kFirstCell + n);
