@@ -31,6 +31,10 @@ TEST(StageDescriptors, EveryStageHasOneContractFoundByItsSchemaName) {
     EXPECT_NE(d.output.summary, nullptr) << d.name;
     EXPECT_EQ(stage->schema_name(), "tidalfrag." + d.artifact) << d.name;
     EXPECT_EQ(find_schema(stage->schema_name()).producer, d.name);
+    // The stage list of pipeline/CMakeLists.txt and the descriptors agree.
+    EXPECT_EQ(producer_of(d.artifact), d.name);
+    const auto& listed = all_stage_names();
+    EXPECT_NE(std::find(listed.begin(), listed.end(), d.name), listed.end()) << d.name;
     EXPECT_TRUE(schemas.insert(d.output.schema->name).second) << d.output.schema->name;
     for (const ArtifactContract& side : d.side_outputs) {
       ASSERT_NE(side.schema, nullptr) << d.name;
