@@ -12,22 +12,31 @@
 
 namespace tidalfrag::dem {
 
-std::string FragmentSignature::difference(const FragmentSignature& o, double ca_tolerance) const {
+namespace {
+bool same_mass(double a, double b, double relative_tolerance) {
+  return relative_tolerance > 0.0 ? std::fabs(a - b) <= relative_tolerance * std::max(std::fabs(a), std::fabs(b))
+                                  : a == b;
+}
+}  // namespace
+
+std::string FragmentSignature::difference(const FragmentSignature& o, double ca_tolerance,
+                                          double mass_tolerance) const {
   if (count != o.count) return "count";
-  if (largest_mass != o.largest_mass) return "largest_mass";
+  if (!same_mass(largest_mass, o.largest_mass, mass_tolerance)) return "largest_mass";
   if (escaping != o.escaping) return "escaping";
-  if (!same_as(o, ca_tolerance)) return "median_c_over_a";
+  if (!same_as(o, ca_tolerance, mass_tolerance)) return "median_c_over_a";
   return "";
 }
 
-bool FragmentSignature::same_as(const FragmentSignature& o, double ca_tolerance) const {
-  if (count != o.count || largest_mass != o.largest_mass || escaping != o.escaping) return false;
+bool FragmentSignature::same_as(const FragmentSignature& o, double ca_tolerance, double mass_tolerance) const {
+  if (count != o.count || !same_mass(largest_mass, o.largest_mass, mass_tolerance) || escaping != o.escaping)
+    return false;
   if (std::isnan(median_c_over_a) || std::isnan(o.median_c_over_a))
     return std::isnan(median_c_over_a) && std::isnan(o.median_c_over_a);
   return std::fabs(median_c_over_a - o.median_c_over_a) <= ca_tolerance;
 }
 
-FragmentSignature fragment_signature(const FragmentCatalogue& cat, std::int64_t min_spheres) {
+FragmentSignature fragment_signature(const FragmentCatalogue& cat, std::int64_t min_spheres, double minimum_mass) {
   FragmentSignature s;
   const std::size_t nf = cat.fragments.size();
   std::vector<std::int64_t> lowest(nf, std::numeric_limits<std::int64_t>::max());
@@ -38,7 +47,7 @@ FragmentSignature fragment_signature(const FragmentCatalogue& cat, std::int64_t 
   std::vector<double> ca;
   for (std::size_t k = 0; k < nf; ++k) {
     const Fragment& f = cat.fragments[k];
-    if (!is_fragment(static_cast<std::int64_t>(f.body.count), min_spheres)) continue;
+    if (!is_fragment(static_cast<std::int64_t>(f.body.count), min_spheres) || f.body.mass < minimum_mass) continue;
     ++s.count;
     s.largest_mass = std::max(s.largest_mass, f.body.mass);
     ca.push_back(f.body.c / f.body.a);
@@ -62,6 +71,8 @@ ConvergenceOptions read_convergence_options(ConfigNode node) {
   o.check_interval = node.quantity("check_interval", dim::time, o.check_interval, Range::positive());
   o.after = node.quantity("after", dim::time, o.after);
   o.ca_tolerance = node.quantity("c_over_a_tolerance", dim::dimensionless, o.ca_tolerance, Range::closed(0.0, 1.0));
+  o.minimum_mass = node.quantity("minimum_mass", dim::mass, o.minimum_mass, Range::nonnegative());
+  o.mass_tolerance = node.quantity("mass_tolerance", dim::dimensionless, o.mass_tolerance, Range::closed(0.0, 1.0));
   if (!(o.max_time > o.after)) node.fail("max_time", "must be later than 'after' (" + readable_number(o.after) + " s)");
   if (o.check_interval > o.window)
     node.fail("check_interval", "must not exceed the window (" + readable_number(o.window) + " s)");
@@ -71,9 +82,10 @@ ConvergenceOptions read_convergence_options(ConfigNode node) {
 bool ConvergenceTracker::check(double t, const FragmentSignature& s) {
   ++checks_;
   if (t < options_.after) return false;
-  if (!has_last_ || !s.same_as(last_, options_.ca_tolerance)) {
+  if (!has_last_ || !s.same_as(last_, options_.ca_tolerance, options_.mass_tolerance)) {
     if (has_last_)
-      log::debug("flyby convergence: t = " + readable_number(t) + " s: " + s.difference(last_, options_.ca_tolerance) +
+      log::debug("flyby convergence: t = " + readable_number(t) +
+                 " s: " + s.difference(last_, options_.ca_tolerance, options_.mass_tolerance) +
                  " changed (" + std::to_string(last_.count) + " -> " + std::to_string(s.count) + " fragments, median c/a " +
                  readable_number(last_.median_c_over_a) + " -> " + readable_number(s.median_c_over_a) + ")");
     last_ = s;

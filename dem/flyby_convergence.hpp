@@ -3,11 +3,14 @@
 // fragment table has not changed over a window after the last separation, or at a cap.
 //
 // The table is summarised by a signature: the number of fragments (groups of at least
-// flyby.fragments.min_spheres spheres, core/fragment_rule.hpp), the largest fragment's
-// mass, the median c/a over the fragments, and the escaping set (each escaping
-// fragment named by its lowest particle index). The signature is compared at every
-// check; a change (a separation, a merger, an escape gained or lost, c/a moving by more
-// than a tolerance) restarts the window. Checks before `after` (periastron by default)
+// flyby.fragments.min_spheres spheres, core/fragment_rule.hpp, and of at least
+// convergence.minimum_mass), the largest fragment's mass, the median c/a over those
+// fragments, and the escaping set (each escaping fragment named by its lowest particle
+// index). The signature is compared at every check; a change (a separation, a merger,
+// an escape gained or lost, the largest mass moving by more than a relative tolerance,
+// c/a by more than an absolute one) restarts the window. With the defaults (no minimum
+// mass, exact largest mass) one sphere landing on the largest fragment is a change; the
+// Figure 1/2 scenes compare the paper's table (>= 1e6 kg, largest mass to 1%) instead. Checks before `after` (periastron by default)
 // do not count: the pile cannot have separated before the tide's peak.
 #include <cstdint>
 #include <string>
@@ -23,14 +26,17 @@ struct FragmentSignature {
   double largest_mass = 0.0;
   double median_c_over_a = 0.0;       // NaN with no fragment
   std::vector<std::int64_t> escaping;  // lowest particle index of each escaping fragment, sorted
-  // Same count, largest mass and escaping set, median c/a within `ca_tolerance` (absolute).
-  bool same_as(const FragmentSignature& other, double ca_tolerance) const;
+  // Same count and escaping set, largest mass within `mass_tolerance` (relative), median
+  // c/a within `ca_tolerance` (absolute).
+  bool same_as(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0) const;
   // What differs from `other` ("count", "largest_mass", "escaping", "median_c_over_a"),
   // empty when same_as.
-  std::string difference(const FragmentSignature& other, double ca_tolerance) const;
+  std::string difference(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0) const;
 };
 
-FragmentSignature fragment_signature(const FragmentCatalogue& catalogue, std::int64_t min_spheres);
+// The signature over fragments of >= min_spheres spheres and >= minimum_mass kg.
+FragmentSignature fragment_signature(const FragmentCatalogue& catalogue, std::int64_t min_spheres,
+                                     double minimum_mass = 0.0);
 
 struct ConvergenceOptions {
   double window = 4.0 * 3600.0;     // s the table must stay unchanged
@@ -38,6 +44,8 @@ struct ConvergenceOptions {
   double check_interval = 600.0;    // s simulated between checks
   double after = 0.0;               // s since periastron before which checks do not count
   double ca_tolerance = 0.01;       // of the median c/a
+  double minimum_mass = 0.0;        // kg: fragments lighter than this are not compared
+  double mass_tolerance = 0.0;      // relative, of the largest fragment's mass
 };
 
 // Reads flyby.convergence (only read with end_time: converged).

@@ -347,6 +347,8 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
     out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
     out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
     out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(o.convergence->checks()), "1");
+    out.set_attribute("/", "convergence_minimum_mass", cfg.convergence.minimum_mass, "kg");
+    out.set_attribute("/", "convergence_mass_tolerance", cfg.convergence.mass_tolerance, "1");
   }
   out.set_attribute("/", "start_time", o.start, "s");
   out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
@@ -448,7 +450,8 @@ class ConvergenceCheck {
     const FragmentCatalogue now = find_fragments(sim.particles(), cfg_.fragments,
                                                  orbital_frame_at(orbit_, cfg_.planet, t),
                                                  constants::G * cfg_.star.mass);
-    const bool done = tracker_.check(t, fragment_signature(now, cfg_.fragment_min_spheres));
+    const bool done =
+        tracker_.check(t, fragment_signature(now, cfg_.fragment_min_spheres, cfg_.convergence.minimum_mass));
     double next = tracker_.next_check();
     while (next <= t) next += cfg_.convergence.check_interval;
     tracker_.set_next_check(next);

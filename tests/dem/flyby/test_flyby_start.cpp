@@ -183,4 +183,32 @@ TEST(FlybyEnd, SignatureSeesSeparationsEscapesAndShape) {
   EXPECT_EQ(copy.last_change(), 60.0);
 }
 
+TEST(FlybyEnd, SignatureCanCompareOnlyThePapersTable) {
+  // Two heavy fragments and a light one; a sphere's worth of mass lands on the largest.
+  FragmentCatalogue cat;
+  cat.particle_fragment = {0, 0, 0, 1, 1, 2, 2};
+  cat.fragments.resize(3);
+  for (std::size_t k = 0; k < 3; ++k) cat.fragments[k].body.a = 2, cat.fragments[k].body.c = 1;
+  cat.fragments[0].body.count = 3, cat.fragments[0].body.mass = 3e9;
+  cat.fragments[1].body.count = 2, cat.fragments[1].body.mass = 2e9;
+  cat.fragments[2].body.count = 2, cat.fragments[2].body.mass = 5e5;  // below 1e6 kg
+  const FragmentSignature all = fragment_signature(cat, 2);
+  const FragmentSignature heavy = fragment_signature(cat, 2, 1e6);
+  EXPECT_EQ(all.count, 3);
+  EXPECT_EQ(heavy.count, 2);  // the light pair is not in the paper's statistics
+  FragmentCatalogue grown = cat;
+  grown.fragments[0].body.mass += 4e5;  // one sphere accreted: 1.3e-4 of the largest
+  const FragmentSignature later = fragment_signature(grown, 2, 1e6);
+  EXPECT_FALSE(later.same_as(heavy, 0.01));       // exact largest mass: a change
+  EXPECT_TRUE(later.same_as(heavy, 0.01, 0.01));  // within 1%: the same table
+  EXPECT_EQ(later.difference(heavy, 0.01), "largest_mass");
+  EXPECT_EQ(later.difference(heavy, 0.01, 0.01), "");
+  grown.fragments[0].body.mass = 3.1e9;  // 3% more: a merger, a change at 1%
+  EXPECT_FALSE(fragment_signature(grown, 2, 1e6).same_as(heavy, 0.01, 0.01));
+  // A light group growing past the threshold changes the count.
+  grown = cat;
+  grown.fragments[2].body.mass = 1.1e6;
+  EXPECT_FALSE(fragment_signature(grown, 2, 1e6).same_as(heavy, 0.01, 0.01));
+}
+
 }  // namespace
