@@ -5,6 +5,7 @@
 
 #include "core/artifact.hpp"
 #include "core/constants.hpp"
+#include "dem/schema/aggregate_artifact.hpp"
 
 namespace tidalfrag::dem {
 
@@ -28,7 +29,8 @@ ParticleArrays read_particle_state(const ArtifactReader& r, const std::string& g
 }
 
 StoredAggregate read_aggregate(const fs::path& path) {
-  ArtifactReader r(path, "tidalfrag.aggregate", 1);
+  const ArtifactSchema& schema = aggregate_artifact::schema();
+  ArtifactReader r(path, schema.name, schema.version);
   StoredAggregate a;
   a.particles = read_particle_state(r, "particles");
   ParticleArrays& p = a.particles;
