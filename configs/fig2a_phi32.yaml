@@ -23,10 +23,11 @@ flyby:
   # 50-step-old field is off by 2.9e-4 RMS, less than the tree's own 3.8e-4 at theta
   # 0.5, docs/performance.md); the Verlet skin changes speed only, never a result.
   end_time: converged   # start: default, where the tide is 1% of the surface gravity
-  # The table compared is the paper's (fragments of >= 1e6 kg, the largest one's mass
-  # to 1%): at N = 20,000 single spheres keep landing on fragments for hours, so an
-  # exact comparison kept restarting its window (docs/scene_flyby.md, "Step, refresh and end").
-  convergence: {minimum_mass: 1e6 kg, mass_tolerance: 0.01}
+  # The table compared is the paper's (fragments of >= 1e6 kg; the largest one's mass
+  # to 1%, the count to one fragment): at N = 20,000 single spheres keep landing on
+  # fragments for hours, so an exact comparison kept restarting its window
+  # (docs/scene_flyby.md, "Step, refresh and end").
+  convergence: {minimum_mass: 1e6 kg, mass_tolerance: 0.01, count_tolerance: 1}
   material: {preset: phi32, max_overlap_fraction: 0.05}
   integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 50, skin_fraction: 0.25}
   fragments: {link_fraction: 0.02, merge_bound: false}

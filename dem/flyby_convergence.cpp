@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -19,17 +20,19 @@ bool same_mass(double a, double b, double relative_tolerance) {
 }
 }  // namespace
 
-std::string FragmentSignature::difference(const FragmentSignature& o, double ca_tolerance,
-                                          double mass_tolerance) const {
-  if (count != o.count) return "count";
+std::string FragmentSignature::difference(const FragmentSignature& o, double ca_tolerance, double mass_tolerance,
+                                          std::int64_t count_tolerance) const {
+  if (std::llabs(count - o.count) > count_tolerance) return "count";
   if (!same_mass(largest_mass, o.largest_mass, mass_tolerance)) return "largest_mass";
   if (escaping != o.escaping) return "escaping";
-  if (!same_as(o, ca_tolerance, mass_tolerance)) return "median_c_over_a";
+  if (!same_as(o, ca_tolerance, mass_tolerance, count_tolerance)) return "median_c_over_a";
   return "";
 }
 
-bool FragmentSignature::same_as(const FragmentSignature& o, double ca_tolerance, double mass_tolerance) const {
-  if (count != o.count || !same_mass(largest_mass, o.largest_mass, mass_tolerance) || escaping != o.escaping)
+bool FragmentSignature::same_as(const FragmentSignature& o, double ca_tolerance, double mass_tolerance,
+                                std::int64_t count_tolerance) const {
+  if (std::llabs(count - o.count) > count_tolerance || !same_mass(largest_mass, o.largest_mass, mass_tolerance) ||
+      escaping != o.escaping)
     return false;
   if (std::isnan(median_c_over_a) || std::isnan(o.median_c_over_a))
     return std::isnan(median_c_over_a) && std::isnan(o.median_c_over_a);
@@ -73,6 +76,7 @@ ConvergenceOptions read_convergence_options(ConfigNode node) {
   o.ca_tolerance = node.quantity("c_over_a_tolerance", dim::dimensionless, o.ca_tolerance, Range::closed(0.0, 1.0));
   o.minimum_mass = node.quantity("minimum_mass", dim::mass, o.minimum_mass, Range::nonnegative());
   o.mass_tolerance = node.quantity("mass_tolerance", dim::dimensionless, o.mass_tolerance, Range::closed(0.0, 1.0));
+  o.count_tolerance = node.integer("count_tolerance", o.count_tolerance, 0, 1000000);
   if (!(o.max_time > o.after)) node.fail("max_time", "must be later than 'after' (" + readable_number(o.after) + " s)");
   if (o.check_interval > o.window)
     node.fail("check_interval", "must not exceed the window (" + readable_number(o.window) + " s)");
@@ -82,10 +86,10 @@ ConvergenceOptions read_convergence_options(ConfigNode node) {
 bool ConvergenceTracker::check(double t, const FragmentSignature& s) {
   ++checks_;
   if (t < options_.after) return false;
-  if (!has_last_ || !s.same_as(last_, options_.ca_tolerance, options_.mass_tolerance)) {
+  if (!has_last_ || !s.same_as(last_, options_.ca_tolerance, options_.mass_tolerance, options_.count_tolerance)) {
     if (has_last_)
-      log::debug("flyby convergence: t = " + readable_number(t) +
-                 " s: " + s.difference(last_, options_.ca_tolerance, options_.mass_tolerance) +
+      log::debug("flyby convergence: t = " + readable_number(t) + " s: " +
+                 s.difference(last_, options_.ca_tolerance, options_.mass_tolerance, options_.count_tolerance) +
                  " changed (" + std::to_string(last_.count) + " -> " + std::to_string(s.count) + " fragments, median c/a " +
                  readable_number(last_.median_c_over_a) + " -> " + readable_number(s.median_c_over_a) + ")");
     last_ = s;

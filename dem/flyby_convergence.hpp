@@ -7,10 +7,12 @@
 // convergence.minimum_mass), the largest fragment's mass, the median c/a over those
 // fragments, and the escaping set (each escaping fragment named by its lowest particle
 // index). The signature is compared at every check; a change (a separation, a merger,
-// an escape gained or lost, the largest mass moving by more than a relative tolerance,
-// c/a by more than an absolute one) restarts the window. With the defaults (no minimum
+// an escape gained or lost, the count or the largest mass moving by more than their
+// tolerances, c/a by more than an absolute one) restarts the window. Each check is
+// compared with the signature of the last change, so tolerated drifts do not add up. With the defaults (no minimum
 // mass, exact largest mass) one sphere landing on the largest fragment is a change; the
-// Figure 1/2 scenes compare the paper's table (>= 1e6 kg, largest mass to 1%) instead. Checks before `after` (periastron by default)
+// Figure 1/2 scenes compare the paper's table (>= 1e6 kg, largest mass to 1%, the count
+// to one fragment: a pair near 1e6 kg gaining or losing a sphere) instead. Checks before `after` (periastron by default)
 // do not count: the pile cannot have separated before the tide's peak.
 #include <cstdint>
 #include <string>
@@ -26,12 +28,14 @@ struct FragmentSignature {
   double largest_mass = 0.0;
   double median_c_over_a = 0.0;       // NaN with no fragment
   std::vector<std::int64_t> escaping;  // lowest particle index of each escaping fragment, sorted
-  // Same count and escaping set, largest mass within `mass_tolerance` (relative), median
-  // c/a within `ca_tolerance` (absolute).
-  bool same_as(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0) const;
+  // The same escaping set, count within `count_tolerance` fragments, largest mass within
+  // `mass_tolerance` (relative), median c/a within `ca_tolerance` (absolute).
+  bool same_as(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0,
+               std::int64_t count_tolerance = 0) const;
   // What differs from `other` ("count", "largest_mass", "escaping", "median_c_over_a"),
   // empty when same_as.
-  std::string difference(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0) const;
+  std::string difference(const FragmentSignature& other, double ca_tolerance, double mass_tolerance = 0.0,
+                         std::int64_t count_tolerance = 0) const;
 };
 
 // The signature over fragments of >= min_spheres spheres and >= minimum_mass kg.
@@ -46,6 +50,7 @@ struct ConvergenceOptions {
   double ca_tolerance = 0.01;       // of the median c/a
   double minimum_mass = 0.0;        // kg: fragments lighter than this are not compared
   double mass_tolerance = 0.0;      // relative, of the largest fragment's mass
+  std::int64_t count_tolerance = 0;  // fragments the count may differ by
 };
 
 // Reads flyby.convergence (only read with end_time: converged).

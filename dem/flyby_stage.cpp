@@ -349,6 +349,7 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
     out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(o.convergence->checks()), "1");
     out.set_attribute("/", "convergence_minimum_mass", cfg.convergence.minimum_mass, "kg");
     out.set_attribute("/", "convergence_mass_tolerance", cfg.convergence.mass_tolerance, "1");
+    out.set_attribute("/", "convergence_count_tolerance", cfg.convergence.count_tolerance, "1");
   }
   out.set_attribute("/", "start_time", o.start, "s");
   out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");

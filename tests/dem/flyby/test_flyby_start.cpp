@@ -205,10 +205,15 @@ TEST(FlybyEnd, SignatureCanCompareOnlyThePapersTable) {
   EXPECT_EQ(later.difference(heavy, 0.01, 0.01), "");
   grown.fragments[0].body.mass = 3.1e9;  // 3% more: a merger, a change at 1%
   EXPECT_FALSE(fragment_signature(grown, 2, 1e6).same_as(heavy, 0.01, 0.01));
-  // A light group growing past the threshold changes the count.
+  // A light group growing past the threshold changes the count, unless one fragment more
+  // or less is tolerated; two are not.
   grown = cat;
   grown.fragments[2].body.mass = 1.1e6;
   EXPECT_FALSE(fragment_signature(grown, 2, 1e6).same_as(heavy, 0.01, 0.01));
+  EXPECT_TRUE(fragment_signature(grown, 2, 1e6).same_as(heavy, 0.01, 0.01, 1));
+  EXPECT_EQ(fragment_signature(grown, 2, 1e6).difference(heavy, 0.01, 0.01), "count");
+  const FragmentSignature two_fewer = fragment_signature(cat, 2, 2.5e9);  // only the largest
+  EXPECT_FALSE(two_fewer.same_as(fragment_signature(grown, 2, 1e6), 1.0, 0.01, 1));
 }
 
 }  // namespace
