@@ -9,3 +9,6 @@ foreach(_sub gravity)
     add_subdirectory(${_sub})
   endif()
 endforeach()
+# The engine on a real (dispersed) flyby state, from a flyby checkpoint
+add_executable(bench_flyby_state bench_flyby_state.cpp)
+target_link_libraries(bench_flyby_state PRIVATE tidalfrag_dem)
