@@ -1,27 +1,17 @@
 #include "dem/flyby_config.hpp"
 
 #include <algorithm>
-#include <sstream>
+
+#include "core/number_format.hpp"
 
 namespace tidalfrag::dem {
 
-// end_time: a time since periastron, or `converged` with a `convergence:` section.
 namespace {
-
-bool contains(const std::vector<std::string>& v, const std::string& s) {
-  return std::find(v.begin(), v.end(), s) != v.end();
-}
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
 
 // Effects handled by this stage on top of the engine's.
 const std::vector<std::string> kStageEffects = {"stellar_tide", "sintering", "planet"};
 
+// end_time: a time since periastron, or `converged` with a `convergence:` section.
 void read_end_time(ConfigNode& node, FlybyConfig& c) {
   if (node.has("end_time") && node.string("end_time", std::string()) == "converged") {
     c.end_converged = true;
@@ -49,7 +39,6 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
                                std::vector<std::string>{"self_gravity", "friction", "rolling",
                                                         "twisting", "stellar_tide"},
                                flyby_effect_names());
-  const auto has = [&](const std::string& e) { return contains(c.effects, e); };
   c.material = read_material(node.child("material"));
   c.integration = read_integration(node.child("integration"), c.effects);
 
@@ -60,9 +49,9 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   c.relax_criterion = read_settle_criterion(node.child("relax"), &c.relax);
   c.initial_spin = read_initial_spin(node.child("initial_spin"));
   if (c.start_time && !(*c.start_time < c.end_time))
-    node.fail("end_time", "must be later than start_time (" + fmt(*c.start_time) + " s)");
+    node.fail("end_time", "must be later than start_time (" + readable_number(*c.start_time, 3) + " s)");
 
-  c.sintering = has("sintering");
+  c.sintering = c.has_effect("sintering");
   if (auto section = effect_section(node, "sintering", c.sintering, "flyby.effects")) {
     ConfigNode& s = *section;
     c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
@@ -70,7 +59,7 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
     c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset),
                                       Range::positive());
   }
-  if (auto section = effect_section(node, "planet", has("planet"), "flyby.effects")) {
+  if (auto section = effect_section(node, "planet", c.has_effect("planet"), "flyby.effects")) {
     ConfigNode& pl = *section;
     c.planet.mass = pl.quantity("mass", dim::mass, constants::M_jupiter, Range::positive());
     c.planet.semi_major_axis =
@@ -90,10 +79,12 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   // A snapshot outside the run would silently never be written.
   for (double t : c.snapshot_times) {
     if (t > c.end_time)
-      snap.fail("times", "snapshot time " + fmt(t) + " s is after end_time " + fmt(c.end_time) +
+      snap.fail("times", "snapshot time " + readable_number(t, 3) + " s is after end_time " +
+                             readable_number(c.end_time, 3) +
                              " s; allowed: times within the run (seconds since periastron)");
     if (c.start_time && t < *c.start_time)
-      snap.fail("times", "snapshot time " + fmt(t) + " s is before start_time " + fmt(*c.start_time) +
+      snap.fail("times", "snapshot time " + readable_number(t, 3) + " s is before start_time " +
+                             readable_number(*c.start_time, 3) +
                              " s; allowed: times within the run (seconds since periastron)");
   }
 

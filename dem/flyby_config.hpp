@@ -1,6 +1,7 @@
 #pragma once
 // The flyby stage's configuration: the scene's `flyby` section read and checked once
 // (keys in docs/scene_flyby.md), with the star and orbit of the scene header.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -50,6 +51,10 @@ struct FlybyConfig {
   HostStar star;
   OrbitSpec orbit;
   std::string resolved;                // resolved section YAML, for the checkpoint key
+
+  bool has_effect(const std::string& name) const {
+    return std::find(effects.begin(), effects.end(), name) != effects.end();
+  }
 };
 
 // The effects the flyby knows: the engine's (engine_effect_names()) and its own

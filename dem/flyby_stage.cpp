@@ -44,10 +44,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool contains(const std::vector<std::string>& v, const std::string& s) {
-  return std::find(v.begin(), v.end(), s) != v.end();
-}
-
 std::string fmt(double v, int precision = 3) {
   std::ostringstream s;
   s.precision(precision);
@@ -585,7 +581,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const std::string run_key = checkpoint_key(cfg, agg, body_mass);
   const fs::path checkpoint = checkpoint_file(context.output_dir);
   std::vector<std::shared_ptr<const ExternalField>> fields;
-  if (contains(cfg.effects, "stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
+  if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
   FlybyStart begun = start_or_resume(cfg, agg, options, fields, checkpoint, run_key, start);
   Simulation& sim = *begun.sim;
   RunRecord& rec = begun.rec;

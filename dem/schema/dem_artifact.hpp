@@ -81,9 +81,6 @@ inline const DatasetSpec angular_momentum{
     "fragments/angular_momentum", "kg m^2/s",
     "angular momentum about the centre of mass, particle spins included (n x 3)"};
 
-// Root attribute that records the fragment rule (core/fragment_rule.hpp).
-inline constexpr const char* kFragmentMinSpheresAttribute = tidalfrag::kFragmentMinSpheresAttribute;
-
 // ---- Schemas -------------------------------------------------------------------------
 // dem.h5: what the next stages read.
 inline const ArtifactSchema& schema() {
