@@ -388,6 +388,30 @@ void detail::set_yaml_path(YAML::Node root, const std::string& dotted_key, const
   chain.back()[parts.back()] = value;
 }
 
+bool detail::remove_yaml_path(YAML::Node root, const std::string& dotted_key) {
+  const std::vector<std::string> parts = split_key_path(dotted_key);
+  // A chain of handles, as in set_yaml_path: assigning one YAML::Node to another
+  // overwrites its value rather than rebinding it.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const YAML::Node& at = chain.back();
+    if (!at.IsMap() || !at[parts[i]].IsDefined()) return false;
+    chain.push_back(at[parts[i]]);
+  }
+  const YAML::Node& last = chain.back();
+  if (!last.IsMap() || !last[parts.back()].IsDefined()) return false;
+  return chain.back().remove(parts.back());
+}
+
+void ConfigNode::remove_key(const std::string& dotted_key) {
+  const std::vector<std::string> parts = split_key_path(dotted_key);
+  for (const auto& p : parts)
+    if (p.empty()) throw ConfigError("--unset " + dotted_key, 0, 0, dotted_key, "key has an empty part");
+  if (!nodes_->node.IsMap() || !detail::remove_yaml_path(nodes_->node, dotted_key))
+    throw ConfigError("--unset " + dotted_key, 0, 0, dotted_key,
+                      "the scene has no such key (" + state_->file + "); nothing to remove");
+}
+
 void ConfigNode::mark_used(const std::string& key) {
   auto it = state_->maps.find(path_);
   if (it != state_->maps.end()) it->second.asked.insert(key);

@@ -108,6 +108,10 @@ class ConfigNode {
   // Replaces (or adds) the value at a dotted key path, e.g. "aggregate.count" = "2000",
   // before anything is read: command-line overrides. The value is parsed as YAML.
   void apply_override(const std::string& dotted_key, const std::string& value);
+  // Removes the key (or section) at a dotted key path before anything is read
+  // (--unset), e.g. "flyby.convergence" when --set makes end_time a fixed time. A key
+  // the scene does not hold is an error.
+  void remove_key(const std::string& dotted_key);
 
   // Marks a key as read without reading it (for keys handled elsewhere).
   void mark_used(const std::string& key);

@@ -20,7 +20,9 @@ void read_end_time(ConfigNode& node, FlybyConfig& c) {
     return;
   }
   c.end_time = node.quantity("end_time", dim::time, constants::day);
-  if (node.has("convergence")) node.fail("convergence", "given, but end_time is not 'converged'");
+  if (node.has("convergence")) node.fail("convergence",
+                                        "given, but end_time is not 'converged'; remove the section (on the command "
+                                        "line: --unset flyby.convergence)");
 }
 
 }  // namespace

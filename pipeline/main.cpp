@@ -78,8 +78,8 @@ void print_outcomes(const Plan& plan, const std::vector<StageOutcome>& outcomes)
 }
 
 int run_scene(const std::string& scene, const std::string& out, const std::vector<std::string>& overrides,
-              const RunOptions& options, bool report) {
-  Plan plan = load_plan(scene, out, overrides);
+              const std::vector<std::string>& removals, const RunOptions& options, bool report) {
+  Plan plan = load_plan(scene, out, overrides, removals);
   auto outcomes = run_plan(plan, options);
   print_outcomes(plan, outcomes);
   if (report && !options.dry_run) {
@@ -116,7 +116,10 @@ int main(int argc, char** argv) {
 
   std::string scene, out, only, from, artifact, sweep_file, report_dir;
   bool force = false, dry_run = false, no_report = false, no_plots = false;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, removals;
+  const std::string unset_help =
+      "Remove a scene key or section before the --set values apply, e.g. --unset flyby.convergence "
+      "with --set \"flyby.end_time=12 h\" (repeatable)";
 
   auto* run = app.add_subcommand("run", "Run the stages a scene names (reusing up-to-date artifacts)");
   run->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
@@ -127,12 +130,14 @@ int main(int argc, char** argv) {
   run->add_flag("--dry-run", dry_run, "Say what would run, run nothing");
   run->add_flag("--no-report", no_report, "Skip the Markdown report and plots at the end");
   run->add_option("--set", overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
+  run->add_option("--unset", removals, unset_help);
 
   auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
   validate->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
   bool print_resolved = false;
   validate->add_flag("--resolved", print_resolved, "Print the resolved scene (SI, defaults filled in)");
   validate->add_option("--set", overrides, "Override a scene value (repeatable)");
+  validate->add_option("--unset", removals, unset_help);
 
   auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
   info->add_option("artifact", artifact, "Artifact file")->required()->check(CLI::ExistingFile);
@@ -152,6 +157,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   fragments->add_option("-o,--out", fragments_out, "Output file (default: <state name>_fragments.h5 here)");
   fragments->add_option("--set", overrides, "Override a scene value (repeatable)");
+  fragments->add_option("--unset", removals, unset_help);
 
   auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
 
@@ -187,11 +193,12 @@ int main(int argc, char** argv) {
     options.dry_run = dry_run;
 
     if (*run) {
-      code = run_scene(scene, out, overrides, options, !no_report);
+      code = run_scene(scene, out, overrides, removals, options, !no_report);
     } else if (*validate && is_sweep_file(scene)) {
       // Every point of the grid, loaded and checked; the scenes go to a scratch folder
       // (validate writes nothing where a sweep run would).
-      if (!overrides.empty()) throw UsageError("--set applies to a scene, not to a sweep file");
+      if (!overrides.empty() || !removals.empty())
+        throw UsageError("--set and --unset apply to a scene, not to a sweep file");
       char scratch[] = "/tmp/tidalfrag_validate.XXXXXX";
       if (!::mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch folder in /tmp");
       struct Remove {
@@ -205,7 +212,7 @@ int main(int argc, char** argv) {
       for (const auto& point : points) load_sweep_point(point);
       std::cout << scene << ": ok — sweep of " << points.size() << " scenes, each loads and validates\n";
     } else if (*validate) {
-      Plan plan = load_plan(scene, "", overrides);
+      Plan plan = load_plan(scene, "", overrides, removals);
       // Stages whose inputs already exist (inputs: {...}) are checked against them now.
       const int checked = check_stages_on_existing_inputs(plan);
       if (checked > 0) log::info(std::to_string(checked) + " stage(s) checked against their existing input artifacts");
@@ -218,7 +225,7 @@ int main(int argc, char** argv) {
       if (info_json) std::cout << artifact_json(artifact, true).dump() << "\n";
       else std::cout << describe_artifact(artifact);
     } else if (*fragments) {
-      const Plan plan = load_plan(scene, "", overrides);
+      const Plan plan = load_plan(scene, "", overrides, removals);
       const std::filesystem::path target =
           fragments_out.empty() ? std::filesystem::path(std::filesystem::path(state_file).stem().string() + "_fragments.h5")
                                 : std::filesystem::path(fragments_out);

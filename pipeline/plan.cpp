@@ -34,15 +34,17 @@ const std::vector<std::string>& result_neutral_keys() {
 }
 
 Plan load_plan(const std::string& scene_file, const std::string& output_override,
-               const std::vector<std::string>& overrides) {
-  return load_plan(scene_file, output_override, make_available_stages(), overrides);
+               const std::vector<std::string>& overrides, const std::vector<std::string>& removals) {
+  return load_plan(scene_file, output_override, make_available_stages(), overrides, removals);
 }
 
 Plan load_plan(const std::string& scene_file, const std::string& output_override,
-               std::vector<std::unique_ptr<Stage>> available, const std::vector<std::string>& overrides) {
+               std::vector<std::unique_ptr<Stage>> available, const std::vector<std::string>& overrides,
+               const std::vector<std::string>& removals) {
   Plan plan;
   plan.scene_file = scene_file;
   ConfigNode root = ConfigNode::load_file(scene_file);
+  for (const auto& key : removals) root.remove_key(key);
   for (const auto& entry : overrides) {
     auto eq = entry.find('=');
     if (eq == std::string::npos || eq == 0)

@@ -38,13 +38,14 @@ struct Plan {
 
 // Loads and validates a scene (every stage whose section is present is configured,
 // unknown keys anywhere are errors). `output_override` replaces output_dir.
-// `overrides` are "dotted.key=value" pairs applied on top of the file (--set).
+// `removals` are dotted keys taken out of the file (--unset), then `overrides`,
+// "dotted.key=value" pairs, are applied on top of it (--set).
 Plan load_plan(const std::string& scene_file, const std::string& output_override = "",
-               const std::vector<std::string>& overrides = {});
+               const std::vector<std::string>& overrides = {}, const std::vector<std::string>& removals = {});
 // The same with an explicit set of stages (tests use stand-in stages).
 Plan load_plan(const std::string& scene_file, const std::string& output_override,
                std::vector<std::unique_ptr<Stage>> available,
-               const std::vector<std::string>& overrides = {});
+               const std::vector<std::string>& overrides = {}, const std::vector<std::string>& removals = {});
 
 // Dotted keys ("section.key") left out of a stage's config hash because they cannot
 // change its results (how often progress is printed, when checkpoints are written).

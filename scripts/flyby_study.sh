@@ -82,6 +82,8 @@ run_one() {
   local out=$ROOT/n${N}_$name
   if [ -f "$out/dem.h5" ]; then echo "study: $name already in $out (delete it to rerun)"; return; fi
   local sets=("${common[@]}")
+  # A fixed END_TIME replaces a scene's `end_time: converged` and its convergence section.
+  if grep -q '^ *convergence:' "$scene"; then sets+=(--unset flyby.convergence); fi
   case "$extra" in inputs.aggregate=*) ;; *) sets+=(--set "inputs.aggregate=$AGG/aggregate.h5") ;; esac
   for kv in $extra; do sets+=(--set "$kv"); done
   if "$BIN" -q run "$scene" --out "$out" "${sets[@]}" > "$out.log" 2>&1; then

@@ -23,6 +23,9 @@
 //     --deform F         failure threshold on I_max growth (default 0.01)
 //     --max F            give up above this spin / w_orb (default 3)
 //     --overlap F --speed V --steps-per-contact N   contact set-up (defaults 0.05, 0.05 m/s, 15)
+//     --gravity-interval K  self-gravity refreshed every K steps (default 2)
+//     --tree-above N     Barnes-Hut tree (theta 0.5) above N spheres, direct sums below
+//                        (default 3000)
 //     --threads N
 // Prints one line per increment and a summary line starting with "RESULT".
 #include <Eigen/Dense>
@@ -116,14 +119,15 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s AGGREGATE.h5 PRESET [--cohesion PA] [--phi DEG] [--start F] "
                          "[--increment F] [--interval T_FF] [--deform F] [--max F] [--overlap F] "
-                         "[--speed V] [--steps-per-contact N] [--threads N]\n", argv[0]);
+                         "[--speed V] [--steps-per-contact N] [--gravity-interval K] [--tree-above N] [--threads N]\n", argv[0]);
     return 2;
   }
   const std::string path = argv[1], preset = argv[2];
   std::map<std::string, double> opt = {{"--cohesion", 0.0}, {"--phi", -1.0},     {"--start", 0.5},
                                        {"--increment", 0.02}, {"--interval", 0.25}, {"--deform", 0.01},
                                        {"--max", 3.0},        {"--overlap", 0.05},  {"--speed", 0.05},
-                                       {"--steps-per-contact", 15.0}, {"--threads", 1.0}};
+                                       {"--steps-per-contact", 15.0}, {"--threads", 1.0},
+                                       {"--gravity-interval", 2.0}, {"--tree-above", 3000.0}};
   for (int a = 3; a + 1 < argc; a += 2) {
     if (!opt.count(argv[a])) {
       std::fprintf(stderr, "unknown option %s\n", argv[a]);
@@ -147,8 +151,8 @@ int main(int argc, char** argv) {
   SimulationOptions o;
   o.effects = {"self_gravity", "friction", "rolling", "twisting"};
   if (m.cohesion > 0) o.effects.push_back("cohesion");
-  o.gravity = agg.particles.size() <= 3000 ? "direct" : "tree";
-  o.gravity_interval = 2;
+  o.gravity = static_cast<double>(agg.particles.size()) <= opt["--tree-above"] ? "direct" : "tree";
+  o.gravity_interval = static_cast<int>(opt["--gravity-interval"]);
   o.steps_per_contact = opt["--steps-per-contact"];
   o.threads = static_cast<int>(opt["--threads"]);
 

@@ -250,3 +250,25 @@ TEST(Config, CommandLineOverrides) {
   EXPECT_EQ(root.child("flyby").child("material").string("preset"), "phi27");
   EXPECT_THROW(root.apply_override("a..b", "1"), ConfigError);
 }
+
+TEST(Config, UnsetRemovesAKeyOrSectionAndNamesAMissingOne) {
+  ConfigNode root = ConfigNode::load_string(
+      "flyby:\n  end_time: converged\n  convergence: {window: 4 h}\n  material: {preset: phi35}\n", "s.yaml");
+  root.remove_key("flyby.convergence");
+  root.remove_key("flyby.material.preset");
+  ConfigNode flyby = root.child("flyby");
+  EXPECT_FALSE(flyby.has("convergence"));
+  EXPECT_TRUE(flyby.has("material"));
+  EXPECT_FALSE(flyby.child("material").has("preset"));
+  EXPECT_EQ(flyby.string("end_time"), "converged");  // its neighbours stay
+  try {
+    root.remove_key("flyby.convergence");
+    FAIL() << "removing an absent key must fail";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("--unset flyby.convergence"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("no such key"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(root.remove_key("nowhere.at.all"), ConfigError);
+  EXPECT_THROW(root.remove_key("flyby..x"), ConfigError);
+}

@@ -28,6 +28,18 @@ expect_exit_2() {  # expect_exit_2 NAME PATTERN... -- COMMAND...
 expect_exit_2 "--set value" "error: --set aggregate.count=abc: key 'aggregate.count': expected an integer" -- \
   "$tf" validate "$src/configs/quickstart.yaml" --set aggregate.count=abc
 
+# A Figure scene ends on convergence; a fixed end time from the command line needs its
+# convergence section taken out, and the message says how.
+expect_exit_2 "fixed end time over a convergence section" "key 'flyby.convergence'" "--unset flyby.convergence" -- \
+  "$tf" validate "$src/configs/fig1_dp3.5e8.yaml" --set "flyby.end_time=12 h"
+resolved=$("$tf" validate "$src/configs/fig1_dp3.5e8.yaml" --resolved --unset flyby.convergence --set "flyby.end_time=12 h") ||
+  fail "--unset flyby.convergence with a fixed end time: exit $?"
+grep -q "end_time: 43200" <<< "$resolved" || fail "--unset: the end time is not 12 h: $resolved"
+! grep -q "convergence" <<< "$resolved" || fail "--unset: a convergence section is left: $resolved"
+echo "ok: --unset flyby.convergence with --set flyby.end_time"
+expect_exit_2 "--unset of a key the scene lacks" "--unset flyby.no_such_key" "no such key" -- \
+  "$tf" validate "$src/configs/fig1_dp3.5e8.yaml" --unset flyby.no_such_key
+
 sed 's/time_limit: 20/time_limit: -5/' "$src/configs/quickstart.yaml" > bad_value.yaml
 line=$(grep -n "time_limit: -5" bad_value.yaml | cut -d: -f1)
 expect_exit_2 "file value with caret" "bad_value.yaml:$line:15: key 'aggregate.time_limit'" "|   time_limit: -5" "|               ^" -- \
