@@ -25,18 +25,15 @@ std::string FragmentSignature::difference(const FragmentSignature& o, double ca_
   if (std::llabs(count - o.count) > count_tolerance) return "count";
   if (!same_mass(largest_mass, o.largest_mass, mass_tolerance)) return "largest_mass";
   if (escaping != o.escaping) return "escaping";
-  if (!same_as(o, ca_tolerance, mass_tolerance, count_tolerance)) return "median_c_over_a";
-  return "";
+  const bool nan_here = std::isnan(median_c_over_a), nan_there = std::isnan(o.median_c_over_a);
+  const bool same_ca = (nan_here || nan_there) ? (nan_here && nan_there)
+                                               : std::fabs(median_c_over_a - o.median_c_over_a) <= ca_tolerance;
+  return same_ca ? "" : "median_c_over_a";
 }
 
 bool FragmentSignature::same_as(const FragmentSignature& o, double ca_tolerance, double mass_tolerance,
                                 std::int64_t count_tolerance) const {
-  if (std::llabs(count - o.count) > count_tolerance || !same_mass(largest_mass, o.largest_mass, mass_tolerance) ||
-      escaping != o.escaping)
-    return false;
-  if (std::isnan(median_c_over_a) || std::isnan(o.median_c_over_a))
-    return std::isnan(median_c_over_a) && std::isnan(o.median_c_over_a);
-  return std::fabs(median_c_over_a - o.median_c_over_a) <= ca_tolerance;
+  return difference(o, ca_tolerance, mass_tolerance, count_tolerance).empty();
 }
 
 FragmentSignature fragment_signature(const FragmentCatalogue& cat, std::int64_t min_spheres, double minimum_mass) {
