@@ -103,6 +103,7 @@ ParticleArrays replicate(const ParticleArrays& pile, int copies) {
 }
 
 double g_skin_fraction = 0.5;  // --skin
+int g_timed_steps = 0;          // --steps (0: 4e6 / N, at most 2,000)
 
 SimulationOptions engine_options(int k, double theta, const std::string& gravity, int threads) {
   SimulationOptions o;
@@ -176,7 +177,8 @@ Throughput measure(const ParticleArrays& pile, const Mode& mode, int threads, do
   for (int s = 0; s < 2 * mode.k; ++s) sim.step();  // first neighbour list, tree, contact history
   const Diagnostics d0 = sim.quick_diagnostics();
   const std::size_t n = sim.particles().size();
-  const int steps = std::max(2 * mode.k, static_cast<int>(std::min<std::size_t>(2000, 4000000 / n)));
+  const int steps = g_timed_steps > 0 ? g_timed_steps
+                                      : std::max(2 * mode.k, static_cast<int>(std::min<std::size_t>(2000, 4000000 / n)));
   const double cpu0 = cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   for (int s = 0; s < steps; ++s) sim.step();
@@ -316,7 +318,7 @@ void accuracy(const ParticleArrays& pile, int threads) {
 void usage() {
   std::printf(
       "bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..]\n"
-      "          [--modes tree1,tree20,tree50,field] [--no-confined] [--skin F] [AGGREGATE.h5 ...]\n"
+      "          [--modes tree1,tree20,tree50,field] [--no-confined] [--skin F] [--steps S] [AGGREGATE.h5 ...]\n"
       "  DEM throughput (particle-steps/s, per-contact and per-particle cost, time per phase,\n"
       "  memory) on jammed piles of 2,000 and 20,000 spheres (prepared once, cached in DIR,\n"
       "  default out/bench) and on settled piles from the aggregate stage (default:\n"
@@ -324,7 +326,8 @@ void usage() {
       "  each setting costs. --large adds a jammed pile of 100,000 and five copies of the largest\n"
       "  settled pile; --no-settled skips the settled piles. --modes picks the jammed rows (treeK:\n"
       "  Barnes-Hut every K steps, field: contacts and a fixed field), --no-confined drops the\n"
-      "  confined rows, --skin sets the Verlet skin as a fraction of the smallest radius (0.5).\n");
+      "  confined rows, --skin sets the Verlet skin as a fraction of the smallest radius (0.5),\n"
+      "  --steps the timed steps per row (default 4e6 / N, at most 2,000).\n");
 }
 
 }  // namespace
@@ -367,6 +370,7 @@ int main(int argc, char** argv) {
     }
     else if (arg == "--no-confined") confined_rows = false;
     else if (arg == "--skin" && a + 1 < argc) g_skin_fraction = std::atof(argv[++a]);
+    else if (arg == "--steps" && a + 1 < argc) g_timed_steps = std::atoi(argv[++a]);
     else if (arg == "-h" || arg == "--help") { usage(); return 0; }
     else if (!arg.empty() && arg[0] == '-') { usage(); return 2; }
     else files.emplace_back(arg);
