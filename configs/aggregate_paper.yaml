@@ -15,4 +15,8 @@ aggregate:
   bulk_density: 2000 kg/m^3
   effects: [self_gravity, friction, rolling, twisting]
   material: {preset: phi35}
-  integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 5}
+  # Gravity every 10 contact steps in both settles (the collapse always uses at least
+  # 10): 8 min 13 s on 2 threads against 16 min 27 s with every 5 and K/|U| < 1e-10;
+  # the two piles have the same coordination (3.389 / 3.391) and largest overlap
+  # (0.973%), median displacement 0.4 mm (docs/performance.md, "Settled piles").
+  integration: {gravity_solver: tree, opening_angle: 0.5, gravity_interval: 10}

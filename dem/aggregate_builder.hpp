@@ -37,9 +37,13 @@ struct AggregateSpec {
   // Settling: drag time and time limit in units of the free-fall time
   // sqrt(3 pi / (32 G rho_p)); at rest when the kinetic energy is below
   // rest_tolerance |U| and the largest overlap has changed by < 1% over a check.
+  // 1e-8 |U| is an rms speed of ~1e-4 of the escape speed. It sits a decade above the
+  // settling's own noise floor: at N = 20,000 with gravity every 5 steps K/|U| hovers at
+  // 0.6-2.4e-9 for minutes (docs/performance.md, "Settled piles"), so a tolerance of
+  // 1e-10 was met only when two checks happened to fall below it.
   double drag_time = 0.25;
   double time_limit = 30.0;
-  double rest_tolerance = 1e-10;
+  double rest_tolerance = 1e-8;
   // The collapse (first settle, before the rescale to R_p) needs no rest to round-off:
   // the rescale changes every weight and the second settle brings the pile to
   // rest_tolerance. It ends at collapse_rest_tolerance, and refreshes gravity only

@@ -55,7 +55,7 @@ class AggregateStage : public Stage {
     spec_.packing_guess = a.quantity("packing_guess", none, 0.60, Range::open(0.3, 0.74));
     spec_.drag_time = a.quantity("drag_time", none, 0.25, Range::positive());
     spec_.time_limit = a.quantity("time_limit", none, 30.0, Range::positive());
-    spec_.rest_tolerance = a.quantity("rest_tolerance", none, 1e-10, Range::positive());
+    spec_.rest_tolerance = a.quantity("rest_tolerance", none, spec_.rest_tolerance, Range::positive());
     spec_.collapse_rest_tolerance =
         a.quantity("collapse_rest_tolerance", none, spec_.collapse_rest_tolerance, Range::positive());
     spec_.collapse_gravity_interval = static_cast<int>(
