@@ -299,31 +299,51 @@ void ContactEngine::resolve_pair_constants(const ParticleArrays& p) {
 
 ContactState ContactEngine::state(const std::vector<std::uint32_t>& ids, bool sorted) const {
   const std::size_t np = list_.pair_count();
-  std::vector<std::uint32_t> order(np);
-  for (std::size_t k = 0; k < np; ++k) order[k] = static_cast<std::uint32_t>(k);
-  const auto key = [&](std::uint32_t k) {
-    return (std::uint64_t{ids[list_.first[k]]} << 32) | ids[list_.second[k]];
-  };
   const ContactHistory& g = history_;
-  const auto at_rest = [&](std::uint32_t k) {
-    return g.sx[k] == 0.0 && g.sy[k] == 0.0 && g.sz[k] == 0.0 && g.rx[k] == 0.0 && g.ry[k] == 0.0 &&
-           g.rz[k] == 0.0 && g.twist[k] == 0.0;
+  const auto held = [&](std::size_t k) {
+    return !(g.sx[k] == 0.0 && g.sy[k] == 0.0 && g.sz[k] == 0.0 && g.rx[k] == 0.0 && g.ry[k] == 0.0 &&
+             g.rz[k] == 0.0 && g.twist[k] == 0.0);
   };
-  order.erase(std::remove_if(order.begin(), order.end(), at_rest), order.end());
-  if (sorted) std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
-  const std::size_t m = order.size();
+  // The pairs that hold a history, in list order, found in parallel: fixed chunks are
+  // counted, their counts summed in order, and each chunk fills its own range (this runs
+  // at every neighbour rebuild, over every listed pair).
+  constexpr std::size_t kChunks = 64;
+  std::vector<std::size_t> start(kChunks + 1, 0);
+  const auto chunk_begin = [&](std::size_t c) { return np * c / kChunks; };
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t c = 0; c < kChunks; ++c) {
+    std::size_t n = 0;
+    for (std::size_t k = chunk_begin(c); k < chunk_begin(c + 1); ++k) n += held(k);
+    start[c + 1] = n;
+  }
+  for (std::size_t c = 0; c < kChunks; ++c) start[c + 1] += start[c];
+  const std::size_t m = start[kChunks];
+  std::vector<std::uint32_t> order(m);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t c = 0; c < kChunks; ++c) {
+    std::size_t q = start[c];
+    for (std::size_t k = chunk_begin(c); k < chunk_begin(c + 1); ++k)
+      if (held(k)) order[q++] = static_cast<std::uint32_t>(k);
+  }
+  if (sorted) {
+    const auto key = [&](std::uint32_t k) {
+      return (std::uint64_t{ids[list_.first[k]]} << 32) | ids[list_.second[k]];
+    };
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  }
   ContactState out;
   out.first.resize(m);
   out.second.resize(m);
   out.history.resize(m);
   ContactHistory& h = out.history;
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (std::size_t q = 0; q < m; ++q) {
     const std::uint32_t k = order[q];
     out.first[q] = ids[list_.first[k]];
     out.second[q] = ids[list_.second[k]];
-    h.sx[q] = history_.sx[k]; h.sy[q] = history_.sy[k]; h.sz[q] = history_.sz[k];
-    h.rx[q] = history_.rx[k]; h.ry[q] = history_.ry[k]; h.rz[q] = history_.rz[k];
-    h.twist[q] = history_.twist[k];
+    h.sx[q] = g.sx[k]; h.sy[q] = g.sy[k]; h.sz[q] = g.sz[k];
+    h.rx[q] = g.rx[k]; h.ry[q] = g.ry[k]; h.rz[q] = g.rz[k];
+    h.twist[q] = g.twist[k];
   }
   return out;
 }
