@@ -21,7 +21,9 @@ flyby:
   # material.max_overlap_fraction: 0.01 for its contact law) stayed inside the noise
   # floor at N = 300 (docs/scene_flyby.md) at 5x fewer steps; gravity every 50 steps (a
   # 50-step-old field is off by 2.9e-4 RMS, less than the tree's own 3.8e-4 at theta
-  # 0.5, docs/performance.md); the Verlet skin changes speed only, never a result.
+  # 0.5, docs/performance.md); the default step, 30 steps per contact (at N = 2,000, 15
+  # sat at the edge of the two-pile noise floor, 10 outside it, and the paper's 0.01 s,
+  # 4x the steps, changed no conclusion); the Verlet skin changes speed only, never a result.
   end_time: converged   # start: default, where the tide is 1% of the surface gravity
   # The table compared is the paper's (fragments of >= 1e6 kg; the largest one's mass
   # to 1%, the count to one fragment): at N = 20,000 single spheres keep landing on
