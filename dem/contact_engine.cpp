@@ -143,7 +143,8 @@ void batch_forces(const ContactEngine::Model& c, Batch& b, std::size_t count, do
 
 template <bool Friction, bool Rolling, bool Twisting, bool Cohesion>
 double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConstants& pc,
-                   const ParticleArrays& p, const NeighbourList& list, ContactHistory& h, double dt,
+                   const ParticleArrays& p, const NeighbourList& list, ContactHistory& h,
+                   std::uint8_t* touched, double dt,
                    const ContactEngine::Predictor& pr, double* buffer, std::size_t begin, std::size_t end) {
   double max_fraction = 0.0;
   Batch b;
@@ -157,6 +158,9 @@ double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConst
       const double ri = p.radius[i], rj = p.radius[j];
       const double s = ri + rj;
       if (d2 >= s * s) {
+        // A pair apart now and at the last step has a zero entry and history already.
+        if (!touched[k]) continue;
+        touched[k] = 0;
         double* out = buffer + 9 * k;
         for (int q = 0; q < 9; ++q) out[q] = 0.0;
         if constexpr (Friction) h.sx[k] = h.sy[k] = h.sz[k] = 0.0;
@@ -164,6 +168,7 @@ double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConst
         if constexpr (Twisting) h.twist[k] = 0.0;
         continue;
       }
+      touched[k] = 1;
       const std::size_t q = count++;
       b.pair[q] = static_cast<std::uint32_t>(k);
       b.ex[q] = ex; b.ey[q] = ey; b.ez[q] = ez;
@@ -261,6 +266,7 @@ void ContactEngine::rebuild(const ParticleArrays& p, const std::vector<std::uint
   const std::size_t np = list_.pair_count();
   history_.resize(np);
   buffer_.assign(9 * np, 0.0);
+  touched_.assign(np, 1);  // restore_history may fill any pair's history
   resolve_pair_constants(p);
   ++rebuilds_;
 }
@@ -391,7 +397,7 @@ double ContactEngine::compute(const ParticleArrays& p, double dt, double* ax, do
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t begin = np * t / nt, end = np * (t + 1) / nt;
-    max_fraction = kernel_(model_, pair_constants_, p, list_, history_, dt, pr, buf, begin, end);
+    max_fraction = kernel_(model_, pair_constants_, p, list_, history_, touched_.data(), dt, pr, buf, begin, end);
 #pragma omp barrier
     // Gather in the fixed CSR order: the sums do not depend on the schedule.
 #pragma omp for schedule(static)

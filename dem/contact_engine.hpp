@@ -112,8 +112,8 @@ class ContactEngine {
  private:
   void resolve_pair_constants(const ParticleArrays& p);
   using Kernel = double (*)(const Model&, const PairConstants&, const ParticleArrays&, const NeighbourList&,
-                          ContactHistory&, double dt, const Predictor&, double* buffer,
-                          std::size_t begin, std::size_t end);
+                          ContactHistory&, std::uint8_t* touched, double dt, const Predictor&,
+                          double* buffer, std::size_t begin, std::size_t end);
   Model model_{};
   PairConstants pair_constants_;
   ContactComponents components_;
@@ -123,6 +123,9 @@ class ContactEngine {
   NeighbourList list_;
   ContactHistory history_;
   std::vector<double> buffer_;  // 9 per pair: force on first, torque on first, torque on second
+  // Per pair: 1 when it touched at the last step (its buffer entry and history may be
+  // non-zero), 0 when both are known zero; a pair that stays apart then costs no stores.
+  std::vector<std::uint8_t> touched_;
   std::uint64_t rebuilds_ = 0;
 };
 
