@@ -91,7 +91,7 @@ SnapshotSeries::SnapshotSeries(fs::path output_dir, std::vector<double> times, s
 }
 
 void SnapshotSeries::take_due(double t, const ParticleArrays& p, double link_fraction) {
-  while (next_ < times_.size() && t >= times_[next_]) {
+  while (due(t)) {
     const std::string file = snapshot_name(next_);
     write_snapshot(output_dir_ / file, p, touching_groups(p, link_fraction), t);
     entries_.push_back({t, file});

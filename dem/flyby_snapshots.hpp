@@ -18,6 +18,9 @@ class SnapshotSeries {
   // and after a resume the files they left are listed again at the times they hold.
   SnapshotSeries(std::filesystem::path output_dir, std::vector<double> times, std::size_t count, double now,
                  bool resumed);
+  // True when a snapshot is due at time t (the caller then fetches the particles, which
+  // costs a copy into caller order: not something to do every step).
+  bool due(double t) const { return next_ < times_.size() && t >= times_[next_]; }
   // Writes every snapshot due at time t (touching groups at `link_fraction`) and the sidecar.
   void take_due(double t, const ParticleArrays& p, double link_fraction);
   // Lists the final state (dem.h5, committed after this) last, when the run has snapshots.

@@ -406,7 +406,9 @@ class FlybyEvents {
       record_diagnostics(sim_, orbit_, cfg_.fragments.link_fraction, rec_);
       while (rec_.next_diagnostic <= t) rec_.next_diagnostic += diagnostic_interval_;
     }
-    snapshots_.take_due(t, sim_.particles(), cfg_.fragments.link_fraction);
+    // Simulation::particles() copies the slots into caller order; per step that was 6% of
+    // an N = 20,000 flyby, so it is fetched only when a snapshot is due.
+    if (snapshots_.due(t)) snapshots_.take_due(t, sim_.particles(), cfg_.fragments.link_fraction);
   }
 
  private:

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/constants.hpp"
+#include "dem/flyby_snapshots.hpp"
 #include "dem/tidal_field.hpp"
 #include "flyby_test_support.hpp"
 
@@ -179,6 +180,23 @@ TEST(FlybyStage, InterruptedRunResumesFromItsCheckpoint) {
   for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, std::abs(pa[i] - pb[i]));
   std::cout << "largest position difference resumed vs whole: " << worst << " m\n";
   EXPECT_LT(worst, 1e-3 * 100.0);  // measured 0.025 m (engine restart detail)
+}
+
+// The step loop asks due() before it fetches the particles (a copy into caller order):
+// due() must be true exactly when take_due would write, and false for times already past.
+TEST(SnapshotSeries, DueOnlyOnceItsNextTimeIsReached) {
+  const fs::path dir = fresh_dir("snapshot_due");
+  const dem::SnapshotSeries before(dir, {0.0, 10.0}, 2, -5.0, false);
+  EXPECT_FALSE(before.due(-1.0));
+  EXPECT_TRUE(before.due(0.0));
+  EXPECT_TRUE(before.due(20.0));
+  const dem::SnapshotSeries after_first(dir, {0.0, 10.0}, 2, 5.0, false);  // 0 is past
+  EXPECT_FALSE(after_first.due(6.0));
+  EXPECT_TRUE(after_first.due(10.0));
+  const dem::SnapshotSeries all_past(dir, {0.0, 10.0}, 2, 15.0, false);
+  EXPECT_FALSE(all_past.due(1e9));
+  const dem::SnapshotSeries none(dir, {}, 0, -5.0, false);
+  EXPECT_FALSE(none.due(0.0));
 }
 
 }  // namespace
