@@ -22,6 +22,7 @@ add_library(tidalfrag_dem
   ${TIDALFRAG_FLYBY_SOURCES}
 )
 target_link_libraries(tidalfrag_dem PUBLIC tidalfrag_core tidalfrag_gravity GSL::gsl OpenMP::OpenMP_CXX)
-# The contact batches vectorise only when the compiler may evaluate both sides of a
-# select (sqrt, division): neither option changes a result, only errno and FP flags.
-set_source_files_properties(contact_engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The contact batches and the tide's per-particle loop vectorise only when the compiler
+# may evaluate both sides of a select and call sqrt without errno: neither option
+# changes a result, only errno and FP flags.
+set_source_files_properties(contact_engine.cpp tidal_field.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -583,7 +583,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const std::string run_key = checkpoint_key(cfg, agg, body_mass);
   const fs::path checkpoint = checkpoint_file(context.output_dir);
   std::vector<std::shared_ptr<const ExternalField>> fields;
-  if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit));
+  if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit, options.threads));
   FlybyStart begun = start_or_resume(cfg, agg, options, fields, checkpoint, run_key, start);
   Simulation& sim = *begun.sim;
   RunRecord& rec = begun.rec;

@@ -1,6 +1,10 @@
 #include "dem/tidal_field.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -56,25 +60,51 @@ double tidal_onset_distance(double star_mass, double body_mass, double body_radi
                    (fraction * body_mass));
 }
 
-StellarTide::StellarTide(double star_mass, KeplerOrbit reference_orbit)
-    : gm_(constants::G * star_mass), orbit_(reference_orbit) {
+StellarTide::StellarTide(double star_mass, KeplerOrbit reference_orbit, int threads)
+    : gm_(constants::G * star_mass), orbit_(reference_orbit), threads_(std::max(1, threads)) {
   if (!(star_mass > 0.0))
     throw std::invalid_argument("StellarTide: star mass must be > 0 kg, got " +
                                 readable_number(star_mass));
 }
 
+namespace {
+
+// differential_point_mass_acceleration for particles [begin, end), written out on
+// scalars so the loop vectorises.
+void add_tide_range(double gm, double Rx, double Ry, double Rz, double inv_R2, const double* __restrict x,
+                    const double* __restrict y, const double* __restrict z, double* __restrict ax,
+                    double* __restrict ay, double* __restrict az, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    const double ox = x[i], oy = y[i], oz = z[i];
+    const double q = (ox * (2.0 * Rx + ox) + oy * (2.0 * Ry + oy) + oz * (2.0 * Rz + oz)) * inv_R2;
+    const double rx = Rx + ox, ry = Ry + oy, rz = Rz + oz;
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double s = std::sqrt(1.0 + q);
+    const double f = q * (3.0 + q * (3.0 + q)) / (1.0 + (1.0 + q) * s);  // encke_f(q)
+    const double c = -gm / (r2 * std::sqrt(r2));
+    ax[i] += c * (ox - f * Rx);
+    ay[i] += c * (oy - f * Ry);
+    az[i] += c * (oz - f * Rz);
+  }
+}
+
+}  // namespace
+
 void StellarTide::add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* /*ids*/,
                                     double* ax, double* ay, double* az) const {
+  // Vectorised and on the engine's threads: serial, its two square roots and divisions
+  // per particle were 4.5% of the samples of an N = 20,000 flyby, on one thread while
+  // the other waited. Particles are independent, so the thread count changes no bit.
   const Eigen::Vector3d R = orbit_.state_at(t).position;
+  const double inv_R2 = 1.0 / R.squaredNorm();
   const std::size_t n = p.size();
-  // Serial on purpose: ~20 ns per particle is far below the contact cost, and an
-  // OpenMP region here would spin against the engine's own threads.
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d a =
-        differential_point_mass_acceleration(gm_, R, Eigen::Vector3d(p.x[i], p.y[i], p.z[i]));
-    ax[i] += a.x();
-    ay[i] += a.y();
-    az[i] += a.z();
+  const int threads = n > 4096 ? threads_ : 1;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const auto t_id = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    add_tide_range(gm_, R.x(), R.y(), R.z(), inv_R2, p.x.data(), p.y.data(), p.z.data(), ax, ay, az,
+                   n * t_id / nt, n * (t_id + 1) / nt);
   }
 }
 

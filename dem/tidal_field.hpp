@@ -55,7 +55,8 @@ double tidal_onset_distance(double star_mass, double body_mass, double body_radi
 // seconds since periastron of the reference orbit.
 class StellarTide : public ExternalField {
  public:
-  StellarTide(double star_mass, KeplerOrbit reference_orbit);
+  // `threads`: OpenMP threads for the per-particle loop (the engine's own count).
+  StellarTide(double star_mass, KeplerOrbit reference_orbit, int threads = 1);
 
   void add_accelerations(double t, const ParticleArrays& p, const std::uint32_t* ids, double* ax,
                          double* ay, double* az) const override;
@@ -69,6 +70,7 @@ class StellarTide : public ExternalField {
  private:
   double gm_;
   KeplerOrbit orbit_;
+  int threads_;
 };
 
 // Effect `planet`: a Jupiter-like planet on a circular orbit of radius a_J, used only

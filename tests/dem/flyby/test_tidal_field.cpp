@@ -2,8 +2,12 @@
 // differences, and the start criterion of the flyby.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iostream>
 #include <random>
+#include <vector>
 
 #include "core/constants.hpp"
 #include "dem/tidal_field.hpp"
@@ -155,6 +159,40 @@ TEST(StellarTide, FieldAddsToAccelerationsAtReferencePosition) {
               1e6 * (differential_point_mass_potential(kStarGM, R, Vec(100, 0, 0)) +
                      differential_point_mass_potential(kStarGM, R, Vec(0, -50, 20))),
               1e-12);
+}
+
+// The per-particle loop runs on the engine's threads and is written out for the
+// vectoriser: every particle of a 20,000-sphere cloud gets the closed form's value, and
+// one and two threads give the same bits.
+TEST(StellarTide, ThreadedLoopMatchesTheClosedFormBitForBitAcrossThreads) {
+  const double Ms = 0.5 * tidalfrag::constants::M_sun;
+  const auto orbit = tidalfrag::dem::make_reference_orbit(Ms, 8.4e9, 3.5e8, 1.0 - 1e-6);
+  tidalfrag::dem::ParticleArrays p;
+  std::uint64_t state = 12345;
+  const auto uniform = [&] {  // in [-1, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 4503599627370496.0 - 1.0;
+  };
+  for (int i = 0; i < 20000; ++i) p.add_sphere(2e4 * uniform(), 300 * uniform(), 300 * uniform(), 3.0, 1e5);
+  const double t = -1800.0;
+  const auto field = [&](int threads) {
+    tidalfrag::dem::StellarTide tide(Ms, orbit, threads);
+    std::vector<double> a(3 * p.size(), 0.0);
+    tide.add_accelerations(t, p, nullptr, a.data(), a.data() + p.size(), a.data() + 2 * p.size());
+    return a;
+  };
+  const std::vector<double> one = field(1), two = field(2);
+  EXPECT_EQ(one, two);
+  const Vec R = orbit.state_at(t).position;
+  const std::size_t n = p.size();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec a = differential_point_mass_acceleration(kStarGM, R, Vec(p.x[i], p.y[i], p.z[i]));
+    const Vec b(one[i], one[n + i], one[2 * n + i]);
+    worst = std::max(worst, (a - b).norm() / a.norm());
+  }
+  std::cout << "largest relative difference from the closed form: " << worst << "\n";
+  EXPECT_LT(worst, 1e-14);
 }
 
 TEST(StellarTide, OnsetDistanceIsOnePercentOfSurfaceGravity) {
