@@ -9,6 +9,7 @@ add_library(tidalfrag_dem
   particles.cpp
   material.cpp
   neighbour_list.cpp
+  block_displacement_check.cpp
   spatial_order.cpp
   contact_engine.cpp
   simulation.cpp

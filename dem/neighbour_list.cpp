@@ -45,6 +45,9 @@ void NeighbourList::build(const ParticleArrays& p, double skin, int threads, con
     r_max = std::max(r_max, p.radius[i]);
   }
   const double h = 2.0 * r_max + skin;
+  // Blocks of two cells: condition (b) of the block test then allows 2 r_max + 2 skin
+  // of relative drift between far blocks, and rotation within a block stays small.
+  blocks_.reset(x0_, y0_, z0_, 2.0 * h, skin, r_max, threads);
   for (int a = 0; a < 3; ++a) {
     if ((hi[a] - lo[a]) / h > static_cast<double>(kMaxCell))
       throw std::runtime_error("NeighbourList: particles spread over " +
@@ -161,15 +164,7 @@ void NeighbourList::build(const ParticleArrays& p, double skin, int threads, con
 
 bool NeighbourList::needs_rebuild(const ParticleArrays& p, int threads) const {
   if (!built_ || x0_.size() != p.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  const std::size_t n = p.size();
-  int moved = 0;
-#pragma omp parallel for num_threads(std::max(1, threads)) reduction(| : moved) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ex = p.x[i] - x0_[i], ey = p.y[i] - y0_[i], ez = p.z[i] - z0_[i];
-    if (ex * ex + ey * ey + ez * ez > limit2) moved = 1;
-  }
-  return moved != 0;
+  return !blocks_.valid(p, x0_, y0_, z0_, threads);
 }
 
 }  // namespace tidalfrag::dem

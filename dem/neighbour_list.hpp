@@ -1,9 +1,11 @@
 #pragma once
 // Verlet pair list built from a hashed cell list (O(N)). Cells are sized by the
 // largest contact-plus-skin distance 2 r_max + skin, so any radius ratio (1:3 or
-// wider) finds every pair; the list holds every pair within r_i + r_j + skin and is
-// rebuilt when some particle has moved more than skin/2 since the last build, so no
-// contact can start between rebuilds.
+// wider) finds every pair; the list holds every pair within r_i + r_j + skin. It stays
+// valid while no particle has moved more than skin/2 since the last build, or, past
+// that, while the particles' motion relative to their neighbourhood is small enough
+// (dem/block_displacement_check.hpp: a fragment drifting with the debris string keeps
+// its list), so no contact can start between rebuilds.
 //
 // Indices are the engine's slots (dem/spatial_order.hpp); `ids` names the particle in
 // each slot. A pair is oriented by ids (first = the lower id) and each particle's
@@ -12,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/block_displacement_check.hpp"
 #include "dem/particles.hpp"
 
 namespace tidalfrag::dem {
@@ -21,8 +24,12 @@ class NeighbourList {
   // Builds the list; the pairs come out in slot order (by the lower slot, then the
   // higher), whatever the thread count. ids == nullptr: slot k holds particle k.
   void build(const ParticleArrays& p, double skin, int threads, const std::uint32_t* ids = nullptr);
-  // True when a particle has moved more than skin/2 since the last build (or none yet).
+  // True when a contact could start between particles the list does not hold: some
+  // particle has moved more than skin/2 since the last build and the block test
+  // (dem/block_displacement_check.hpp) cannot rule it out; or there is no list yet.
   bool needs_rebuild(const ParticleArrays& p, int threads) const;
+  // Blocks of the relative-displacement test (for diagnostics and tests).
+  std::size_t displacement_blocks() const { return blocks_.block_count(); }
 
   std::size_t pair_count() const { return first.size(); }
   double skin() const { return skin_; }
@@ -38,6 +45,7 @@ class NeighbourList {
   double skin_ = 0.0;
   bool built_ = false;
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
+  BlockDisplacementCheck blocks_;
 };
 
 }  // namespace tidalfrag::dem

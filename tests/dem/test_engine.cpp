@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <random>
 #include <set>
 
@@ -49,6 +50,153 @@ TEST(NeighbourList, FindsEveryPairForARadiusRatioOfTen) {
     }
   EXPECT_EQ(found.size(), expected);
   EXPECT_GT(expected, 500u);
+}
+
+namespace {
+// Two clumps of spheres 40 m apart (radius 6 m, radii 0.5-1.5 m).
+ParticleArrays two_clumps(unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ParticleArrays p;
+  for (double cx : {-20.0, 20.0})
+    for (int placed = 0; placed < 400;) {
+      const double x = cx + 6 * u(gen), y = 6 * u(gen), z = 6 * u(gen);
+      if ((x - cx) * (x - cx) + y * y + z * z > 36.0) continue;
+      p.add_sphere(x, y, z, 1.0 + 0.5 * u(gen), 1.0);
+      ++placed;
+    }
+  return p;
+}
+
+std::size_t unlisted_touching_pairs(const ParticleArrays& p, const NeighbourList& list) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+  for (std::size_t k = 0; k < list.pair_count(); ++k)
+    listed.emplace(std::min(list.first[k], list.second[k]), std::max(list.first[k], list.second[k]));
+  std::size_t missing = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double s = p.radius[i] + p.radius[j];
+      const double d2 = std::pow(p.x[i] - p.x[j], 2) + std::pow(p.y[i] - p.y[j], 2) + std::pow(p.z[i] - p.z[j], 2);
+      if (d2 < s * s && !listed.count({i, j})) ++missing;
+    }
+  return missing;
+}
+}  // namespace
+
+// The list stays valid under motion that keeps neighbours together (dem/
+// block_displacement_check.hpp), however far it carries them, and asks for a rebuild
+// whenever a contact could start between spheres it does not hold.
+TEST(NeighbourList, KeepsItsPairsUnderCoherentMotionAndNeverMissesAContact) {
+  const double skin = 0.2;
+  const ParticleArrays p0 = two_clumps(5);
+  NeighbourList list;
+  list.build(p0, skin, 2);
+  const auto moved = [&](auto&& f) {
+    ParticleArrays q = p0;
+    for (std::size_t i = 0; i < q.size(); ++i) f(q, i);
+    return q;
+  };
+  // Everything carried 30 skins: no rebuild (the classic skin/2 test would rebuild).
+  EXPECT_FALSE(list.needs_rebuild(moved([](ParticleArrays& q, std::size_t i) { q.x[i] += 6.0; q.y[i] -= 2.0; }), 2));
+  // The clumps drifting apart by 0.5 m each (far blocks may drift apart by up to
+  // (L - 2 r_max) / 2 = 1.7 m here, L = 2 (2 r_max + skin)).
+  EXPECT_FALSE(list.needs_rebuild(moved([](ParticleArrays& q, std::size_t i) { q.x[i] += q.x[i] > 0 ? 0.5 : -0.5; }), 2));
+  // Drifting together by 3 m each: still 24 m apart, but far blocks moved towards each
+  // other by more than that bound allows, so it asks.
+  EXPECT_TRUE(list.needs_rebuild(moved([](ParticleArrays& q, std::size_t i) { q.x[i] += q.x[i] > 0 ? -3.0 : 3.0; }), 2));
+  // One sphere moved by 0.6 skin relative to everything else.
+  EXPECT_TRUE(list.needs_rebuild(moved([&](ParticleArrays& q, std::size_t i) { if (i == 123) q.y[i] += 0.6 * skin; }), 2));
+  // A slow rigid rotation of one clump about its centre: 1e-3 rad moves its rim by 6 mm.
+  EXPECT_FALSE(list.needs_rebuild(moved([](ParticleArrays& q, std::size_t i) {
+    if (q.x[i] > 0) {
+      const double dx = q.x[i] - 20.0, dy = q.y[i];
+      q.x[i] = 20.0 + std::cos(1e-3) * dx - std::sin(1e-3) * dy;
+      q.y[i] = std::sin(1e-3) * dx + std::cos(1e-3) * dy;
+    }
+  }), 2));
+  // Random motion fields (drift, rotation of each clump, jitter): whenever the list
+  // says it is valid, every touching pair is in it.
+  std::mt19937_64 gen(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int kept = 0, asked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double drift = 8.0 * u(gen), apart = 0.8 * u(gen), angle = 0.01 * u(gen), jitter = 0.3 * skin * (1.0 + u(gen));
+    const ParticleArrays q = moved([&](ParticleArrays& r, std::size_t i) {
+      const double c = r.x[i] > 0 ? 20.0 : -20.0;
+      const double dx = r.x[i] - c, dy = r.y[i];
+      r.x[i] = c + std::cos(angle) * dx - std::sin(angle) * dy + drift + (c > 0 ? apart : -apart) + jitter * u(gen);
+      r.y[i] = std::sin(angle) * dx + std::cos(angle) * dy + jitter * u(gen);
+      r.z[i] += jitter * u(gen);
+    });
+    if (list.needs_rebuild(q, 2)) {
+      ++asked;
+      continue;
+    }
+    ++kept;
+    ASSERT_EQ(unlisted_touching_pairs(q, list), 0u) << "trial " << trial;
+  }
+  EXPECT_GT(kept, 5);
+  EXPECT_GT(asked, 5);
+}
+
+// Two drifting, spinning clusters that collide: the block test keeps the list for many
+// steps while both drift, and the run agrees bit for bit with one whose thin skin
+// rebuilds the list almost every step, so no contact was missed.
+TEST(Simulation, CollidingDriftingClustersMatchAThinSkinBitForBit) {
+  MaterialParameters m;
+  m.expected_max_speed = 0.05;
+  m.cohesion = 2.0;
+  ParticleArrays p;
+  const double r = 0.5, spacing = 2.0 * r * (1.0 + 1e-3);  // 5 x 5 x 5 lattices, 1.5 m apart
+  for (double side : {-1.0, 1.0})
+    for (int a = 0; a < 5; ++a)
+      for (int b = 0; b < 5; ++b)
+        for (int c = 0; c < 5; ++c) {
+          const double x = (a - 2) * spacing, y = (b - 2) * spacing, z = (c - 2) * spacing;
+          p.add_sphere(x + side * (2.0 * spacing + r + 0.75), y + 0.3 * side, z, r, sphere_mass(r, 2000.0));
+          const std::size_t k = p.size() - 1;
+          // Both drift at 0.1 m/s along y, close at 0.02 m/s, and spin at 2e-4 rad/s.
+          p.vx[k] = -side * 0.01 - 2e-4 * y;
+          p.vy[k] = 0.1 + 2e-4 * x;
+          p.wz[k] = 2e-4;
+        }
+  struct Run {
+    Simulation sim;
+    std::size_t most_contacts;
+  };
+  const auto run = [&](double skin_fraction) {
+    SimulationOptions o;
+    o.effects = engine_effect_names();
+    o.gravity = "tree";
+    o.gravity_interval = 5;
+    o.threads = 2;
+    o.skin_fraction = skin_fraction;
+    Run out{Simulation(p, m, o), 0};
+    const double meet = 1.5 / 0.02;  // the gap closes at 0.02 m/s
+    const auto steps = static_cast<int>(1.3 * meet / out.sim.time_step());
+    for (int s = 0; s < steps; ++s) {
+      out.sim.step();
+      if (s % 50 == 0) out.most_contacts = std::max(out.most_contacts, out.sim.quick_diagnostics().contact_count);
+    }
+    return out;
+  };
+  Run a = run(0.5), b = run(0.002);
+  const Diagnostics da = a.sim.quick_diagnostics(), db = b.sim.quick_diagnostics();
+  std::cout << "steps " << a.sim.step_count() << ", rebuilds " << da.neighbour_rebuilds << " (skin 0.5) and "
+            << db.neighbour_rebuilds << " (skin 0.002), at most " << a.most_contacts << " contacts\n";
+  // The drift alone carries every sphere 0.1 m/s * t; the classic skin/2 test would
+  // rebuild once per 0.125 m of it.
+  const double classic = 0.1 * a.sim.time() / (0.5 * 0.5 * r);
+  EXPECT_LT(static_cast<double>(da.neighbour_rebuilds), 0.25 * classic);
+  EXPECT_GT(db.neighbour_rebuilds, 10 * da.neighbour_rebuilds);
+  EXPECT_GT(a.most_contacts, 20u);  // the lattices met
+  EXPECT_EQ(a.most_contacts, b.most_contacts);
+  const auto &pa = a.sim.particles(), &pb = b.sim.particles();
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
+    ASSERT_EQ(pa.vy[i], pb.vy[i]) << i;
+    ASSERT_EQ(pa.wz[i], pb.wz[i]) << i;
+  }
 }
 
 namespace {
