@@ -20,14 +20,31 @@ double encke_f(double q) {
   return q * (3.0 + q * (3.0 + q)) / (1.0 + (1.0 + q) * s);
 }
 
+namespace {
+
+// The tide's acceleration a = -GM/|R+x|^3 (x - f(q) R), q = x.(2R+x)/|R|^2 (Encke), on
+// scalars: the one form behind differential_point_mass_acceleration and the particle
+// loop of StellarTide, which vectorises because this inlines.
+inline void tide_acceleration(double gm, double Rx, double Ry, double Rz, double inv_R2, double ox, double oy,
+                              double oz, double& ax, double& ay, double& az) {
+  const double q = (ox * (2.0 * Rx + ox) + oy * (2.0 * Ry + oy) + oz * (2.0 * Rz + oz)) * inv_R2;
+  const double rx = Rx + ox, ry = Ry + oy, rz = Rz + oz;
+  const double r2 = rx * rx + ry * ry + rz * rz;
+  const double f = encke_f(q);
+  const double c = -gm / (r2 * std::sqrt(r2));
+  ax = c * (ox - f * Rx);
+  ay = c * (oy - f * Ry);
+  az = c * (oz - f * Rz);
+}
+
+}  // namespace
+
 Eigen::Vector3d differential_point_mass_acceleration(double gm, const Eigen::Vector3d& reference,
                                                      const Eigen::Vector3d& offset) {
-  const double R2 = reference.squaredNorm();
-  const double q = offset.dot(2.0 * reference + offset) / R2;
-  const Eigen::Vector3d r = reference + offset;
-  const double r2 = r.squaredNorm();
-  const double inv_r3 = 1.0 / (r2 * std::sqrt(r2));
-  return -gm * inv_r3 * (offset - encke_f(q) * reference);
+  Eigen::Vector3d a;
+  tide_acceleration(gm, reference.x(), reference.y(), reference.z(), 1.0 / reference.squaredNorm(), offset.x(),
+                    offset.y(), offset.z(), a.x(), a.y(), a.z());
+  return a;
 }
 
 double differential_point_mass_potential(double gm, const Eigen::Vector3d& reference,
@@ -69,22 +86,16 @@ StellarTide::StellarTide(double star_mass, KeplerOrbit reference_orbit, int thre
 
 namespace {
 
-// differential_point_mass_acceleration for particles [begin, end), written out on
-// scalars so the loop vectorises.
+// tide_acceleration added for particles [begin, end).
 void add_tide_range(double gm, double Rx, double Ry, double Rz, double inv_R2, const double* __restrict x,
                     const double* __restrict y, const double* __restrict z, double* __restrict ax,
                     double* __restrict ay, double* __restrict az, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
-    const double ox = x[i], oy = y[i], oz = z[i];
-    const double q = (ox * (2.0 * Rx + ox) + oy * (2.0 * Ry + oy) + oz * (2.0 * Rz + oz)) * inv_R2;
-    const double rx = Rx + ox, ry = Ry + oy, rz = Rz + oz;
-    const double r2 = rx * rx + ry * ry + rz * rz;
-    const double s = std::sqrt(1.0 + q);
-    const double f = q * (3.0 + q * (3.0 + q)) / (1.0 + (1.0 + q) * s);  // encke_f(q)
-    const double c = -gm / (r2 * std::sqrt(r2));
-    ax[i] += c * (ox - f * Rx);
-    ay[i] += c * (oy - f * Ry);
-    az[i] += c * (oz - f * Rz);
+    double dx, dy, dz;
+    tide_acceleration(gm, Rx, Ry, Rz, inv_R2, x[i], y[i], z[i], dx, dy, dz);
+    ax[i] += dx;
+    ay[i] += dy;
+    az[i] += dz;
   }
 }
 
