@@ -74,15 +74,29 @@ TEST(FlybyStage, TinyFlybyEndToEnd) {
     EXPECT_GE(lambda[k], -1.0 - 1e-9);
     EXPECT_LE(lambda[k], 1.0 + 1e-9);
   }
-  // The largest fragment keeps most of the original surface: exposed at the start.
+  // Exposure times are exposure samples (every exposure_interval from the start) inside
+  // the run. Which fragment comes out largest depends on the realisation (the tiny pile
+  // breaks into ~18 pieces, the largest ~16% of the mass), so nothing here assumes that
+  // the largest one keeps the parent's surface.
   const double start = r.attribute_double("/", "start_time");
+  const double end = r.attribute_double("/", "end_time");
   const auto exposure = r.read_doubles("fragments/exposure_time");
   EXPECT_EQ(start, -constants::hour);
-  EXPECT_NEAR(exposure[0], start, 1.0);
-  // ... which dem.h5 marks as the parent's original surface; later exposures are fresh.
+  std::size_t kept_parent_surface = 0, fresh_surface = 0;
+  for (std::size_t k = 0; k < fmass.size(); ++k) {
+    EXPECT_GE(exposure[k], start - 1.0) << "fragment " << k;
+    EXPECT_LE(exposure[k], end + 1.0) << "fragment " << k;
+    if (exposure[k] <= start + 1.0) ++kept_parent_surface;
+    else ++fresh_surface;
+  }
+  // The outer layer keeps the parent's original surface and the fracture faces are
+  // fresh: a body that broke has fragments of both kinds.
+  ASSERT_GT(fmass.size(), 1u);
+  EXPECT_GE(kept_parent_surface, 1u);
+  EXPECT_GE(fresh_surface, 1u);
+  // dem.h5 marks the first kind as the parent's original surface.
   const auto parent_surface = r.read_ints("fragments/parent_surface");
   ASSERT_EQ(parent_surface.size(), fmass.size());
-  EXPECT_EQ(parent_surface[0], 1);
   for (std::size_t k = 0; k < fmass.size(); ++k)
     EXPECT_EQ(parent_surface[k], exposure[k] <= start ? 1 : 0) << "fragment " << k;
 
