@@ -28,13 +28,16 @@ void remove_checkpoint_file(const fs::path& file) {
   ::rmdir(dir.c_str());  // fails, harmlessly, when anything else is in it
 }
 
-void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key, const fs::path& file) {
+void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key, const fs::path& file,
+                      double segment_wall_time) {
   const fs::path dir = file.parent_path();
   create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
   sim.write_checkpoint(file, [&](ArtifactWriter& w) {
     w.set_attribute(kRunGroup, "run_key", key);
     w.set_attribute(kRunGroup, "next_exposure", rec.next_exposure, "s");
     w.set_attribute(kRunGroup, "next_diagnostic", rec.next_diagnostic, "s");
+    w.set_attribute(kRunGroup, "wall_time", rec.earlier_wall_time + segment_wall_time, "s");
+    w.set_attribute(kRunGroup, "segments", rec.earlier_segments + 1, "1");
     w.write(in_run("exposure"), rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
     write_series(w, in_run("series"), rec.series);
     write_start_record(w, rec, kRunGroup);
@@ -56,6 +59,9 @@ std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const std:
     *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
     rec.next_exposure = r.attribute_double(kRunGroup, "next_exposure");
     rec.next_diagnostic = r.attribute_double(kRunGroup, "next_diagnostic");
+    if (r.has_attribute(kRunGroup, "wall_time")) rec.earlier_wall_time = r.attribute_double(kRunGroup, "wall_time");
+    if (r.has_attribute(kRunGroup, "segments"))
+      rec.earlier_segments = static_cast<std::int64_t>(r.attribute_double(kRunGroup, "segments"));
     rec.exposure = r.read_doubles(in_run("exposure"));
     rec.series = read_series(r, in_run("series"));
     read_start_record(r, rec, kRunGroup);

@@ -18,9 +18,11 @@ namespace tidalfrag::dem {
 // `output_dir`/flyby_checkpoint/simulation.h5.
 std::filesystem::path checkpoint_file(const std::filesystem::path& output_dir);
 
-// Writes it (never into a symlinked folder); `key` identifies the run.
+// Writes it (never into a symlinked folder); `key` identifies the run;
+// `segment_wall_time` is the wall time (s) of the segment that writes it, recorded with
+// the earlier segments' (rec.earlier_wall_time) for the resumed run.
 void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key,
-                      const std::filesystem::path& file);
+                      const std::filesystem::path& file, double segment_wall_time);
 
 // The saved record if the checkpoint belongs to this very run (same `key`: code,
 // scene section, orbit, star and aggregate), with its step count in `steps`;

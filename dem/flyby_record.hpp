@@ -63,6 +63,10 @@ struct RunRecord {
   std::map<std::string, double> start;  // the settled start (start_values), kept for dem.h5
   std::string relax_stop_reason;        // "levelled", "cap", or empty without a relax
   std::vector<double> convergence;      // ConvergenceTracker::state() (end_time: converged)
+  // Wall time (s) and count of the segments before this one: an interrupted run that
+  // resumes from its checkpoint carries them on, so dem.h5 reports the whole run's cost.
+  double earlier_wall_time = 0.0;
+  std::int64_t earlier_segments = 0;
 };
 
 // The settled start and the convergence state as root attributes / a dataset.

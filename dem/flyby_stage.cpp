@@ -100,7 +100,7 @@ std::vector<std::int64_t> parent_surface_flags(const std::vector<Fragment>& frag
 // The run's headline: fragments under the shared rule (core/fragment_rule.hpp); single
 // spheres below it are counted apart.
 void log_fragment_summary(const std::vector<Fragment>& fragments, const FlybyConfig& cfg,
-                          double body_mass, std::uint64_t steps, double wall_total) {
+                          double body_mass, std::uint64_t steps, double wall_total, std::int64_t segments) {
   std::size_t counted = 0, big = 0, escaping = 0, below = 0;
   for (const auto& f : fragments) {
     if (!is_fragment(static_cast<std::int64_t>(f.body.count), cfg.fragment_min_spheres)) {
@@ -116,7 +116,8 @@ void log_fragment_summary(const std::vector<Fragment>& fragments, const FlybyCon
             fmt(cfg.statistics_min_mass) + " kg, " + std::to_string(escaping) + " escaping) and " +
             std::to_string(below) + " smaller groups; largest " +
             fmt(fragments.front().body.mass / body_mass, 4) + " of the mass; " + std::to_string(steps) +
-            " steps in " + format_duration(wall_total));
+            " steps in " + format_duration(wall_total) +
+            (segments > 1 ? " over " + std::to_string(segments) + " segments (resumed)" : std::string()));
 }
 
 // Start where the tide reaches start_tidal_fraction of the surface gravity, or the
@@ -322,7 +323,9 @@ struct FlybyOutcome {
   std::string stop_reason;    // end_time, converged or cap
   const ConvergenceTracker* convergence = nullptr;  // with end_time: converged
   bool resumed = false;
-  double wall_time = 0.0;     // s
+  double wall_time = 0.0;          // s, the whole run: every segment, resumed ones included
+  double segment_wall_time = 0.0;  // s, the segment that finished it
+  std::int64_t segments = 1;       // 1 + the number of resumes
 };
 
 // dem.h5 (docs/artifacts.md).
@@ -365,6 +368,8 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
   out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
   out.set_attribute("/", "wall_time", o.wall_time, "s");
+  out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
+  out.set_attribute("/", "segments", o.segments, "1");
 }
 
 // --- the stepping loop and its events -----------------------------------------------
@@ -531,7 +536,8 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
     }
     if (sim.step_count() % interval == 0) {
       if (signals.pending() != 0 || schedule.due(t)) {
-        write_checkpoint(sim, rec, run_key, checkpoint);
+        write_checkpoint(sim, rec, run_key, checkpoint,
+                         std::chrono::duration<double>(Clock::now() - wall_start).count());
         result.wrote_checkpoint = true;
         schedule.written(t);
       }
@@ -599,7 +605,9 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   outcome.resumed = resumed;
   const LoopResult loop = step_to_end(sim, cfg, orbit, start, events, convergence, rec, run_key, checkpoint);
   outcome.stop_reason = loop.stop_reason;
-  outcome.wall_time = loop.wall_time;
+  outcome.segment_wall_time = loop.wall_time;
+  outcome.wall_time = rec.earlier_wall_time + loop.wall_time;
+  outcome.segments = rec.earlier_segments + 1;
   const bool wrote_checkpoint = loop.wrote_checkpoint;
   const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
 
@@ -614,7 +622,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
 
   write_dem_artifact(out, cfg, sim, cat, rec, frame, agg, body_mass, outcome);
   snapshots.finish(outcome.end);
-  log_fragment_summary(cat.fragments, cfg, body_mass, sim.step_count(), outcome.wall_time);
+  log_fragment_summary(cat.fragments, cfg, body_mass, sim.step_count(), outcome.wall_time, outcome.segments);
 
   // A finished run has no use for its checkpoint (the artifact cache takes over).
   if (wrote_checkpoint || resumed) remove_checkpoint_file(checkpoint);

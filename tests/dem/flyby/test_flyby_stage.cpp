@@ -177,6 +177,12 @@ TEST(FlybyStage, InterruptedRunResumesFromItsCheckpoint) {
   ArtifactReader a(runs.whole / "dem.h5", "tidalfrag.dem", 1), b(runs.cut / "dem.h5", "tidalfrag.dem", 1);
   EXPECT_EQ(b.attribute_double("/", "resumed"), 1.0);
   EXPECT_EQ(a.attribute_double("/", "resumed"), 0.0);
+  // The resumed run's wall time is that of both segments; the whole one's is its only one.
+  EXPECT_EQ(a.attribute_double("/", "segments"), 1.0);
+  EXPECT_EQ(b.attribute_double("/", "segments"), 2.0);
+  EXPECT_EQ(a.attribute_double("/", "wall_time"), a.attribute_double("/", "segment_wall_time"));
+  EXPECT_GT(b.attribute_double("/", "segment_wall_time"), 0.0);
+  EXPECT_GT(b.attribute_double("/", "wall_time"), b.attribute_double("/", "segment_wall_time"));
   EXPECT_EQ(a.attribute_double("/", "steps"), b.attribute_double("/", "steps"));
   EXPECT_DOUBLE_EQ(a.attribute_double("/", "end_time"), b.attribute_double("/", "end_time"));
   EXPECT_EQ(a.read_doubles("fragments/mass").size(), b.read_doubles("fragments/mass").size());
