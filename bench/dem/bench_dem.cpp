@@ -207,12 +207,13 @@ void print_header(int threads) {
   std::printf("# DEM throughput, %d threads, %s; piles spinning rigidly at 0.3x breakup, all four contact\n"
               "# components (phi35, k_N from 1%% overlap at the escape speed), tree gravity theta 0.5 every k steps\n"
               "# (tree) or contacts plus a fixed central field (field); jammed: under its own gravity; confined: held\n"
-              "# by the collapse field (in both modes). coord = 2 contacts / N; ns/cont = contact\n"
+              "# by the collapse field (in both modes). coord = 2 contacts / N; listed = 2 listed pairs / N (the\n"
+              "# Verlet list the contact kernel tests every step); ns/cont = contact\n"
               "# phase wall x threads per contact per step; ns/p/grav = gravity phase wall per particle per\n"
               "# evaluation; cpu/wall = process CPU time over wall time (the box is shared)\n",
               threads, build_instruction_set().c_str());
-  std::printf("%-8s %7s %5s %3s %9s %13s %8s %5s | %5s %7s %8s | %6s %6s %6s %6s %6s | %6s\n", "pile", "N", "mode",
-              "k", "dt s", "particle-st/s", "ms/step", "cpu/w", "coord", "ns/cont", "ns/p/grv", "neigh%", "cont%",
+  std::printf("%-8s %7s %5s %3s %9s %13s %8s %5s | %5s %6s %7s %8s | %6s %6s %6s %6s %6s | %6s\n", "pile", "N", "mode",
+              "k", "dt s", "particle-st/s", "ms/step", "cpu/w", "coord", "listed", "ns/cont", "ns/p/grv", "neigh%", "cont%",
               "grav%", "ext%", "integ%", "B/part");
 }
 
@@ -221,9 +222,10 @@ void print_row(const char* kind, std::size_t n, const Mode& mode, const Throughp
   const double contact_steps = static_cast<double>(r.contacts) * static_cast<double>(r.steps);
   const double ns_contact = contact_steps > 0 ? 1e9 * r.t.contacts * threads / contact_steps : 0.0;
   const double ns_grav = r.gravity_evaluations ? 1e9 * r.t.gravity / (static_cast<double>(r.gravity_evaluations) * n) : 0.0;
-  std::printf("%-8s %7zu %5s %3d %9.3e %13.3e %8.3f %5.2f | %5.2f %7.1f %8.1f | %6.1f %6.1f %6.1f %6.1f %6.1f | %6.0f\n",
+  std::printf("%-8s %7zu %5s %3d %9.3e %13.3e %8.3f %5.2f | %5.2f %6.2f %7.1f %8.1f | %6.1f %6.1f %6.1f %6.1f %6.1f | %6.0f\n",
               kind, n, mode.name, mode.k, r.dt, r.rate, r.ms_per_step, r.cpu_per_wall,
-              2.0 * static_cast<double>(r.contacts) / static_cast<double>(n), ns_contact, ns_grav,
+              2.0 * static_cast<double>(r.contacts) / static_cast<double>(n),
+              2.0 * static_cast<double>(r.pairs) / static_cast<double>(n), ns_contact, ns_grav,
               100 * r.t.neighbours / tot, 100 * r.t.contacts / tot, 100 * r.t.gravity / tot, 100 * r.t.external / tot,
               100 * r.t.integration / tot, r.bytes_per_particle);
   std::fflush(stdout);
