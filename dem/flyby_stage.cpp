@@ -201,7 +201,13 @@ class FlybyStage final : public Stage {
     constexpr double particle_steps_per_core_second = 1e6;
     e.cpu_seconds = steps * n / particle_steps_per_core_second;
     e.work_keys = "flyby.material.max_overlap_fraction (or k_N), flyby.integration.time_step, flyby.end_time";
-    e.work_detail = fmt(n) + " spheres x " + fmt(steps) + " steps of " + fmt(dt) + " s (contact time " +
+    // With end_time: converged the end is the cap: the run usually stops well before it.
+    e.work_detail = fmt(n) + " spheres x " + (cfg.end_converged ? "at most " : "") + fmt(steps) + " steps of " +
+                    fmt(dt) + " s" +
+                    (cfg.end_converged
+                         ? " to the convergence cap at +" + fmt(cfg.end_time / constants::hour, 3) + " h"
+                         : std::string()) +
+                    " (contact time " +
                     fmt(m.contact_time) + " s, k_N " + fmt(m.k_N) + " N/m) at ~1e6 particle-steps per core-second";
     return e;
   }
