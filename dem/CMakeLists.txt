@@ -18,6 +18,7 @@ add_library(tidalfrag_dem
   aggregate_stage.cpp
   aggregate_io.cpp
   relax.cpp
+  work_estimate.cpp
   build_info.cpp
   artifact_summaries.cpp
   ${TIDALFRAG_FLYBY_SOURCES}

@@ -23,6 +23,7 @@
 #include "core/version.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/flyby_checkpoint.hpp"
+#include "dem/work_estimate.hpp"
 #include "dem/flyby_config.hpp"
 #include "dem/flyby_convergence.hpp"
 #include "dem/flyby_record.hpp"
@@ -167,9 +168,9 @@ class FlybyStage final : public Stage {
   }
 
   // Memory and work before the run: the pile's size, and its steps from the contact time
-  // the material gives this pile (the same resolution the run makes). Throughput taken as
-  // 1e6 particle-steps per core-second, about what bench_dem measures on a jammed
-  // 20,000-sphere pile (docs/performance.md); an order-of-magnitude guard, not an ETA.
+  // the material gives this pile (the same resolution the run makes), at the engine's
+  // measured cost per particle-step for these options (dem/work_estimate.hpp): a guard
+  // against runs of years, not an ETA.
   ResourceEstimate estimate(const StageContext& context) const override {
     ResourceEstimate e;
     const auto input = context.inputs.find("aggregate");
@@ -198,9 +199,10 @@ class FlybyStage final : public Stage {
     e.memory_bytes = 1200.0 * n + 64.0 * 1048576.0;
     e.key = "the pile's size (inputs.aggregate or aggregate.count)";
     e.detail = fmt(n) + " spheres x ~1.2 KB";
-    constexpr double particle_steps_per_core_second = 1e6;
-    e.cpu_seconds = steps * n / particle_steps_per_core_second;
-    e.work_keys = "flyby.material.max_overlap_fraction (or k_N), flyby.integration.time_step, flyby.end_time";
+    const StepCost cost = engine_step_cost(cfg.integration, agg.particles.size());
+    e.cpu_seconds = steps * n * cost.total();
+    e.work_keys = "flyby.material.max_overlap_fraction (or k_N), flyby.integration.time_step, "
+                  "flyby.integration.gravity_interval, flyby.end_time";
     // With end_time: converged the end is the cap: the run usually stops well before it.
     e.work_detail = fmt(n) + " spheres x " + (cfg.end_converged ? "at most " : "") + fmt(steps) + " steps of " +
                     fmt(dt) + " s" +
@@ -208,7 +210,7 @@ class FlybyStage final : public Stage {
                          ? " to the convergence cap at +" + fmt(cfg.end_time / constants::hour, 3) + " h"
                          : std::string()) +
                     " (contact time " +
-                    fmt(m.contact_time) + " s, k_N " + fmt(m.k_N) + " N/m) at ~1e6 particle-steps per core-second";
+                    fmt(m.contact_time) + " s, k_N " + fmt(m.k_N) + " N/m); " + cost.detail;
     return e;
   }
 

@@ -38,3 +38,8 @@ foreach(_sub gravity flyby)
     add_subdirectory(${_sub})
   endif()
 endforeach()
+
+tidalfrag_test(NAME test_dem_work_estimate
+  SOURCES test_work_estimate.cpp
+  LIBS tidalfrag_dem
+  LABELS unit)
