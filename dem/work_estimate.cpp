@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <cstdio>
 
 namespace tidalfrag::dem {
@@ -34,9 +33,8 @@ StepCost engine_step_cost(const SimulationOptions& options, std::size_t n) {
     gravity = "a direct-sum evaluation ~" + fmt(evaluation) + " per particle";
   }
   c.gravity_per_step = evaluation / interval;
-  c.detail = "~" + fmt(c.contacts) + " core-s per particle-step for contacts" +
-             (evaluation > 0.0 ? ", " + gravity + " every " + std::to_string(static_cast<int>(interval)) + " steps"
-                               : ", " + gravity) +
+  if (evaluation > 0.0) gravity += " every " + std::to_string(static_cast<int>(interval)) + " steps";
+  c.detail = "~" + fmt(c.contacts) + " core-s per particle-step for contacts, " + gravity +
              " (portable build, docs/performance.md)";
   return c;
 }
