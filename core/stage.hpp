@@ -22,6 +22,9 @@ struct StageContext {
   // Optional inputs that do not exist are absent from the map.
   std::map<std::string, std::filesystem::path> inputs;
   int threads = 1;
+  // `tidalfrag run --resume-across-builds`: a long stage may continue a checkpoint that
+  // another build wrote (the result is then not bit for bit one build's).
+  bool resume_across_builds = false;
 
   // A scene error a stage finds while it runs (an input the scene's settings need is
   // missing, two settings disagree): exit 2, reported at `key_path`'s line of the scene.

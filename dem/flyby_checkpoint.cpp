@@ -28,12 +28,21 @@ void remove_checkpoint_file(const fs::path& file) {
   ::rmdir(dir.c_str());  // fails, harmlessly, when anything else is in it
 }
 
-void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key, const fs::path& file,
+std::vector<std::string> builds_with(const RunRecord& rec, const std::string& build) {
+  std::vector<std::string> out = rec.builds;
+  if (out.empty() || out.back() != build) out.push_back(build);
+  return out;
+}
+
+void write_checkpoint(const Simulation& sim, const RunRecord& rec, const CheckpointKey& key, const fs::path& file,
                       double segment_wall_time) {
   const fs::path dir = file.parent_path();
   create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
   sim.write_checkpoint(file, [&](ArtifactWriter& w) {
-    w.set_attribute(kRunGroup, "run_key", key);
+    w.set_attribute(kRunGroup, "scene_key", key.run);
+    w.set_attribute(kRunGroup, "build", key.build);
+    w.write_strings(in_run("builds"), builds_with(rec, key.build),
+                    "the builds that ran the segments so far, in order");
     w.set_attribute(kRunGroup, "next_exposure", rec.next_exposure, "s");
     w.set_attribute(kRunGroup, "next_diagnostic", rec.next_diagnostic, "s");
     w.set_attribute(kRunGroup, "wall_time", rec.earlier_wall_time + segment_wall_time, "s");
@@ -45,17 +54,34 @@ void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::st
   });
 }
 
-std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const std::string& key, std::uint64_t* steps) {
+std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const CheckpointKey& key, bool across_builds,
+                                                std::uint64_t* steps) {
   if (!fs::exists(file)) return std::nullopt;
   try {
     const ArtifactSchema& schema = dem_artifact::checkpoint_schema();
     ArtifactReader r(file, schema.name, schema.version);
-    if (!r.has(kRunGroup) || r.attribute(kRunGroup, "run_key") != key) {
-      log::warn("flyby: ignoring checkpoint " + file.string() +
-                ": it was written for a different scene, aggregate or build");
+    if (!r.has(kRunGroup) || !r.has_attribute(kRunGroup, "scene_key")) {
+      log::warn("flyby: ignoring checkpoint " + file.string() + ": it was written by an older tidalfrag");
       return std::nullopt;
     }
+    if (r.attribute(kRunGroup, "scene_key") != key.run) {
+      log::warn("flyby: ignoring checkpoint " + file.string() +
+                ": it was written for a different flyby section, star, orbit or aggregate");
+      return std::nullopt;
+    }
+    const std::string writer = r.attribute(kRunGroup, "build");
+    if (writer != key.build) {
+      if (!across_builds) {
+        log::warn("flyby: ignoring checkpoint " + file.string() + ": it was written by build " + writer +
+                  ", this is " + key.build + " (a run continues bit for bit only with its own build; run again " +
+                  "with --resume-across-builds to continue it with this one)");
+        return std::nullopt;
+      }
+      log::warn("flyby: continuing the checkpoint of build " + writer + " with build " + key.build +
+                " (--resume-across-builds): the result is not bit for bit either build's; dem.h5 lists both");
+    }
     RunRecord rec;
+    rec.builds = r.read_strings(in_run("builds"));
     *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
     rec.next_exposure = r.attribute_double(kRunGroup, "next_exposure");
     rec.next_diagnostic = r.attribute_double(kRunGroup, "next_diagnostic");

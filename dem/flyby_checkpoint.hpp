@@ -18,17 +18,30 @@ namespace tidalfrag::dem {
 // `output_dir`/flyby_checkpoint/simulation.h5.
 std::filesystem::path checkpoint_file(const std::filesystem::path& output_dir);
 
-// Writes it (never into a symlinked folder); `key` identifies the run;
-// `segment_wall_time` is the wall time (s) of the segment that writes it, recorded with
-// the earlier segments' (rec.earlier_wall_time) for the resumed run.
-void write_checkpoint(const Simulation& sim, const RunRecord& rec, const std::string& key,
+// What a checkpoint must match to be resumed: the run (a hash of the resolved flyby
+// section, star, orbit and aggregate) and the build that wrote it (version+commit).
+// Only the same build continues a run bit for bit; another build may continue it
+// when asked (`tidalfrag run --resume-across-builds`).
+struct CheckpointKey {
+  std::string run;
+  std::string build;
+};
+
+// Writes it (never into a symlinked folder) under `key`; `segment_wall_time` is the
+// wall time (s) of the segment that writes it, recorded with the earlier segments'
+// (rec.earlier_wall_time) for the resumed run, and key.build joins rec.builds.
+void write_checkpoint(const Simulation& sim, const RunRecord& rec, const CheckpointKey& key,
                       const std::filesystem::path& file, double segment_wall_time);
 
-// The saved record if the checkpoint belongs to this very run (same `key`: code,
-// scene section, orbit, star and aggregate), with its step count in `steps`;
-// otherwise nothing, and the reason is logged.
-std::optional<RunRecord> read_checkpoint_record(const std::filesystem::path& file, const std::string& key,
-                                                std::uint64_t* steps);
+// The saved record if the checkpoint belongs to this run (key.run) and was written by
+// this build (key.build), or by another build when `across_builds`; its step count in
+// `steps`. Otherwise nothing, and the reason is logged (with the option to use when
+// only the build differs).
+std::optional<RunRecord> read_checkpoint_record(const std::filesystem::path& file, const CheckpointKey& key,
+                                                bool across_builds, std::uint64_t* steps);
+
+// rec.builds with `build` appended unless it is the last one already.
+std::vector<std::string> builds_with(const RunRecord& rec, const std::string& build);
 
 // Removes the file, the state file an older version wrote beside it, and the folder if
 // that leaves it empty; a symlinked folder is left alone (unlink never follows, rmdir

@@ -67,6 +67,9 @@ struct RunRecord {
   // resumes from its checkpoint carries them on, so dem.h5 reports the whole run's cost.
   double earlier_wall_time = 0.0;
   std::int64_t earlier_segments = 0;
+  // The builds (version+commit) that ran the run so far, in order, each named once
+  // per stretch of segments it ran; more than one only after a resume across builds.
+  std::vector<std::string> builds;
 };
 
 // The settled start and the convergence state as root attributes / a dataset.

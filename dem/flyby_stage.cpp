@@ -221,16 +221,16 @@ class FlybyStage final : public Stage {
   std::optional<FlybyConfig> config_;
 };
 
-// The key a checkpoint must carry to be resumed by this run: the code (never another
-// build's state), the resolved flyby section, the star, the orbit and the aggregate.
-std::string checkpoint_key(const FlybyConfig& cfg, const StoredAggregate& agg, double body_mass) {
+// The key a checkpoint must carry to be resumed by this run: the resolved flyby
+// section, the star, the orbit and the aggregate, and this build (another build's state
+// only with --resume-across-builds).
+CheckpointKey checkpoint_key(const FlybyConfig& cfg, const StoredAggregate& agg, double body_mass) {
   std::ostringstream key_text;
   key_text.precision(17);
-  key_text << "code " << kSoftwareVersion << "+" << kGitCommit << "|";
   key_text << cfg.resolved << "|star " << cfg.star.mass << "|orbit " << cfg.orbit.periastron_distance << " "
            << cfg.orbit.eccentricity << "|aggregate " << agg.hash << " " << agg.particles.size() << " "
            << body_mass;
-  return content_hash(key_text.str());
+  return {content_hash(key_text.str()), std::string(kSoftwareVersion) + "+" + kGitCommit};
 }
 
 // The simulation at the flyby's start, with the external fields attached: resumed from
@@ -244,12 +244,13 @@ struct FlybyStart {
 
 FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const SimulationOptions& options,
                            const std::vector<std::shared_ptr<const ExternalField>>& fields,
-                           const fs::path& checkpoint, const std::string& key, double start) {
+                           const fs::path& checkpoint, const CheckpointKey& key, bool across_builds,
+                           double start) {
   FlybyStart s;
   const std::size_t n = agg.particles.size();
   if (cfg.resume) {
     std::uint64_t saved_steps = 0;
-    if (auto saved = read_checkpoint_record(checkpoint, key, &saved_steps)) {
+    if (auto saved = read_checkpoint_record(checkpoint, key, across_builds, &saved_steps)) {
       Simulation restored = Simulation::read_checkpoint(checkpoint, cfg.material, options, fields);
       if (restored.step_count() == saved_steps && saved->exposure.size() == n) {
         s.sim.emplace(std::move(restored));
@@ -334,6 +335,7 @@ struct FlybyOutcome {
   double wall_time = 0.0;          // s, the whole run: every segment, resumed ones included
   double segment_wall_time = 0.0;  // s, the segment that finished it
   std::int64_t segments = 1;       // 1 + the number of resumes
+  std::vector<std::string> builds;  // the builds that ran it, in order (one unless resumed across builds)
 };
 
 // dem.h5 (docs/artifacts.md).
@@ -378,6 +380,9 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   out.set_attribute("/", "wall_time", o.wall_time, "s");
   out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
   out.set_attribute("/", "segments", o.segments, "1");
+  out.write_strings("builds", o.builds,
+                    "the builds (version+commit) that ran the flyby, in order; more than one only after "
+                    "tidalfrag run --resume-across-builds");
 }
 
 // --- the stepping loop and its events -----------------------------------------------
@@ -512,7 +517,7 @@ struct LoopResult {
 // gravity-interval boundaries, where a restart is exact; a progress line as it goes.
 LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbit& orbit, double start,
                        FlybyEvents& events, ConvergenceCheck& convergence, const RunRecord& rec,
-                       const std::string& run_key, const fs::path& checkpoint) {
+                       const CheckpointKey& run_key, const fs::path& checkpoint) {
   LoopResult result;
   result.stop_reason = cfg.end_converged ? "cap" : "end_time";
   const double end = cfg.end_time;
@@ -594,11 +599,12 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   options.threads = context.threads;
   options.start_time = start;
 
-  const std::string run_key = checkpoint_key(cfg, agg, body_mass);
+  const CheckpointKey run_key = checkpoint_key(cfg, agg, body_mass);
   const fs::path checkpoint = checkpoint_file(context.output_dir);
   std::vector<std::shared_ptr<const ExternalField>> fields;
   if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit, options.threads));
-  FlybyStart begun = start_or_resume(cfg, agg, options, fields, checkpoint, run_key, start);
+  FlybyStart begun =
+      start_or_resume(cfg, agg, options, fields, checkpoint, run_key, context.resume_across_builds, start);
   Simulation& sim = *begun.sim;
   RunRecord& rec = begun.rec;
   const bool resumed = begun.resumed;
@@ -616,6 +622,7 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   outcome.segment_wall_time = loop.wall_time;
   outcome.wall_time = rec.earlier_wall_time + loop.wall_time;
   outcome.segments = rec.earlier_segments + 1;
+  outcome.builds = builds_with(rec, run_key.build);
   const bool wrote_checkpoint = loop.wrote_checkpoint;
   const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
 

@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Debug output");
 
   std::string scene, out, only, from, artifact, sweep_file, report_dir;
-  bool force = false, dry_run = false, no_report = false, no_plots = false;
+  bool force = false, dry_run = false, no_report = false, no_plots = false, resume_across_builds = false;
   std::vector<std::string> overrides, removals;
   const std::string unset_help =
       "Remove a scene key or section before the --set values apply, e.g. --unset flyby.convergence "
@@ -129,6 +129,9 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "Ignore the cache and recompute every stage in scope");
   run->add_flag("--dry-run", dry_run, "Say what would run, run nothing");
   run->add_flag("--no-report", no_report, "Skip the Markdown report and plots at the end");
+  run->add_flag("--resume-across-builds", resume_across_builds,
+                "Let an interrupted flyby continue from a checkpoint that another build of tidalfrag wrote "
+                "(same scene; the result is then not bit for bit either build's, and dem.h5 lists both builds)");
   run->add_option("--set", overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
   run->add_option("--unset", removals, unset_help);
 
@@ -191,6 +194,7 @@ int main(int argc, char** argv) {
     options.from = from;
     options.force = force;
     options.dry_run = dry_run;
+    options.resume_across_builds = resume_across_builds;
 
     if (*run) {
       code = run_scene(scene, out, overrides, removals, options, !no_report);

@@ -290,6 +290,7 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     context.scene = &plan.header;
     context.output_dir = plan.output_dir;
     context.threads = threads;
+    context.resume_across_builds = options.resume_across_builds;
     std::map<std::string, std::string> input_ids;
     bool input_rewritten = false;
     for (const auto& in : s.inputs) {

@@ -22,6 +22,7 @@ struct RunOptions {
   std::string from;   // run this stage and every selected stage after it
   bool force = false; // ignore the cache
   bool dry_run = false;
+  bool resume_across_builds = false;  // see StageContext
 };
 
 struct StageOutcome {

@@ -32,3 +32,7 @@ tidalfrag_test(NAME test_flyby_start
   LIBS tidalfrag_dem
   LABELS physics
   TIMEOUT 300)
+tidalfrag_test(NAME test_flyby_checkpoint_key
+  SOURCES test_flyby_checkpoint_key.cpp
+  LIBS tidalfrag_dem
+  LABELS unit)

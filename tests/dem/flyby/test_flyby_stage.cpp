@@ -183,6 +183,9 @@ TEST(FlybyStage, InterruptedRunResumesFromItsCheckpoint) {
   EXPECT_EQ(a.attribute_double("/", "wall_time"), a.attribute_double("/", "segment_wall_time"));
   EXPECT_GT(b.attribute_double("/", "segment_wall_time"), 0.0);
   EXPECT_GT(b.attribute_double("/", "wall_time"), b.attribute_double("/", "segment_wall_time"));
+  // One build ran both segments (another only with --resume-across-builds).
+  EXPECT_EQ(b.read_strings("builds").size(), 1u);
+  EXPECT_EQ(b.read_strings("builds"), a.read_strings("builds"));
   EXPECT_EQ(a.attribute_double("/", "steps"), b.attribute_double("/", "steps"));
   EXPECT_DOUBLE_EQ(a.attribute_double("/", "end_time"), b.attribute_double("/", "end_time"));
   EXPECT_EQ(a.read_doubles("fragments/mass").size(), b.read_doubles("fragments/mass").size());
