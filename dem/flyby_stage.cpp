@@ -112,7 +112,7 @@ void log_fragment_summary(const std::vector<Fragment>& fragments, const FlybyCon
     if (f.body.mass >= cfg.statistics_min_mass) ++big;
     if (f.escaping) ++escaping;
   }
-  log::info("flyby: " + std::to_string(counted) + " fragments of >= " +
+  log::info("flyby: " + std::to_string(counted) + (counted == 1 ? " fragment" : " fragments") + " of >= " +
             std::to_string(cfg.fragment_min_spheres) + " spheres (" + std::to_string(big) + " >= " +
             fmt(cfg.statistics_min_mass) + " kg, " + std::to_string(escaping) + " escaping) and " +
             std::to_string(below) + " smaller groups; largest " +

@@ -86,8 +86,9 @@ def spin_vs_shape(ax, d, title):
     ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(0, 1)
     small = "single spheres" if d["min_spheres"] == 2 else f"groups of < {d['min_spheres']} spheres"
-    ax.set_title(f"{title}\n{int(keep.sum())} fragments (>= {d['min_spheres']} spheres, >= 1e6 kg)\n"
-                 f"left out: {n_small} {small}, {n_light} < 1e6 kg", fontsize=9)
+    n_kept = int(keep.sum())
+    ax.set_title(f"{title}\n{n_kept} fragment{'' if n_kept == 1 else 's'} of >= {d['min_spheres']} spheres, >= 1e6 kg\n"
+                 f"left out: {n_small} {small}, {n_light} < 1e6 kg", fontsize=8)
     return sc
 
 

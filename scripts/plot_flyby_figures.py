@@ -90,7 +90,9 @@ def figure1(d, label, path, dpi, zoom):
     ax.set_aspect("equal", adjustable="datalim")
     frag = d["is_fragment"]
     n_esc = int((frag & (d["escaping"] == 1)).sum())
-    ax.set_title(f"{label}: t = {d['end_time'] / 3600:.1f} h after periastron; {int(frag.sum())} fragments of "
+    n_frag = int(frag.sum())
+    ax.set_title(f"{label}: t = {d['end_time'] / 3600:.1f} h after periastron; {n_frag} "
+                 f"fragment{'' if n_frag == 1 else 's'} of "
                  f">= {d['min_spheres']} spheres, {n_esc} escaping (red), bound (blue), smaller groups grey",
                  fontsize=9)
     ax.set_xlabel("along the stream (km, orbital plane, from the centre of mass)")
@@ -119,7 +121,6 @@ def figure2(loaded, path, dpi):
     sc = None
     for ax, (label, d) in zip(axes[0], loaded):
         sc = plot_dem.spin_vs_shape(ax, d, label)
-        ax.title.set_fontsize(9)
     for ax in axes[0][1:]:
         ax.set_ylabel("")
     fig.colorbar(sc, ax=list(axes[0]), label="rotation index lambda")
