@@ -1,5 +1,6 @@
 #include "dem/aggregate_stage.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/log.hpp"
@@ -7,6 +8,7 @@
 #include "dem/aggregate_builder.hpp"
 #include "dem/artifact_summaries.hpp"
 #include "dem/schema/aggregate_artifact.hpp"
+#include "dem/work_estimate.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -79,14 +81,22 @@ class AggregateStage : public Stage {
     e.key = "aggregate.count";
     e.detail = std::to_string(spec_.count) + " particles x ~740 bytes";
     // Work: both settling phases to their time limits (an upper bound; a pile usually
-    // settles in a fraction of it), at ~1e6 particle-steps per core-second.
+    // settles in a fraction of it), each at the measured cost of a step at its gravity
+    // refresh interval (dem/work_estimate.hpp): the collapse refreshes gravity every
+    // collapse_gravity_interval steps, the rest at the integration's interval.
     double dt = 0.0;
     const double steps = aggregate_step_bound(spec_, material_, options_, &dt);
-    e.cpu_seconds = steps * static_cast<double>(spec_.count) / 1e6;
+    const double rest_share = std::max(3.0, 0.2 * spec_.time_limit) / (spec_.time_limit + std::max(3.0, 0.2 * spec_.time_limit));
+    SimulationOptions collapse = options_;
+    collapse.gravity_interval = std::max(options_.gravity_interval, spec_.collapse_gravity_interval);
+    const StepCost collapse_cost = engine_step_cost(collapse, spec_.count);
+    const StepCost rest_cost = engine_step_cost(options_, spec_.count);
+    const double n = static_cast<double>(spec_.count);
+    e.cpu_seconds = steps * n * ((1.0 - rest_share) * collapse_cost.total() + rest_share * rest_cost.total());
     char detail[200];
-    std::snprintf(detail, sizeof detail, "%zu spheres x at most %.3g steps of %.3g s at ~1e6 particle-steps per core-second",
-                  spec_.count, steps, dt);
-    e.work_detail = detail;
+    std::snprintf(detail, sizeof detail, "%zu spheres x at most %.3g steps of %.3g s (collapse with gravity every %d steps, then the rest); ",
+                  spec_.count, steps, dt, collapse.gravity_interval);
+    e.work_detail = detail + rest_cost.detail;
     e.work_keys = "aggregate.count, aggregate.time_limit, aggregate.material (k_N) or aggregate.integration.time_step";
     return e;
   }
