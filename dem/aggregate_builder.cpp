@@ -188,8 +188,15 @@ SettleOutcome settle(const std::string& phase, ParticleArrays p, const MaterialP
   return out;
 }
 
+// The rest phase's time limit, in free-fall times.
+double rest_time_limit(const AggregateSpec& spec) { return std::max(3.0, 0.2 * spec.time_limit); }
+
 }  // namespace
 
+SimulationOptions collapse_options(const AggregateSpec& spec, SimulationOptions options) {
+  options.gravity_interval = std::max(options.gravity_interval, spec.collapse_gravity_interval);
+  return options;
+}
 
 double differential_size_index(double size_index, SizeLaw law) {
   // N(>r) ~ r^q  =>  dN/dr = -dN(>r)/dr ~ r^(q - 1).
@@ -205,8 +212,8 @@ std::vector<double> draw_power_law_radii(std::size_t count, double radius_ratio,
   return r;
 }
 
-double aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
-                            const SimulationOptions& options, double* time_step) {
+AggregateStepBound aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
+                                        const SimulationOptions& options) {
   const double R = spec.body_radius, rho = spec.bulk_density;
   const auto radii = draw_power_law_radii(spec.count, spec.radius_ratio,
                                           differential_size_index(spec.size_index, spec.size_law), spec.seed);
@@ -226,10 +233,12 @@ double aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters&
     m.k_N = central_pressure * constants::pi * rmax * rmax / (spec.static_overlap_fraction * rmin);
   }
   const double contact_time = resolve_material(m, pair).contact_time;
-  const double dt = options.time_step > 0.0 ? options.time_step : contact_time / spec.steps_per_contact;
-  if (time_step) *time_step = dt;
+  AggregateStepBound b;
+  b.time_step = options.time_step > 0.0 ? options.time_step : contact_time / spec.steps_per_contact;
   const double t_ff = std::sqrt(3.0 * constants::pi / (32.0 * constants::G * rho));
-  return (spec.time_limit + std::max(3.0, 0.2 * spec.time_limit)) * t_ff / dt;
+  b.collapse_steps = spec.time_limit * t_ff / b.time_step;
+  b.rest_steps = rest_time_limit(spec) * t_ff / b.time_step;
+  return b;
 }
 
 double second_moment_radius(const ParticleArrays& p) {
@@ -287,8 +296,7 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   log::info("aggregate: " + std::to_string(spec.count) + " spheres, r " + readable_number(radii.back()) + " .. " +
             readable_number(radii.front()) + " m, free-fall time " + readable_number(t_ff) + " s, k_N " +
             readable_number(material.k_N) + " N/m");
-  SimulationOptions collapse = options;
-  collapse.gravity_interval = std::max(options.gravity_interval, spec.collapse_gravity_interval);
+  const SimulationOptions collapse = collapse_options(spec, options);
   SettleOutcome first = settle("collapse", std::move(p), material, collapse, spec.drag_time * t_ff, spec.time_limit * t_ff,
                                std::max(spec.collapse_rest_tolerance, spec.rest_tolerance), potential);
 
@@ -304,7 +312,7 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
   if (derive_k) material.k_N = settling_stiffness(q);
   options.start_time = 0.0;
   SettleOutcome second = settle("rest", std::move(q), material, options, spec.drag_time * t_ff,
-                                std::max(3.0, 0.2 * spec.time_limit) * t_ff, spec.rest_tolerance, potential);
+                                rest_time_limit(spec) * t_ff, spec.rest_tolerance, potential);
 
   AggregateResult out;
   out.particles = std::move(second.particles);

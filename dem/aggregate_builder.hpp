@@ -85,11 +85,21 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
                                 SimulationOptions options);
 
 // An upper bound on the builder's steps, before it runs: both settling phases to their
-// time limits ((time_limit + max(3, 0.2 time_limit)) free-fall times) at the step the
-// builder will take, from the radii it will draw and the settling stiffness it derives
-// (or the given k_N). `time_step` receives that step (s).
-double aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
-                            const SimulationOptions& options, double* time_step = nullptr);
+// time limits (the collapse time_limit free-fall times, the rest max(3, 0.2 time_limit))
+// at the step the builder will take, from the radii it will draw and the settling
+// stiffness it derives (or the given k_N).
+// The collapse phase's engine options: the integration's, with gravity refreshed every
+// collapse_gravity_interval steps at least.
+SimulationOptions collapse_options(const AggregateSpec& spec, SimulationOptions options);
+
+struct AggregateStepBound {
+  double collapse_steps = 0.0;
+  double rest_steps = 0.0;
+  double time_step = 0.0;  // s
+  double total() const { return collapse_steps + rest_steps; }
+};
+AggregateStepBound aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
+                                        const SimulationOptions& options);
 
 }  // namespace tidalfrag::dem
 

@@ -84,18 +84,15 @@ class AggregateStage : public Stage {
     // settles in a fraction of it), each at the measured cost of a step at its gravity
     // refresh interval (dem/work_estimate.hpp): the collapse refreshes gravity every
     // collapse_gravity_interval steps, the rest at the integration's interval.
-    double dt = 0.0;
-    const double steps = aggregate_step_bound(spec_, material_, options_, &dt);
-    const double rest_share = std::max(3.0, 0.2 * spec_.time_limit) / (spec_.time_limit + std::max(3.0, 0.2 * spec_.time_limit));
-    SimulationOptions collapse = options_;
-    collapse.gravity_interval = std::max(options_.gravity_interval, spec_.collapse_gravity_interval);
+    const AggregateStepBound steps = aggregate_step_bound(spec_, material_, options_);
+    const SimulationOptions collapse = collapse_options(spec_, options_);
     const StepCost collapse_cost = engine_step_cost(collapse, spec_.count);
     const StepCost rest_cost = engine_step_cost(options_, spec_.count);
     const double n = static_cast<double>(spec_.count);
-    e.cpu_seconds = steps * n * ((1.0 - rest_share) * collapse_cost.total() + rest_share * rest_cost.total());
+    e.cpu_seconds = n * (steps.collapse_steps * collapse_cost.total() + steps.rest_steps * rest_cost.total());
     char detail[200];
     std::snprintf(detail, sizeof detail, "%zu spheres x at most %.3g steps of %.3g s (collapse with gravity every %d steps, then the rest); ",
-                  spec_.count, steps, dt, collapse.gravity_interval);
+                  spec_.count, steps.total(), steps.time_step, collapse.gravity_interval);
     e.work_detail = detail + rest_cost.detail;
     e.work_keys = "aggregate.count, aggregate.time_limit, aggregate.material (k_N) or aggregate.integration.time_step";
     return e;
