@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -215,12 +216,19 @@ std::vector<double> draw_power_law_radii(std::size_t count, double radius_ratio,
 AggregateStepBound aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
                                         const SimulationOptions& options) {
   const double R = spec.body_radius, rho = spec.bulk_density;
-  const auto radii = draw_power_law_radii(spec.count, spec.radius_ratio,
-                                          differential_size_index(spec.size_index, spec.size_law), spec.seed);
-  double volume = 0.0;
-  for (double r : radii) volume += r * r * r;
+  // The radii draw_power_law_radii will draw, in one pass without storing or sorting
+  // them (a budget refusal of a huge pile must come at once).
+  Rng rng = make_rng(spec.seed);
+  const double index = differential_size_index(spec.size_index, spec.size_law);
+  double volume = 0.0, largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < spec.count; ++k) {
+    const double r = power_law_radius(gsl_rng_uniform(rng.get()), spec.radius_ratio, index);
+    volume += r * r * r;
+    largest = std::max(largest, r);
+    smallest = std::min(smallest, r);
+  }
   const double scale = std::cbrt(spec.packing_guess * R * R * R / volume);
-  const double rmax = radii.front() * scale, rmin = radii.back() * scale;
+  const double rmax = largest * scale, rmin = smallest * scale;
   // The lightest and the heaviest sphere, as the builder sizes them before settling.
   ParticleArrays pair;
   pair.resize(2);
