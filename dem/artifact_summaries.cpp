@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "dem/schema/aggregate_artifact.hpp"
 #include "dem/schema/dem_artifact.hpp"
@@ -17,6 +18,38 @@ std::string aggregate_summary(const ArtifactReader& r) {
   if (!r.has(aggregate_artifact::radius.name)) return "";
   return "aggregate of " + std::to_string(r.shape(aggregate_artifact::radius.name)[0]) + " particles\n";
 }
+
+namespace {
+
+// How the flyby ended and what it cost (dem.h5 root attributes; absent from a
+// `tidalfrag fragments` table): "run: ended at t = +5.0 h (converged: the fragment
+// table unchanged since +0.83 h); 1640000 steps of 0.0178 s in 1h45m over 2 segments".
+std::string run_line(const ArtifactReader& r) {
+  if (!r.has_attribute("/", "stop_reason") || !r.has_attribute("/", "end_time")) return "";
+  const auto hours = [](double s) { return printf_number(s / 3600.0, "%+.3g") + " h"; };
+  const std::string reason = r.attribute("/", "stop_reason");
+  std::string line = "run: ended at t = " + hours(r.attribute_double("/", "end_time")) + " (" + reason;
+  if (reason == "converged" && r.has_attribute("/", "convergence_last_change"))
+    line += ": the fragment table unchanged since " + hours(r.attribute_double("/", "convergence_last_change"));
+  else if (reason == "cap")
+    line += ": the convergence cap, the table still changing";
+  line += ")";
+  if (r.has_attribute("/", "steps") && r.has_attribute("/", "time_step"))
+    line += "; " + printf_number(r.attribute_double("/", "steps"), "%.0f") + " steps of " +
+            printf_number(r.attribute_double("/", "time_step"), "%.3g") + " s";
+  if (r.has_attribute("/", "wall_time")) {
+    line += " in " + format_duration(r.attribute_double("/", "wall_time"));
+    if (r.has_attribute("/", "segments")) {
+      const double segments = r.attribute_double("/", "segments");
+      if (segments > 1.0) line += " over " + printf_number(segments, "%.0f") + " segments";
+    } else if (r.has_attribute("/", "resumed") && r.attribute_double("/", "resumed") > 0.5) {
+      line += " (its last segment: this file predates the whole run's wall time)";
+    }
+  }
+  return line + "\n";
+}
+
+}  // namespace
 
 std::string dem_summary(const ArtifactReader& r) {
   std::ostringstream out;
@@ -56,6 +89,7 @@ std::string dem_summary(const ArtifactReader& r) {
   if (!period.empty() && std::isfinite(period[0]))
     out << ", spin period " << printf_number(period[0] / 3600, "%.1f") << " h";
   out << "\n";
+  out << run_line(r);
   return out.str();
 }
 

@@ -27,8 +27,10 @@ fs::path summary_file(const std::string& name, const std::string& schema,
   return path;
 }
 
-fs::path dem_file(const std::string& name, std::int64_t min_spheres) {
+fs::path dem_file(const std::string& name, std::int64_t min_spheres,
+                  const std::function<void(ArtifactWriter&)>& more = nullptr) {
   return summary_file(name, "tidalfrag.dem", [&](ArtifactWriter& w) {
+    if (more) more(w);
     w.set_attribute("/", "fragment_min_spheres", min_spheres, "1");
     // a 100-sphere body, two single spheres (one escaping) and a 3-sphere escaping fragment
     w.write("fragments/mass", std::vector<double>{1e9, 2e7, 1e7, 5e6}, "kg", "test data");
@@ -49,6 +51,25 @@ TEST(Summary, DemHeadlineLeavesSingleSpheresOut) {
   const std::string one = pipeline::physics_summary(dem_file("rule1", 1));
   EXPECT_NE(one.find("fragments (>= 1 spheres): 4, 4 with mass >= 1e6 kg (2 escaping"), std::string::npos)
       << one;
+}
+
+TEST(Summary, DemHeadlineSaysHowTheRunEndedAndWhatItCost) {
+  const fs::path path = dem_file("run_line", 2, [](ArtifactWriter& w) {
+    w.set_attribute("/", "stop_reason", std::string("converged"));
+    w.set_attribute("/", "end_time", 18000.0, "s");
+    w.set_attribute("/", "convergence_last_change", 3000.0, "s");
+    w.set_attribute("/", "steps", std::int64_t{1640000}, "1");
+    w.set_attribute("/", "time_step", 0.0178, "s");
+    w.set_attribute("/", "wall_time", 6334.0, "s");
+    w.set_attribute("/", "segments", std::int64_t{2}, "1");
+  });
+  const std::string s = pipeline::physics_summary(path);
+  EXPECT_NE(s.find("run: ended at t = +5 h (converged: the fragment table unchanged since +0.833 h); 1640000 steps "
+                   "of 0.0178 s in 1h45m over 2 segments"),
+            std::string::npos)
+      << s;
+  // A table without the run's attributes (tidalfrag fragments) has no run line.
+  EXPECT_EQ(pipeline::physics_summary(dem_file("no_run_line", 2)).find("run: "), std::string::npos);
 }
 
 fs::path outgassing_file(const std::string& name, const std::vector<std::string>& verdicts) {
