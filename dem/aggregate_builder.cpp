@@ -204,11 +204,23 @@ double differential_size_index(double size_index, SizeLaw law) {
   return law == SizeLaw::cumulative ? size_index - 1.0 : size_index;
 }
 
+namespace {
+
+// Calls `use(r)` for each of the `count` radii of dN/dr ~ r^index on [1, radius_ratio]
+// drawn from `seed`, in draw order: the one sequence the builder and its step bound share.
+template <typename Use>
+void for_each_power_law_radius(std::size_t count, double radius_ratio, double index, std::uint64_t seed, Use use) {
+  Rng rng = make_rng(seed);
+  for (std::size_t k = 0; k < count; ++k) use(power_law_radius(gsl_rng_uniform(rng.get()), radius_ratio, index));
+}
+
+}  // namespace
+
 std::vector<double> draw_power_law_radii(std::size_t count, double radius_ratio, double index,
                                          std::uint64_t seed) {
-  Rng rng = make_rng(seed);
-  std::vector<double> r(count);
-  for (double& v : r) v = power_law_radius(gsl_rng_uniform(rng.get()), radius_ratio, index);
+  std::vector<double> r;
+  r.reserve(count);
+  for_each_power_law_radius(count, radius_ratio, index, seed, [&](double v) { r.push_back(v); });
   std::sort(r.begin(), r.end(), std::greater<double>());
   return r;
 }
@@ -216,17 +228,15 @@ std::vector<double> draw_power_law_radii(std::size_t count, double radius_ratio,
 AggregateStepBound aggregate_step_bound(const AggregateSpec& spec, const MaterialParameters& material,
                                         const SimulationOptions& options) {
   const double R = spec.body_radius, rho = spec.bulk_density;
-  // The radii draw_power_law_radii will draw, in one pass without storing or sorting
-  // them (a budget refusal of a huge pile must come at once).
-  Rng rng = make_rng(spec.seed);
-  const double index = differential_size_index(spec.size_index, spec.size_law);
+  // The builder's radii in one pass, neither stored nor sorted (a budget refusal of a
+  // huge pile must come at once).
   double volume = 0.0, largest = 0.0, smallest = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < spec.count; ++k) {
-    const double r = power_law_radius(gsl_rng_uniform(rng.get()), spec.radius_ratio, index);
-    volume += r * r * r;
-    largest = std::max(largest, r);
-    smallest = std::min(smallest, r);
-  }
+  for_each_power_law_radius(spec.count, spec.radius_ratio, differential_size_index(spec.size_index, spec.size_law),
+                            spec.seed, [&](double r) {
+                              volume += r * r * r;
+                              largest = std::max(largest, r);
+                              smallest = std::min(smallest, r);
+                            });
   const double scale = std::cbrt(spec.packing_guess * R * R * R / volume);
   const double rmax = largest * scale, rmin = smallest * scale;
   // The lightest and the heaviest sphere, as the builder sizes them before settling.

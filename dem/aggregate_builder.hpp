@@ -84,14 +84,14 @@ double second_moment_radius(const ParticleArrays& p);
 AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters material,
                                 SimulationOptions options);
 
-// An upper bound on the builder's steps, before it runs: both settling phases to their
-// time limits (the collapse time_limit free-fall times, the rest max(3, 0.2 time_limit))
-// at the step the builder will take, from the radii it will draw and the settling
-// stiffness it derives (or the given k_N).
 // The collapse phase's engine options: the integration's, with gravity refreshed every
 // collapse_gravity_interval steps at least.
 SimulationOptions collapse_options(const AggregateSpec& spec, SimulationOptions options);
 
+// An upper bound on the builder's steps, before it runs: both settling phases to their
+// time limits (the collapse time_limit free-fall times, the rest max(3, 0.2 time_limit))
+// at the step the builder will take, from the radii it will draw and the settling
+// stiffness it derives (or the given k_N).
 struct AggregateStepBound {
   double collapse_steps = 0.0;
   double rest_steps = 0.0;

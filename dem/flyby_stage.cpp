@@ -23,7 +23,6 @@
 #include "core/version.hpp"
 #include "dem/aggregate_io.hpp"
 #include "dem/flyby_checkpoint.hpp"
-#include "dem/work_estimate.hpp"
 #include "dem/flyby_config.hpp"
 #include "dem/flyby_convergence.hpp"
 #include "dem/flyby_record.hpp"
@@ -34,6 +33,7 @@
 #include "dem/relax.hpp"
 #include "dem/simulation.hpp"
 #include "dem/tidal_field.hpp"
+#include "dem/work_estimate.hpp"
 #include "dem/schema/dem_artifact.hpp"
 #include "dem/artifact_summaries.hpp"
 
