@@ -46,8 +46,8 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-ProgressReporter::ProgressReporter(std::string label, double interval_seconds)
-    : label_(std::move(label)), interval_(interval_seconds), terminal_(isatty(STDERR_FILENO) != 0),
+ProgressReporter::ProgressReporter(std::string label, double interval_seconds, std::string eta_label)
+    : label_(std::move(label)), interval_(interval_seconds), eta_label_(std::move(eta_label)), terminal_(isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 ProgressReporter::~ProgressReporter() {
@@ -69,10 +69,10 @@ void ProgressReporter::update(double fraction, const std::string& detail) {
   last_ = now;
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double eta = estimate_remaining(elapsed, first_fraction_, fraction);
-  char head[128];
-  std::snprintf(head, sizeof head, "%s %5.1f%%  elapsed %s  ETA %s  ", label_.c_str(),
+  char head[192];
+  std::snprintf(head, sizeof head, "%s %5.1f%%  elapsed %s  %s %s  ", label_.c_str(),
                 100.0 * std::min(1.0, std::max(0.0, fraction)), format_duration(elapsed).c_str(),
-                format_duration(eta).c_str());
+                eta_label_.c_str(), format_duration(eta).c_str());
   if (terminal_) {
     std::cerr << '\r' << head << detail << "\033[K" << std::flush;
   } else {

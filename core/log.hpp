@@ -20,10 +20,11 @@ namespace tidalfrag {
 // On a terminal: one line rewritten in place (\r). Otherwise: a plain log line at
 // most every `interval` seconds. update() is cheap to call every step. The ETA counts
 // only the progress made since the first update, so a run resumed from a checkpoint at
-// 40% estimates from its own speed, not from the 40% it did not do.
+// 40% estimates from its own speed, not from the 40% it did not do. `eta_label` names
+// the remaining time, e.g. "cap in" for a run whose 100% is an upper bound.
 class ProgressReporter {
  public:
-  explicit ProgressReporter(std::string label, double interval_seconds = 10.0);
+  explicit ProgressReporter(std::string label, double interval_seconds = 10.0, std::string eta_label = "ETA");
   ~ProgressReporter();
   // fraction in [0,1]; detail e.g. "t=-2.1 d  r=4.1e8 m  contacts=5321".
   void update(double fraction, const std::string& detail);
@@ -32,6 +33,7 @@ class ProgressReporter {
  private:
   std::string label_;
   double interval_;
+  std::string eta_label_;
   bool terminal_;
   bool finished_ = false;
   double first_fraction_ = -1.0;  // fraction at the first update (< 0: none yet)

@@ -97,6 +97,18 @@ bool ConvergenceTracker::check(double t, const FragmentSignature& s) {
   return t - last_change_ >= options_.window;
 }
 
+std::string convergence_progress(const ConvergenceTracker& tracker, double t) {
+  const ConvergenceOptions& o = tracker.options();
+  const auto hours = [](double s) { return printf_number(s / constants::hour, "%.1f"); };
+  const auto signed_hours = [](double s) { return printf_number(s / constants::hour, "%+.1f"); };
+  if (!tracker.has_table()) return "table: compared from " + signed_hours(std::max(o.after, tracker.next_check())) + " h";
+  const std::int64_t n = tracker.table().count;
+  const double earliest = std::min(tracker.last_change() + o.window, o.max_time);
+  return "table: " + std::to_string(n) + (n == 1 ? " fragment" : " fragments") + ", unchanged for " +
+         hours(std::max(0.0, t - tracker.last_change())) + " of " + hours(o.window) + " h (ends at " +
+         signed_hours(earliest) + " h at the earliest)";
+}
+
 std::vector<double> ConvergenceTracker::state() const {
   std::vector<double> v = {next_check_,
                            last_change_,

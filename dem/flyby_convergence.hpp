@@ -67,6 +67,9 @@ class ConvergenceTracker {
   bool check(double t, const FragmentSignature& signature);
   double last_change() const { return last_change_; }
   std::size_t checks() const { return checks_; }
+  // The table of the last change; false before the first check that counts.
+  bool has_table() const { return has_last_; }
+  const FragmentSignature& table() const { return last_; }
 
   // The tracker's state as numbers (kept in the flyby checkpoint so a resume is exact).
   std::vector<double> state() const;
@@ -80,5 +83,10 @@ class ConvergenceTracker {
   std::size_t checks_ = 0;
   FragmentSignature last_;
 };
+
+// The run's convergence at time t (s since periastron) for its progress line, e.g.
+// "table: 12 fragments, unchanged for 1.3 of 4 h (ends at +9.6 h at the earliest)", or
+// "table: compared from +0 h" before the first check that counts.
+std::string convergence_progress(const ConvergenceTracker& tracker, double t);
 
 }  // namespace tidalfrag::dem

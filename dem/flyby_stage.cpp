@@ -523,7 +523,9 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
   const double end = cfg.end_time;
   const SignalGuard signals;
   CheckpointSchedule schedule(cfg, sim.time());
-  ProgressReporter progress("flyby", cfg.progress_interval);
+  // With end_time: converged, 100% is the cap and the table's line says how close the
+  // run is to converging.
+  ProgressReporter progress("flyby", cfg.progress_interval, cfg.end_converged ? "cap in" : "ETA");
   const auto wall_start = Clock::now();
   auto last_detail_wall = wall_start - std::chrono::hours(1);
   const std::uint64_t first_step = sim.step_count();
@@ -533,7 +535,8 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
     const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
     return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
-           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s";
+           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s" +
+           (cfg.end_converged ? "  " + convergence_progress(convergence.tracker(), t) : std::string());
   };
 
   while (sim.time() + 0.5 * sim.time_step() < end) {

@@ -183,6 +183,25 @@ TEST(FlybyEnd, SignatureSeesSeparationsEscapesAndShape) {
   EXPECT_EQ(copy.last_change(), 60.0);
 }
 
+TEST(FlybyEnd, ProgressLineSaysHowCloseTheRunIsToConverging) {
+  ConvergenceOptions o;
+  o.window = 4 * 3600.0;
+  o.max_time = 10 * 3600.0;
+  ConvergenceTracker tr(o);
+  tr.set_next_check(-3600.0);
+  EXPECT_EQ(convergence_progress(tr, -7200.0), "table: compared from +0.0 h");  // `after` = periastron
+  FragmentSignature s;
+  s.count = 12, s.largest_mass = 1e9, s.median_c_over_a = 0.3;
+  EXPECT_FALSE(tr.check(3600.0, s));
+  EXPECT_EQ(convergence_progress(tr, 2.3 * 3600.0),
+            "table: 12 fragments, unchanged for 1.3 of 4.0 h (ends at +5.0 h at the earliest)");
+  FragmentSignature one = s;
+  one.count = 1;
+  EXPECT_FALSE(tr.check(7.5 * 3600.0, one));  // a change at +7.5 h: the cap at +10 h comes first
+  EXPECT_EQ(convergence_progress(tr, 8 * 3600.0),
+            "table: 1 fragment, unchanged for 0.5 of 4.0 h (ends at +10.0 h at the earliest)");
+}
+
 TEST(FlybyEnd, SignatureCanCompareOnlyThePapersTable) {
   // Two heavy fragments and a light one; a sphere's worth of mass lands on the largest.
   FragmentCatalogue cat;
