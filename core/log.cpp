@@ -47,7 +47,10 @@ std::string format_duration(double seconds) {
 }
 
 ProgressReporter::ProgressReporter(std::string label, double interval_seconds, std::string eta_label)
-    : label_(std::move(label)), interval_(interval_seconds), eta_label_(std::move(eta_label)), terminal_(isatty(STDERR_FILENO) != 0),
+    : label_(std::move(label)),
+      interval_(interval_seconds),
+      eta_label_(std::move(eta_label)),
+      terminal_(isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 ProgressReporter::~ProgressReporter() {

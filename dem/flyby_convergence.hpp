@@ -85,8 +85,8 @@ class ConvergenceTracker {
 };
 
 // The run's convergence at time t (s since periastron) for its progress line, e.g.
-// "table: 12 fragments, unchanged for 1.3 of 4 h (ends at +9.6 h at the earliest)", or
-// "table: compared from +0 h" before the first check that counts.
+// "table: 12 fragments, unchanged for 1.3 of 4.0 h (ends at +9.6 h at the earliest)", or
+// "table: compared from +0.0 h" before the first check that counts.
 std::string convergence_progress(const ConvergenceTracker& tracker, double t);
 
 }  // namespace tidalfrag::dem
