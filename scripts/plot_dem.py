@@ -66,6 +66,60 @@ def load(path):
     return d
 
 
+# The per-fragment columns a Fig. 2 panel and the statistics table need, SI units.
+TABLE_COLUMNS = ("count", "mass", "a", "b_over_a", "c_over_a", "effective_spin_period",
+                 "rotation_index", "escaping", "energy_change_fraction")
+TABLE_SETTINGS = ("min_spheres", "end_time", "periastron_distance")
+
+
+def write_table(d, path, label):
+    """The fragment table (every row, single spheres included, and the rule that tells
+    them apart) as a small CSV. Every session starts on a fresh machine, so the
+    artifacts of an N = 20,000 run do not outlive it; committed tables (docs/data/)
+    let a later session draw that run's Fig. 2 panel beside a new one."""
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(f"# tidalfrag fragment table: {label}; kg, m, s (scripts/plot_dem.py write_table)\n")
+        for key in TABLE_SETTINGS:
+            f.write(f"# {key} = {d[key]!r}\n")
+        f.write(",".join(TABLE_COLUMNS) + "\n")
+        for row in zip(*(d[c] for c in TABLE_COLUMNS)):
+            f.write(",".join(repr(int(v)) if c in ("count", "escaping") else repr(float(v))
+                             for c, v in zip(TABLE_COLUMNS, row)) + "\n")
+
+
+def load_table(path):
+    """A table written by write_table, as the dict load() gives (no particles)."""
+    settings, lines = {}, []
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, start=1):
+            if line.startswith("#"):
+                key, eq, value = line[1:].partition("=")
+                if eq and key.strip() in TABLE_SETTINGS:
+                    settings[key.strip()] = float(value)
+            elif line.strip():
+                lines.append((number, line.strip().split(",")))
+    missing = [k for k in TABLE_SETTINGS if k not in settings]
+    if not lines or tuple(lines[0][1]) != TABLE_COLUMNS or missing:
+        raise SystemExit(f"{path}: not a fragment table (expected the header {','.join(TABLE_COLUMNS)} "
+                         f"and the settings {', '.join(TABLE_SETTINGS)}; missing {missing or 'the header'})")
+    for number, cells in lines[1:]:
+        if len(cells) != len(TABLE_COLUMNS):
+            raise SystemExit(f"{path}:{number}: {len(cells)} values, expected {len(TABLE_COLUMNS)}")
+    d = {c: np.array([float(cells[k]) for _, cells in lines[1:]]) for k, c in enumerate(TABLE_COLUMNS)}
+    d["count"] = d["count"].astype(int)
+    d["escaping"] = d["escaping"].astype(int)
+    d["min_spheres"] = int(settings["min_spheres"])
+    d["end_time"] = settings["end_time"]
+    d["periastron_distance"] = settings["periastron_distance"]
+    d["is_fragment"] = fragment_mask(d)
+    return d
+
+
+def load_any(path):
+    """dem.h5 / `tidalfrag fragments` output (load) or a committed .csv table (load_table)."""
+    return load_table(path) if path.endswith(".csv") else load(path)
+
+
 def spin_vs_shape(ax, d, title):
     """Only fragments under the recorded rule: a single sphere has c/a = 1 by
     construction and would stack up as a column at the right edge."""

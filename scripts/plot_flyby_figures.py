@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Figure 1- and Figure 2-style pictures of flyby runs, from their dem.h5 artifacts.
 
-    /usr/bin/python3 scripts/plot_flyby_figures.py out/A/dem.h5 [out/B/dem.h5 ...] \\
-        [-o docs/figures] [--labels A,B] [--dpi 90] [--zoom 3]
+    /usr/bin/python3 scripts/plot_flyby_figures.py out/A/dem.h5 [out/B/dem.h5 | docs/data/B_fragments.csv ...] \\
+        [-o docs/figures] [--labels A,B] [--dpi 90] [--zoom 3] [--tables docs/data]
 
 fig1_<label>.png, one per file (paper Fig. 1): the particles at the end of the flyby
 projected on the orbital plane and turned so that the stream's long axis is horizontal,
@@ -18,6 +18,12 @@ with a scale bar, with their c/a, mass and spin period.
 fig2_spin_vs_shape.png (paper Fig. 2): effective spin period against c/a for the
 fragments of >= 1e6 kg under the recorded fragment rule, coloured by rotation index
 lambda, one panel per file.
+
+--tables DIR writes each artifact's fragment table as DIR/<label>_fragments.csv
+(plot_dem.write_table); such a .csv given as an input draws its Fig. 2 panel (no Fig. 1:
+it has no particles). The N = 20,000 runs' tables are committed under docs/data/, so a
+Fig. 2a panel of all four friction angles can be drawn although each ran in a
+different session on a different machine.
 
 Uses numpy and matplotlib (Agg); the artifacts are read through plot_dem.py's loader
 (the tidalfrag Python package) and its fragment rule (core/fragment_rule.hpp).
@@ -135,21 +141,32 @@ def main():
     ap.add_argument("--labels", default=None, help="comma-separated panel labels (default: folder names)")
     ap.add_argument("--dpi", type=int, default=90)
     ap.add_argument("--zoom", type=int, default=3, help="number of elongated fragments to zoom on")
+    ap.add_argument("--tables", default=None, metavar="DIR",
+                    help="also write each artifact's fragment table as DIR/<label>_fragments.csv")
     args = ap.parse_args()
     labels = args.labels.split(",") if args.labels else [
         os.path.basename(os.path.dirname(os.path.abspath(f))) or "dem" for f in args.files]
     if len(labels) != len(args.files):
         raise SystemExit("--labels must name every file")
     os.makedirs(args.output, exist_ok=True)
+    if args.tables:
+        os.makedirs(args.tables, exist_ok=True)
     loaded = []
     for label, path in zip(labels, args.files):
-        d = plot_dem.load(path)
+        d = plot_dem.load_any(path)
+        loaded.append((label, d))
+        if "position" not in d:  # a .csv table: the Fig. 2 panel only
+            print(f"{path}: a fragment table, no particles: no fig1_{label}.png")
+            continue
         if "centre_of_mass" not in d:
             raise SystemExit(f"{path}: no fragments/centre_of_mass")
-        loaded.append((label, d))
         out = os.path.join(args.output, f"fig1_{label}.png")
         figure1(d, label, out, args.dpi, args.zoom)
         print(out)
+        if args.tables:
+            out = os.path.join(args.tables, f"{label}_fragments.csv")
+            plot_dem.write_table(d, out, label)
+            print(out)
     out = os.path.join(args.output, "fig2_spin_vs_shape.png")
     figure2(loaded, out, args.dpi)
     print(out)

@@ -34,6 +34,34 @@ assert at0.attrs["time_units"] == "s"
 print("fragments of dem.h5 = dem.h5's table; snapshot at", at0.attrs["time"], "s")
 PY
 
+# The committed-table path of the figure script: --tables writes the fragment table as
+# CSV, which reads back to the artifact's values and draws a Fig. 2 panel on its own.
+/usr/bin/python3 "$src/scripts/plot_flyby_figures.py" "$out/final.h5" -o "$out/fig" --labels run \
+  --tables "$out/tables" --dpi 40 > /dev/null
+/usr/bin/python3 "$src/scripts/plot_flyby_figures.py" "$out/tables/run_fragments.csv" "$out/final.h5" \
+  -o "$out/fig_csv" --labels from_csv,from_h5 --dpi 40 > /dev/null
+[ -s "$out/fig_csv/fig2_spin_vs_shape.png" ] || fail "no Fig. 2 panel drawn from the CSV table"
+[ ! -e "$out/fig_csv/fig1_from_csv.png" ] || fail "a Fig. 1 picture drawn from a table without particles"
+/usr/bin/python3 - "$out" "$src/scripts" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[2])
+import numpy as np
+import plot_dem
+out = sys.argv[1]
+h5, csv = plot_dem.load(f"{out}/final.h5"), plot_dem.load_table(f"{out}/tables/run_fragments.csv")
+for column in plot_dem.TABLE_COLUMNS + ("is_fragment",):
+    assert np.array_equal(h5[column], csv[column]), (column, h5[column][:5], csv[column][:5])
+for key in plot_dem.TABLE_SETTINGS:
+    assert h5[key] == csv[key], (key, h5[key], csv[key])
+print("CSV table = dem fragments table,", len(csv["mass"]), "rows")
+PY
+printf 'count,mass\n1,2\n' > "$out/bad.csv"
+set +e
+/usr/bin/python3 "$src/scripts/plot_flyby_figures.py" "$out/bad.csv" -o "$out/fig_bad" 2> "$out/bad.txt"
+rc=$?
+set -e
+[ $rc -ne 0 ] && grep -q "not a fragment table" "$out/bad.txt" || { cat "$out/bad.txt"; fail "a bad table was not refused"; }
+
 set +e
 "$tf" fragments "$src/configs/fig3b_fragment.yaml" "$out/run/dem.h5" -o "$out/x.h5" 2> "$out/err.txt"
 rc=$?
