@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "dem/schema/aggregate_artifact.hpp"
@@ -26,7 +27,7 @@ namespace {
 // table unchanged since +0.83 h); 1640000 steps of 0.0178 s in 1h45m over 2 segments".
 std::string run_line(const ArtifactReader& r) {
   if (!r.has_attribute("/", "stop_reason") || !r.has_attribute("/", "end_time")) return "";
-  const auto hours = [](double s) { return printf_number(s / 3600.0, "%+.3g") + " h"; };
+  const auto hours = [](double s) { return printf_number(s / constants::hour, "%+.3g") + " h"; };
   const std::string reason = r.attribute("/", "stop_reason");
   std::string line = "run: ended at t = " + hours(r.attribute_double("/", "end_time")) + " (" + reason;
   if (reason == "converged" && r.has_attribute("/", "convergence_last_change"))
@@ -87,7 +88,7 @@ std::string dem_summary(const ArtifactReader& r) {
   if (!mass.empty() && total > 0)
     out << "largest fragment: " << printf_number(100 * mass[0] / total, "%.1f") << "% of the mass";
   if (!period.empty() && std::isfinite(period[0]))
-    out << ", spin period " << printf_number(period[0] / 3600, "%.1f") << " h";
+    out << ", spin period " << printf_number(period[0] / constants::hour, "%.1f") << " h";
   out << "\n";
   out << run_line(r);
   return out.str();
@@ -95,7 +96,7 @@ std::string dem_summary(const ArtifactReader& r) {
 
 std::string fragments_summary(const ArtifactReader& r) {
   return "fragments of " + r.attribute("/", "source") + " at t = " +
-         printf_number(r.attribute_double("/", "time") / 3600.0, "%.4g") + " h since periastron\n" + dem_summary(r);
+         printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g") + " h since periastron\n" + dem_summary(r);
 }
 
 // A flyby snapshot: the time and the touching groups.
@@ -121,7 +122,7 @@ std::string snapshot_summary(const ArtifactReader& r) {
     if (group_count[g] >= 2) ++multi;
   }
   std::ostringstream out;
-  out << "snapshot at t = " << printf_number(r.attribute_double("/", "time") / 3600.0, "%.4g")
+  out << "snapshot at t = " << printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g")
       << " h since periastron: " << group.size() << " spheres in " << group_mass.size() << " touching groups ("
       << multi << " of >= 2 spheres)";
   if (!group_mass.empty() && total > 0)
