@@ -2,7 +2,7 @@
 """Fragment statistics of flyby runs side by side (the flyby's physics checks and the
 accuracy-versus-time study).
 
-    /usr/bin/python3 scripts/flyby_study.py RUN_DIR_OR_DEM_H5 ... [--min-count 5] [--csv FILE]
+    /usr/bin/python3 scripts/flyby_study.py RUN_DIR_OR_DEM_H5_OR_TABLE_CSV ... [--min-count 5] [--csv FILE]
 
 For each dem.h5: particles, steps, time step, wall time; number of fragments (>= 2
 particles), the largest fragment's mass fraction, fragments with >= --min-count
@@ -14,6 +14,9 @@ energy change Delta E = E' - E_0 is set by its offset at periastron and hardly d
 on e_0 when 1 - e_0 << 1, so it escapes when Delta E > |E_0| = G M_s (1 - e_0) / (2 d_p).
 The run's largest Delta E gives the critical (1 - e_0) below which some fragment
 escapes; the paper's estimate is (1 + 2f) R_p / d_p with f ~ 1. Both are printed.
+
+A committed fragment table (docs/data/*_fragments.csv) gives the same fragment
+columns; it has no particles' radius (so no paper estimate), steps or wall time.
 """
 import argparse
 import math
@@ -37,8 +40,30 @@ def load(path):
     return path, a, fr, n
 
 
+def load_table(path):
+    """A committed fragment table (docs/data/*.csv, scripts/plot_dem.py write_table): the
+    fragment columns and the orbit, no particles, steps or wall time. Every sphere is in
+    one row, so the rows' masses sum to the body's."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import plot_dem
+    d = plot_dem.load_table(path)
+    fr = {c: d[c] for c in plot_dem.TABLE_COLUMNS}
+    a = {"body_mass": float(np.sum(d["mass"])), "eccentricity": d["eccentricity"],
+         "periastron_distance": d["periastron_distance"]}
+    return path, a, fr, int(np.sum(d["count"]))
+
+
+def critical_one_minus_e0(a, fr):
+    """The (1 - e_0) below which the run's most energised fragment escapes."""
+    if "reference_energy" not in a:  # a table: f_E = Delta E / |E_0|, |E_0| prop. to (1 - e_0)
+        return float(np.nanmax(fr["energy_change_fraction"])) * (1.0 - a["eccentricity"])
+    # Delta E per unit mass (J/kg) = f_E |E_0|; for a parabolic reference use E' itself.
+    delta_e = fr["orbital_energy"] - a["reference_energy"]
+    return 2.0 * a["periastron_distance"] * np.max(delta_e) / (G * a["star_mass"])
+
+
 def row(path, min_count):
-    path, a, fr, n = load(path)
+    path, a, fr, n = load_table(path) if path.endswith(".csv") else load(path)
     mass, count = fr["mass"], fr["count"]
     total = a["body_mass"]
     multi = count >= 2
@@ -49,17 +74,14 @@ def row(path, min_count):
     f_e = fr["energy_change_fraction"]
     e0 = a["eccentricity"]
     dp = a["periastron_distance"]
-    ms = a["star_mass"]
-    e_ref = a["reference_energy"]
-    # Delta E per unit mass (J/kg) = f_E |E_0|; for a parabolic reference use E' itself.
-    delta_e = fr["orbital_energy"] - e_ref
-    crit = 2.0 * dp * np.max(delta_e) / (G * ms)
+    crit = critical_one_minus_e0(a, fr)
     # (1 + 2f) R_p / d_p, f = 1; a `tidalfrag fragments` file of a snapshot has no R_p,
     # steps or wall time (NaN in the table).
     nan = float("nan")
     paper = 3.0 * a.get("body_radius", nan) / dp
     return {
-        "run": os.path.basename(os.path.dirname(os.path.abspath(path))),
+        "run": (os.path.basename(path)[:-len("_fragments.csv")] if path.endswith("_fragments.csv")
+            else os.path.basename(os.path.dirname(os.path.abspath(path)))),
         "N": n,
         "steps": int(a["steps"]) if "steps" in a else -1,
         "dt_s": a.get("time_step", nan),

@@ -61,6 +61,7 @@ def load(path):
     d["fragment"] = art["particles/fragment"]
     d["end_time"] = float(art.attrs["end_time"] if "end_time" in art.attrs else art.attrs["time"])
     d["periastron_distance"] = float(art.attrs["periastron_distance"])
+    d["eccentricity"] = float(art.attrs["eccentricity"])
     d["min_spheres"] = int(art.attrs.get("fragment_min_spheres", DEFAULT_MIN_SPHERES))
     d["is_fragment"] = fragment_mask(d)
     return d
@@ -69,7 +70,7 @@ def load(path):
 # The per-fragment columns a Fig. 2 panel and the statistics table need, SI units.
 TABLE_COLUMNS = ("count", "mass", "a", "b_over_a", "c_over_a", "effective_spin_period",
                  "rotation_index", "escaping", "energy_change_fraction")
-TABLE_SETTINGS = ("min_spheres", "end_time", "periastron_distance")
+TABLE_SETTINGS = ("min_spheres", "end_time", "periastron_distance", "eccentricity")
 
 
 def write_table(d, path, label):
@@ -111,6 +112,7 @@ def load_table(path):
     d["min_spheres"] = int(settings["min_spheres"])
     d["end_time"] = settings["end_time"]
     d["periastron_distance"] = settings["periastron_distance"]
+    d["eccentricity"] = settings["eccentricity"]
     d["is_fragment"] = fragment_mask(d)
     return d
 

@@ -55,6 +55,23 @@ for key in plot_dem.TABLE_SETTINGS:
     assert h5[key] == csv[key], (key, h5[key], csv[key])
 print("CSV table = dem fragments table,", len(csv["mass"]), "rows")
 PY
+# flyby_study.py reads the table to the artifact's statistics (crit 1 - e_0 from f_E there).
+/usr/bin/python3 "$src/scripts/flyby_study.py" "$out/final.h5" --csv "$out/study_h5.csv" > /dev/null
+/usr/bin/python3 "$src/scripts/flyby_study.py" "$out/tables/run_fragments.csv" --csv "$out/study_csv.csv" > /dev/null
+/usr/bin/python3 - "$out" <<'PY'
+import csv, math, sys
+out = sys.argv[1]
+h5, tab = (next(csv.DictReader(open(f"{out}/study_{n}.csv"))) for n in ("h5", "csv"))
+assert tab["run"] == "run", tab["run"]
+for key in h5:
+    if key == "run":
+        continue
+    if key == "crit_1-e0":
+        assert math.isclose(float(h5[key]), float(tab[key]), rel_tol=0.011), (key, h5[key], tab[key])
+    else:
+        assert h5[key] == tab[key], (key, h5[key], tab[key])
+print("flyby_study of the table = of the artifact; crit 1-e0", h5["crit_1-e0"], tab["crit_1-e0"])
+PY
 printf 'count,mass\n1,2\n' > "$out/bad.csv"
 set +e
 /usr/bin/python3 "$src/scripts/plot_flyby_figures.py" "$out/bad.csv" -o "$out/fig_bad" 2> "$out/bad.txt"
