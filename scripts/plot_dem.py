@@ -103,10 +103,16 @@ def load_table(path):
     if not lines or tuple(lines[0][1]) != TABLE_COLUMNS or missing:
         raise SystemExit(f"{path}: not a fragment table (expected the header {','.join(TABLE_COLUMNS)} "
                          f"and the settings {', '.join(TABLE_SETTINGS)}; missing {missing or 'the header'})")
+    rows = []
     for number, cells in lines[1:]:
         if len(cells) != len(TABLE_COLUMNS):
             raise SystemExit(f"{path}:{number}: {len(cells)} values, expected {len(TABLE_COLUMNS)}")
-    d = {c: np.array([float(cells[k]) for _, cells in lines[1:]]) for k, c in enumerate(TABLE_COLUMNS)}
+        try:
+            rows.append([float(v) for v in cells])
+        except ValueError as e:
+            raise SystemExit(f"{path}:{number}: {e}") from None
+    values = np.array(rows, dtype=float).reshape(len(rows), len(TABLE_COLUMNS))
+    d = {c: values[:, k] for k, c in enumerate(TABLE_COLUMNS)}
     d["count"] = d["count"].astype(int)
     d["escaping"] = d["escaping"].astype(int)
     d["min_spheres"] = int(settings["min_spheres"])

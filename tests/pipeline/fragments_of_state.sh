@@ -78,6 +78,12 @@ set +e
 rc=$?
 set -e
 [ $rc -ne 0 ] && grep -q "not a fragment table" "$out/bad.txt" || { cat "$out/bad.txt"; fail "a bad table was not refused"; }
+sed '8s/^[0-9]*,/many,/' "$out/tables/run_fragments.csv" > "$out/bad_value.csv"
+set +e
+/usr/bin/python3 "$src/scripts/plot_flyby_figures.py" "$out/bad_value.csv" -o "$out/fig_bad" 2> "$out/bad.txt"
+rc=$?
+set -e
+[ $rc -ne 0 ] && grep -q "bad_value.csv:8: could not convert" "$out/bad.txt" || { cat "$out/bad.txt"; fail "a bad value was not refused with its line"; }
 
 set +e
 "$tf" fragments "$src/configs/fig3b_fragment.yaml" "$out/run/dem.h5" -o "$out/x.h5" 2> "$out/err.txt"
