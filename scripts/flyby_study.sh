@@ -25,25 +25,7 @@ mkdir -p "$ROOT"
 scaled() {  # scaled copy of the aggregate: lengths x s, masses x s^3 (same density)
   local s=$1 out=$2
   [ -f "$out/aggregate.h5" ] && return
-  mkdir -p "$out"
-  # A new plain HDF5 file (h5py writes no tidalfrag checksum block: read unverified).
-  /usr/bin/python3 - "$AGG/aggregate.h5" "$out/aggregate.h5.tmp" "$s" <<'EOF'
-import sys, h5py
-src_path, dst_path, s = sys.argv[1], sys.argv[2], float(sys.argv[3])
-scale = {"particles/position": s, "particles/radius": s, "particles/mass": s ** 3}
-with h5py.File(src_path, "r") as src, h5py.File(dst_path, "w") as dst:
-    for k, v in src.attrs.items():
-        dst.attrs[k] = v
-    def copy(name, obj):
-        if isinstance(obj, h5py.Dataset):
-            d = dst.create_dataset(name, data=obj[()] * scale.get(name, 1.0))
-            for k, v in obj.attrs.items():
-                d.attrs[k] = v
-    src.visititems(copy)
-    dst.attrs["body_radius"] = src.attrs["body_radius"] * s
-    dst.attrs["artifact_hash"] = "scaled-x%g-of-%s" % (s, src.attrs["artifact_hash"])
-EOF
-  mv "$out/aggregate.h5.tmp" "$out/aggregate.h5"
+  /usr/bin/python3 scripts/scale_aggregate.py "$AGG/aggregate.h5" "$out/aggregate.h5" "$s"
 }
 # A second realisation of the pile (seed 2): the statistical noise of one run.
 "$BIN" -q run configs/aggregate_small.yaml --set aggregate.count="$N" --set seed=2 --out "$AGG"_seed2
