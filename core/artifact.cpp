@@ -547,6 +547,65 @@ struct ArtifactReader::Impl {
   std::string content_id;        // from the checksum over the file's bytes
 };
 
+namespace {
+// Data that lives in another file is refused (docs/limits.md): the cache identifies an
+// input by this file's bytes (content_id), so an external link, a virtual dataset or
+// a dataset with external raw storage would let a change to the other file pass as
+// "inputs unchanged". Soft links stay inside the file and are allowed.
+constexpr std::size_t kMaxLinksVisited = 100000;  // tidalfrag's artifacts hold < 1,000
+
+struct OutsideDataSearch {
+  std::size_t links = 0;
+  std::string found;  // "<object>: <why>" for the first object whose data is outside
+  bool too_many = false;
+};
+
+herr_t find_data_outside(hid_t group, const char* name, const H5L_info_t* info, void* data) {
+  auto& search = *static_cast<OutsideDataSearch*>(data);
+  if (++search.links > kMaxLinksVisited) {
+    search.too_many = true;
+    return 1;
+  }
+  const std::string object = std::string("/") + name;
+  if (info->type == H5L_TYPE_EXTERNAL || info->type >= H5L_TYPE_UD_MIN) {
+    search.found = object + "' is " + (info->type == H5L_TYPE_EXTERNAL ? "an external link" : "a user-defined link") +
+                   " into another file";
+    return 1;
+  }
+  if (info->type != H5L_TYPE_HARD) return 0;
+  H5O_info_t object_info;
+  if (H5Oget_info_by_name2(group, name, &object_info, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+      object_info.type != H5O_TYPE_DATASET)
+    return 0;
+  hid_t ds = H5Dopen2(group, name, H5P_DEFAULT);
+  if (ds < 0) return 0;  // a damaged dataset is reported when it is read
+  Handle dataset(ds, H5Dclose);
+  Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
+  if (dcpl.get() < 0) return 0;
+  if (H5Pget_layout(dcpl.get()) == H5D_VIRTUAL) {
+    search.found = object + "' is a virtual dataset (its data is mapped from other files)";
+    return 1;
+  }
+  if (H5Pget_external_count(dcpl.get()) > 0) {
+    search.found = object + "' keeps its data in external raw files";
+    return 1;
+  }
+  return 0;
+}
+
+void refuse_data_outside_file(hid_t file, const std::filesystem::path& path) {
+  OutsideDataSearch search;
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, find_data_outside, &search);
+  if (search.too_many)
+    throw ArtifactError(path.string() + " holds more than " + std::to_string(kMaxLinksVisited) +
+                        " objects; not an artifact tidalfrag wrote");
+  if (!search.found.empty())
+    throw ArtifactError(path.string() + ": '" + search.found +
+                        "; tidalfrag reads only data stored in the file itself (the cache could not see a "
+                        "change to the other file). Copy the data in, e.g. h5copy or h5py's f.copy");
+}
+}  // namespace
+
 ArtifactReader::ArtifactReader(const std::filesystem::path& path, const std::string& expected_schema,
                                int expected_version)
     : impl_(std::make_unique<Impl>()), path_(path) {
@@ -566,6 +625,7 @@ ArtifactReader::ArtifactReader(const std::filesystem::path& path, const std::str
     throw ArtifactError(path_.string() + " is a damaged HDF5 file: " + hdf5_error_detail() +
                         " (truncated or corrupted; rerun the stage that writes it)");
   impl_->file = Handle(f, H5Fclose);
+  refuse_data_outside_file(f, path_);
   if (!expected_schema.empty()) {
     std::string found = has_attribute("/", "schema_name") ? attribute("/", "schema_name") : "(none)";
     const int version = schema_version();

@@ -214,3 +214,49 @@ TEST(Artifact, PlainHdf5FromH5pyIsReadUnverified) {
     EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
   }
 }
+
+// Data that lives in another file is refused at open, naming the object: the cache
+// identifies an input by this file's bytes, so a change to the other file would
+// otherwise pass as "inputs unchanged" (docs/limits.md). A soft link stays inside the
+// file and is read.
+TEST(Artifact, DataInOtherFilesIsRefusedNamingTheObject) {
+  const fs::path other = scratch("other_masses.h5");
+  const fs::path raw = scratch("masses.bin");
+  struct Case {
+    std::string name, code, expected;
+  };
+  const std::string head =
+      "import sys, h5py, numpy as np; other, raw = sys.argv[1].split('|')[1:]; "
+      "f = h5py.File(sys.argv[1].split('|')[0], 'w'); f.attrs['schema_name'] = 'tidalfrag.test'; "
+      "f.attrs['schema_version'] = 1; g = h5py.File(other, 'w'); g['mass'] = np.array([1.0, 2.0]); g.close(); ";
+  const std::vector<Case> cases = {
+      {"external_link.h5", head + "f['particles/mass'] = h5py.ExternalLink(other, 'mass')",
+       "'/particles/mass' is an external link"},
+      {"virtual.h5",
+       head + "lay = h5py.VirtualLayout(shape=(2,), dtype='f8'); lay[:] = h5py.VirtualSource(other, 'mass', shape=(2,)); "
+              "f.create_group('particles').create_virtual_dataset('mass', lay)",
+       "'/particles/mass' is a virtual dataset"},
+      {"external_raw.h5",
+       head + "np.array([1.0, 2.0]).tofile(raw); "
+              "f.create_dataset('particles/mass', shape=(2,), dtype='f8', external=[(raw, 0, 16)])",
+       "'/particles/mass' keeps its data in external raw files"},
+  };
+  for (const auto& c : cases) {
+    const fs::path path = scratch(c.name);
+    const auto py = python(c.code, path.string() + "|" + other.string() + "|" + raw.string());
+    ASSERT_EQ(py.result.exit_code, 0) << c.name << ": " << py.result.error << py.output;
+    try {
+      ArtifactReader r(path, "tidalfrag.test", 1);
+      FAIL() << c.name << " was opened; its data lives in another file";
+    } catch (const ArtifactError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    }
+  }
+  const fs::path soft = scratch("soft_link.h5");
+  const auto py = python(head + "f['particles/mass'] = np.array([3.0, 4.0]); f['alias'] = h5py.SoftLink('/particles/mass')",
+                         soft.string() + "|" + other.string() + "|" + raw.string());
+  ASSERT_EQ(py.result.exit_code, 0) << py.result.error << py.output;
+  ArtifactReader r(soft, "tidalfrag.test", 1);
+  EXPECT_EQ(r.read_doubles("alias"), (std::vector<double>{3.0, 4.0}));
+}
