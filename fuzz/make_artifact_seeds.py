@@ -104,3 +104,33 @@ for name, fill in [("drift", drift), ("dem", dem), ("thermal", thermal), ("outga
         print(path, os.path.getsize(path))
     with h5py.File(os.path.join(OUT, f"{name}_unsealed.h5"), "w") as f:
         fill(f, False)
+
+def outside_data_seeds():
+    """Aggregates whose particles/mass lives in another file (refused at open, naming the
+    dataset): an external link, a virtual dataset, external raw storage. The other files
+    are absent from the corpus, as they would be on another machine."""
+    def base(f):
+        root_attrs(f, "tidalfrag.aggregate")
+        n = 4
+        numeric(f, "particles/position", np.arange(3 * n, dtype=float).reshape(n, 3), "m", False)
+        numeric(f, "particles/velocity", np.zeros((n, 3)), "m/s", False)
+        numeric(f, "particles/spin", np.zeros((n, 3)), "rad/s", False)
+        numeric(f, "particles/radius", np.ones(n), "m", False)
+    cases = {
+        "aggregate_external_link.h5": lambda f: f.__setitem__("particles/mass", h5py.ExternalLink("masses.h5", "mass")),
+        "aggregate_virtual_mass.h5": lambda f: f["particles"].create_virtual_dataset(
+            "mass", _layout_from("masses.h5")),
+        "aggregate_external_raw.h5": lambda f: f.create_dataset(
+            "particles/mass", shape=(4,), dtype="f8", external=[("masses.bin", 0, 32)]),
+    }
+    for name, add_mass in cases.items():
+        with h5py.File(os.path.join(OUT, name), "w") as f:
+            base(f)
+            add_mass(f)
+
+def _layout_from(other):
+    layout = h5py.VirtualLayout(shape=(4,), dtype="f8")
+    layout[:] = h5py.VirtualSource(other, "mass", shape=(4,))
+    return layout
+
+outside_data_seeds()
