@@ -1,6 +1,8 @@
 #include "lightcurve/lightcurve_summary.hpp"
 
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "lightcurve/schema/lightcurve_artifact.hpp"
 
@@ -14,6 +16,14 @@ std::string lightcurve_summary(const ArtifactReader& r) {
   const auto amp = r.read_doubles(l::fraction_amplitude.name);
   const auto match = r.read_doubles(l::fraction_match.name);
   const auto p50 = r.read_doubles(l::amplitude_p50.name);
+  // One row per body in every column, checked before any is indexed.
+  for (const auto& [name, size] : {std::pair{l::fraction_amplitude.name, amp.size()},
+                                   std::pair{l::fraction_match.name, match.size()},
+                                   std::pair{l::amplitude_p50.name, p50.size()}})
+    if (size != names.size())
+      throw ArtifactError(r.path().string() + ": dataset '" + name + "' holds " + std::to_string(size) +
+                          " values for " + std::to_string(names.size()) + " bodies in '" + l::name.name +
+                          "' (the file is damaged or was not written by tidalfrag; rerun the lightcurve stage)");
   std::size_t best = 0;
   for (std::size_t i = 1; i < match.size(); ++i)
     if (match[i] > match[best] || (match[i] == match[best] && amp[i] > amp[best])) best = i;

@@ -166,11 +166,9 @@ std::string physics_summary(const std::filesystem::path& path) {
   // The summary of the stage that writes this schema (its descriptor, core/stage.hpp).
   const KnownSchema known = find_schema(r.schema_name());
   if (!known.contract || !known.contract->summary) return "";
-  try {
-    return known.contract->summary(r);
-  } catch (const ArtifactError& e) {
-    return std::string("(summary unavailable: ") + e.what() + ")\n";
-  }
+  // A dataset the summary cannot read (wrong shape, damaged) is an ArtifactError for the
+  // caller: info and report exit 2 naming it, as the stages that read the file would.
+  return known.contract->summary(r);
 }
 
 std::string fragment_table_text(const std::filesystem::path& path) {

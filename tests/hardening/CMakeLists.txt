@@ -28,7 +28,7 @@ if(TARGET tidalfrag)
   endforeach()
   # tidalfrag run into an unusable, full or busy output directory.
   foreach(_case unwritable_output_dir disk_full locked_output_dir concurrent_runs memory_budget work_budget validate_on_pile absurd_derived
-                crafted_arrays)
+                crafted_arrays crafted_thermal crafted_lightcurve)
     add_test(NAME cli.run_faults.${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_faults.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR} ${_case})
     set_tests_properties(cli.run_faults.${_case} PROPERTIES LABELS unit TIMEOUT 60)

@@ -19,6 +19,9 @@
 #                          contact time is not finite: exit 2 naming the key, no dem.h5
 #   crafted_arrays         aggregate.h5 with a short, empty or scalar column, float16 or bool
 #                          values, a NaN position: info/validate/run exit 2 naming the dataset
+#   crafted_thermal        thermal.h5 with an empty or two-valued peak_surface_temperature:
+#                          info/report exit 2 naming the dataset
+#   crafted_lightcurve     lightcurve.h5 with per-body columns of unequal length: info exits 2
 #   cli_run_faults.sh TIDALFRAG SOURCE_DIR CASE
 set -u
 tidalfrag=$1
@@ -226,6 +229,64 @@ PY
       done
       [ ! -e "$dir/out_$crafted/dem.h5" ] || fail "$crafted: a dem.h5 was written"
     done
+    ;;
+  crafted_thermal)
+    # thermal.h5 rewritten by h5py with a per-run dataset of the wrong size (issue 32
+    # item 4): info and report exit 2 naming the dataset; neither indexes past the end.
+    "$tidalfrag" -q run "$slow_scene" --out "$dir/th" --no-report > "$dir/th.txt" 2>&1 ||
+      { cat "$dir/th.txt"; fail "the thermal scene did not run"; }
+    /usr/bin/python3 - "$dir/th/thermal.h5" "$dir" <<'PY' || fail "could not craft the files"
+import sys, h5py, numpy as np, os
+src, out = sys.argv[1], sys.argv[2]
+def craft(name, make):
+    os.makedirs(f"{out}/{name}", exist_ok=True)
+    with h5py.File(src, "r") as a, h5py.File(f"{out}/{name}/thermal.h5", "w") as b:
+        for k, v in a.attrs.items():
+            b.attrs[k] = v
+        def copy(path, obj):
+            if isinstance(obj, h5py.Dataset):
+                data = make(obj[()]) if path.endswith("peak_surface_temperature") else obj[()]
+                d = b.create_dataset(path, data=data)
+                for k, v in obj.attrs.items():
+                    d.attrs[k] = v
+            else:
+                g = b.require_group(path)
+                for k, v in obj.attrs.items():
+                    g.attrs[k] = v
+        a.visititems(copy)
+craft("empty_peak", lambda p: np.zeros(0))
+craft("two_peaks", lambda p: np.array([300.0, 310.0]))
+PY
+    for crafted in empty_peak two_peaks; do
+      for command in info report; do
+        out=$("$tidalfrag" $command "$dir/$crafted$([ $command = info ] && echo /thermal.h5)" 2>&1); rc=$?
+        echo "$crafted $command: rc $rc: $(tail -1 <<< "$out")"
+        [ $rc -eq 2 ] || fail "$crafted: $command exited $rc, expected 2: $out"
+        grep -qF "peak_surface_temperature" <<< "$out" || fail "$crafted: $command does not name the dataset: $out"
+      done
+    done
+    ;;
+  crafted_lightcurve)
+    # A lightcurve.h5 (schema tidalfrag.lightcurve, written by h5py) whose per-body
+    # columns disagree in length: info exits 2 naming the short column, reading nothing
+    # past its end.
+    /usr/bin/python3 - "$dir/lightcurve.h5" <<'PY' || fail "could not craft the file"
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "w") as f:
+    f.attrs["software_name"] = "tidalfrag"
+    f.attrs["schema_name"] = "tidalfrag.lightcurve"
+    f.attrs["schema_version"] = np.int64(1)
+    f["bodies/name"] = np.array(["a", "b", "c"], dtype=h5py.string_dtype())
+    f["bodies/fraction_match"] = np.array([0.1, 0.9, 0.2])
+    f["bodies/fraction_amplitude"] = np.array([0.5])
+    f["bodies/amplitude_p50"] = np.array([1.0, 2.0, 3.0])
+    for d in f["bodies"].values():
+        d.attrs["units"] = "1"
+PY
+    out=$("$tidalfrag" info "$dir/lightcurve.h5" 2>&1); rc=$?
+    echo "info: rc $rc: $(tail -1 <<< "$out")"
+    [ $rc -eq 2 ] || fail "info exited $rc, expected 2: $out"
+    grep -qF "bodies/fraction_amplitude" <<< "$out" || fail "info does not name the short column: $out"
     ;;
   *) fail "unknown case" ;;
 esac
