@@ -34,4 +34,5 @@ foreach(_module ${TIDALFRAG_MODULES})
   endif()
 endforeach()
 add_subdirectory(python)     # the Python package
+add_subdirectory(docs)       # the manual's marked commands, run as written
 add_subdirectory(stability)  # numerical stability suite across modules (label stability)
