@@ -47,7 +47,8 @@ std::pair<int, int> SceneTree::position_of(const std::string& dotted_key) const 
   // push_back, never reassign: assigning one YAML::Node to another writes through.
   std::vector<YAML::Node> chain{impl_->node};
   std::string rest = dotted_key;
-  while (chain.back().IsMap() && !rest.empty()) {
+  // An absent key gives an invalid node, whose IsMap() throws: test IsDefined() first.
+  while (!rest.empty() && chain.back().IsDefined() && chain.back().IsMap()) {
     const auto dot = rest.find('.');
     const YAML::Node& map = chain.back();
     chain.push_back(map[rest.substr(0, dot)]);

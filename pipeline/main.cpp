@@ -326,6 +326,7 @@ int main(int argc, char** argv) {
     } else if (*sweep) {
       const auto [part_index, part_count] = part.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_part(part);
       std::vector<SweepPoint> points = expand_sweep(sweep_file);
+      check_sweep_points(points);
       // This part's scenes (K, K+N, ...), then spread round-robin over the MPI ranks.
       std::vector<std::size_t> mine;
       for (std::size_t i = part_index; i < points.size(); i += part_count) mine.push_back(i);

@@ -103,6 +103,21 @@ std::vector<std::vector<std::size_t>> grid_indices(const std::vector<SceneTree::
   }
 }
 
+// A sweep's base is a scene that names its stages: not another sweep (bases do not
+// nest), and not a scene without `stages` (every point would fail the same way).
+void check_base_is_a_scene(const ConfigNode& sweep, const std::string& base_rel, const SceneTree& base_scene,
+                           const std::string& base_file) {
+  const auto present = [&](const std::string& key) { return base_scene.position_of(key).first > 0; };
+  if (present("grid") || present("base"))
+    sweep.fail("base", "'" + base_rel + "' is a sweep file (base, grid), not a scene; give the scene it sweeps "
+                       "(sweeps do not nest: put every axis in one grid)");
+  if (!present("stages")) {
+    const auto [line, column] = present("name") ? base_scene.position_of("name") : std::pair<int, int>{1, 1};
+    throw ConfigError(base_file, line, column, "stages",
+                      "is required: the base scene of sweep " + sweep.file() + " must name the stages its points run");
+  }
+}
+
 }  // namespace
 
 std::vector<SweepPoint> expand_sweep(const std::string& sweep_file, const fs::path& scenes_dir) {
@@ -120,6 +135,7 @@ std::vector<SweepPoint> expand_sweep(const std::string& sweep_file, const fs::pa
   check_grid(sweep, axes, max_points);
 
   const SceneTree base_scene = SceneTree::load_file(base.string());
+  check_base_is_a_scene(sweep, base_rel, base_scene, base.string());
   const std::string base_name = base_scene.scalar("name", base.stem().string());
   const fs::path scenes = scenes_dir.empty() ? fs::path(output_dir) / "scenes" : scenes_dir;
 
@@ -182,6 +198,10 @@ Plan load_sweep_point(const SweepPoint& p) {
     throw ConfigError(p.base_file, line, column, e.key_path(),
                       message + " (base scene of sweep " + p.sweep_file + ", point " + p.name + ")");
   }
+}
+
+void check_sweep_points(const std::vector<SweepPoint>& points) {
+  for (const auto& point : points) load_sweep_point(point);
 }
 
 }  // namespace tidalfrag::pipeline

@@ -36,4 +36,8 @@ bool is_sweep_file(const std::string& file);
 // the faulty key is swept, else at the base scene's line (never the generated file).
 Plan load_sweep_point(const SweepPoint& point);
 
+// Every point loads and validates (load_sweep_point), checked before any runs: a bad
+// value in the grid stops the sweep with its ConfigError (exit 2), not hours into it.
+void check_sweep_points(const std::vector<SweepPoint>& points);
+
 }  // namespace tidalfrag::pipeline

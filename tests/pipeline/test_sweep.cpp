@@ -106,3 +106,48 @@ TEST(Sweep, TheGridSizeIsBoundedByABudget) {
   const fs::path small = sweep_with_grid("budget_small", "  seed: [1, 2, 3]\n", "max_points: 2\n");
   EXPECT_NE(refusal(small).find("above the budget of 2"), std::string::npos) << refusal(small);
 }
+
+// Issue 32 item 10: a sweep's errors are ConfigErrors at the file and line the user
+// wrote (exit 2), found before any point runs.
+TEST(Sweep, ABaseThatIsASweepOrNamesNoStagesIsRefusedAtItsLine) {
+  const fs::path sweep = sweep_with_grid("nested", "  orbit.eccentricity: [1]\n");
+  const fs::path dir = sweep.parent_path();
+  std::ofstream(dir / "outer.yaml") << "base: sweep.yaml\noutput_dir: " << (dir / "o").string()
+                                    << "\ngrid:\n  seed: [1, 2]\n";
+  std::string what = refusal(dir / "outer.yaml");
+  EXPECT_NE(what.find("outer.yaml:1:7: key 'base': 'sweep.yaml' is a sweep file"), std::string::npos) << what;
+
+  std::ofstream(dir / "nostages.yaml") << "name: bare\nstar: {mass: 0.5 M_sun}\n";
+  std::ofstream(dir / "on_bare.yaml") << "base: nostages.yaml\ngrid:\n  seed: [1]\n";
+  what = refusal(dir / "on_bare.yaml");
+  EXPECT_NE(what.find("nostages.yaml:1:7: key 'stages': is required"), std::string::npos) << what;
+}
+
+TEST(Sweep, EveryPointIsCheckedBeforeAnyRuns) {
+  const fs::path dir = fs::temp_directory_path() / ("tidalfrag_sweep_badvalue_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A complete thermal scene, so only the swept value can be at fault.
+  std::ofstream(dir / "base.yaml")
+      << "name: base\nstages: [thermal]\noutput_dir: " << (dir / "b").string()
+      << "\nstar: {mass: 0.5 M_sun}\norbit: {periastron_distance: 3.5e8 m, eccentricity: 1.0}\n"
+         "thermal:\n  material: {albedo: 0.01, emissivity: 0.95, conductivity: 0.001 W/m/K, density: 1000 kg/m^3,"
+         " heat_capacity: 550 J/kg/K}\n  grid: {depth: 5 m, first_cell: 1e-4 m, growth: 1.1}\n"
+         "  species: {H2O: 144 K}\n  formation: {start_time: -10 d, end_time: 10 d, initial_temperature: 10 K}\n";
+  std::ofstream(dir / "sweep.yaml") << "base: base.yaml\noutput_dir: " << (dir / "out").string()
+                                    << "\ngrid:\n  orbit.periastron_distance: [3.5e8 m, banana]\n";
+  const fs::path sweep = dir / "sweep.yaml";
+  const std::vector<SweepPoint> points = expand_sweep(sweep.string());
+  ASSERT_NO_THROW(load_sweep_point(points[0])) << "the base scene of this test must be valid";
+  ASSERT_EQ(points.size(), 2u);
+  try {
+    check_sweep_points(points);
+    FAIL() << "a point with a value that is not a length passed";
+  } catch (const tidalfrag::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("sweep.yaml:4:3: key 'grid.orbit.periastron_distance': point "
+                        "base__orbit.periastron_distance=banana"),
+              std::string::npos)
+        << what;
+  }
+}
