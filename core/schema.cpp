@@ -10,6 +10,7 @@ namespace {
 
 bool holds(ValueRule rule, double v) {
   if (rule == ValueRule::any) return true;
+  if (rule == ValueRule::positive_or_infinite) return v > 0.0;  // NaN fails, +inf holds
   if (!std::isfinite(v)) return false;
   if (rule == ValueRule::positive) return v > 0.0;
   if (rule == ValueRule::nonnegative) return v >= 0.0;
@@ -37,6 +38,7 @@ const char* describe(ValueRule rule) {
     case ValueRule::finite: return "finite";
     case ValueRule::positive: return "finite and > 0";
     case ValueRule::nonnegative: return "finite and >= 0";
+    case ValueRule::positive_or_infinite: return "> 0 (+inf allowed), not NaN";
   }
   return "";
 }

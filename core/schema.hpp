@@ -19,7 +19,8 @@ namespace tidalfrag {
 
 // What a dataset's (or a numeric attribute's) values must be; the pipeline refuses a
 // file that breaks it (`tidalfrag verify`, and before a stage reads its inputs).
-enum class ValueRule { any, finite, positive, nonnegative };
+// `positive_or_infinite`: > 0, +inf allowed (a period of a body that does not turn).
+enum class ValueRule { any, finite, positive, nonnegative, positive_or_infinite };
 
 // One dataset of an artifact. `name` is the path in the file ("fragments/mass"), or,
 // for the datasets of a repeated group (thermal.h5's runs), the path inside that group.

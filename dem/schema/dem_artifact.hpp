@@ -41,7 +41,9 @@ inline const DatasetSpec bulk_density{"fragments/bulk_density", "kg/m^3", "M / (
 inline const DatasetSpec spin{"fragments/spin", "rad/s",
                               "spin_vector: angular velocity I^-1 L about the centre of mass (n x 3)"};
 inline const DatasetSpec effective_spin_period{"fragments/effective_spin_period", "s",
-                                               "2 pi / omega_e, omega_e = 2 T_rot/|L| (Scheeres et al. 2000)"};
+                                               "2 pi / omega_e, omega_e = 2 T_rot/|L| (Scheeres et al. 2000); "
+                                               "+inf for a body that does not turn",
+                                               ValueRule::positive_or_infinite};
 inline const DatasetSpec dynamic_inertia{"fragments/dynamic_inertia", "kg m^2", "I_D = |L|^2 / (2 T_rot)"};
 inline const DatasetSpec rotation_index{"fragments/rotation_index", "1",
                                         "lambda: 1 short-axis, 0 intermediate, -1 long-axis principal rotation"};
@@ -72,11 +74,12 @@ inline const DatasetSpec centre_of_mass{"fragments/centre_of_mass", "m",
 inline const DatasetSpec velocity{"fragments/velocity", "m/s",
                                   "centre-of-mass velocity relative to the reference orbit (n x 3)"};
 inline const DatasetSpec principal_moments{"fragments/principal_moments", "kg m^2",
-                                           "principal moments A <= B <= C (n x 3)"};
+                                           "principal moments A <= B <= C (n x 3)", ValueRule::nonnegative};
 inline const DatasetSpec principal_axes{
     "fragments/principal_axes", "1",
     "rotation matrix R (body -> dem frame), row-major R00 R01 R02 R10 ... per row; "
-    "column j is the principal axis of principal_moments[j] (n x 9)"};
+    "column j is the principal axis of principal_moments[j] (n x 9)",
+    ValueRule::finite};
 inline const DatasetSpec angular_momentum{
     "fragments/angular_momentum", "kg m^2/s",
     "angular momentum about the centre of mass, particle spins included (n x 3)"};
@@ -88,7 +91,8 @@ inline const ArtifactSchema& schema() {
                                 1,
                                 {mass, a, b, c, bulk_density, escaping, v_infinity, effective_spin_period,
                                  periastron_distance, eccentricity, exposure_time},
-                                {mass, a, b, c, bulk_density, v_infinity},
+                                {mass, a, b, c, bulk_density, v_infinity, effective_spin_period, principal_moments,
+                                 principal_axes},
                                 {}};
   return s;
 }

@@ -234,6 +234,51 @@ TEST(CacheContent, FailedRunKeepsTheResolvedSceneOfThePreviousOne) {
     EXPECT_EQ(e.path().filename().string().find(".tmp~tidalfrag-"), std::string::npos) << e.path();
 }
 
+namespace {
+// A two-fragment dem.h5 written without the specs' checks, with one value changed.
+void write_fragment_table(const fs::path& path, double spin_period, double axis_entry) {
+  Provenance p;
+  p.schema_name = "tidalfrag.dem";
+  p.artifact_hash = "dem";
+  ArtifactWriter w(path, p);
+  const std::vector<double> two{1.0, 2.0};
+  for (const char* name : {"fragments/mass", "fragments/a", "fragments/b", "fragments/c", "fragments/bulk_density",
+                           "fragments/v_infinity", "fragments/periastron_distance", "fragments/eccentricity",
+                           "fragments/exposure_time"})
+    w.write(name, two, "1", "test data");
+  w.write("fragments/escaping", std::vector<std::int64_t>{0, 0}, "1", "test data");
+  w.write("fragments/count", std::vector<std::int64_t>{5, 5}, "1", "test data");
+  w.write("fragments/effective_spin_period", std::vector<double>{3600.0, spin_period}, "s", "test data");
+  Matrix axes{std::vector<double>(18, 0.0), 2, 9};
+  for (int k = 0; k < 2; ++k) axes.data[9 * k] = axes.data[9 * k + 4] = axes.data[9 * k + 8] = 1.0;
+  axes.data[9 + 4] = axis_entry;
+  w.write_matrix("fragments/principal_axes", axes, "1", "test data");
+  w.write_matrix("fragments/principal_moments", Matrix{{1, 2, 3, 1, 2, 3}, 2, 3}, "kg m^2", "test data");
+  w.commit();
+}
+}  // namespace
+
+// Issue 32 item 11: a NaN spin period or principal axis in a crafted dem.h5 is refused
+// before drift or lightcurve reads it (they made NaN columns with exit 0); a body that
+// does not turn keeps its infinite period.
+TEST(ContentChecks, FragmentTableWithNaNSpinPeriodOrAxisIsRefused) {
+  const fs::path dir = fresh("fragments");
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  write_fragment_table(dir / "nan_period.h5", nan, 1.0);
+  write_fragment_table(dir / "nan_axis.h5", 7200.0, nan);
+  write_fragment_table(dir / "still.h5", inf, 1.0);
+  for (const auto& [file, names] : {std::pair{"nan_period.h5", "dataset 'fragments/effective_spin_period' element 1 is nan"},
+                                    std::pair{"nan_axis.h5", "dataset 'fragments/principal_axes' element 13 is nan"}}) {
+    try {
+      check_artifact_content(dir / file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const ArtifactError& e) {
+      EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(check_artifact_content(dir / "still.h5"));
+}
+
 TEST(ContentChecks, NonPhysicalPileIsAnInputErrorNamingFileAndDataset) {
   const fs::path dir = fresh("content");
   const double nan = std::numeric_limits<double>::quiet_NaN();
