@@ -15,8 +15,7 @@ star: {mass: 0.5 M_sun, kind: main_sequence}
 orbit: {periastron_distance: 3.5e8 m, eccentricity: 1.0}
 
 aggregate:
-  count: 400
-  time_limit: 20
+  count: 400   # settles at rest (K/|U| < 1e-8) after ~21 free-fall times, inside the default limit of 30
 
 flyby:
   effects: [self_gravity, friction, rolling, twisting, stellar_tide]

@@ -40,7 +40,7 @@ echo "ok: --unset flyby.convergence with --set flyby.end_time"
 expect_exit_2 "--unset of a key the scene lacks" "--unset flyby.no_such_key" "no such key" -- \
   "$tf" validate "$src/configs/fig1_dp3.5e8.yaml" --unset flyby.no_such_key
 
-sed 's/time_limit: 20/time_limit: -5/' "$src/configs/quickstart.yaml" > bad_value.yaml
+sed 's/^  count: 400.*/  count: 400\n  time_limit: -5/' "$src/configs/quickstart.yaml" > bad_value.yaml
 line=$(grep -n "time_limit: -5" bad_value.yaml | cut -d: -f1)
 expect_exit_2 "file value with caret" "bad_value.yaml:$line:15: key 'aggregate.time_limit'" "|   time_limit: -5" "|               ^" -- \
   "$tf" validate bad_value.yaml
