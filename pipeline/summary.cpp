@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/artifact.hpp"
 #include "core/json.hpp"
@@ -61,13 +64,43 @@ void walk(const ArtifactReader& r, const std::string& group, std::ostringstream&
 
 }  // namespace
 
+// The root attributes beyond provenance (periastron_distance, settled, ...), each with
+// its unit; a long or multi-line text (the resolved scene) is named, not printed.
+void write_root_attributes(const ArtifactReader& r, const std::set<std::string>& shown, std::ostringstream& out) {
+  std::vector<std::string> lines;
+  for (const std::string& name : r.attribute_names("/")) {
+    const std::string suffix = kAttributeUnitsSuffix;
+    if (shown.count(name) ||
+        (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0))
+      continue;
+    if (r.attribute_is_numeric("/", name)) {
+      const std::string units = r.attribute_units("/", name);
+      const double v = r.attribute_double("/", name);
+      const bool whole = v == std::floor(v) && std::abs(v) < 1e15;  // counts and flags as written
+      lines.push_back(name + ": " + printf_number(v, whole ? "%.0f" : "%.6g") +
+                      (units.empty() || units == "1" ? "" : " " + units));
+    } else {
+      const std::string text = r.attribute("/", name);
+      lines.push_back(name + ": " + (text.size() <= 80 && text.find('\n') == std::string::npos
+                                         ? text
+                                         : "(" + std::to_string(text.size()) + " characters; info --json shows it)"));
+    }
+  }
+  if (lines.empty()) return;
+  out << "attributes:\n";
+  for (const auto& line : lines) out << "  " << line << "\n";
+}
+
 std::string describe_artifact(const std::filesystem::path& path) {
   ArtifactReader r(path);
   std::ostringstream out;
   out << path.string() << "\n";
-  for (const std::string key : {"schema_name", "schema_version", "software_name", "software_version", "git_commit",
-                                "created", "config_hash", "input_hashes", "artifact_hash"})
+  const std::vector<std::string> provenance = {"schema_name", "schema_version", "software_name", "software_version",
+                                               "git_commit",  "created",        "config_hash",   "input_hashes",
+                                               "artifact_hash"};
+  for (const std::string& key : provenance)
     if (r.has_attribute("/", key)) out << "  " << key << ": " << r.attribute("/", key) << "\n";
+  write_root_attributes(r, {provenance.begin(), provenance.end()}, out);
   std::string phys = physics_summary(path);
   if (!phys.empty()) {
     out << "summary:\n";

@@ -85,4 +85,9 @@ mv "$out/dem.h5.moved" "$out/dem.h5"
 
 info_text=$("$tf" info "$out/dem.h5")  # not piped into grep -q: SIGPIPE under pipefail
 grep -q "fragments" <<< "$info_text" || fail "info dem.h5 shows no fragments"
+# Plain info shows the root attributes with their units (issue 33 item 3).
+info_text=$("$tf" info "$out/aggregate.h5")
+grep -q "^  body_radius: 100 m$" <<< "$info_text" || fail "info aggregate.h5 shows no body_radius in m: $info_text"
+grep -q "^  settled: [01]$" <<< "$info_text" || fail "info aggregate.h5 does not say whether it settled: $info_text"
+grep -q "^  resolved_scene: ([0-9]* characters" <<< "$info_text" || fail "info prints the resolved scene inline"
 echo "quickstart end to end: ok"
