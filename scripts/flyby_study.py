@@ -7,7 +7,8 @@ accuracy-versus-time study).
 For each dem.h5: particles, steps, time step, wall time; number of fragments (>= 2
 particles), the largest fragment's mass fraction, fragments with >= --min-count
 particles and their median / minimum c/a and effective spin periods; escaping
-fragments (count and mass fraction) and the largest f_E. Fragments follow the run's rule
+fragments (count, mass fraction, and the largest escaping fragment's mass fraction,
+largest_esc) and the largest f_E. Fragments follow the run's rule
 (dem.h5 `fragment_min_spheres`); every f_E statistic is over them, and the single
 spheres' largest f_E is reported apart (max_fE_singles).
 
@@ -110,6 +111,7 @@ def row(path, min_count):
         "P_h_range": "%.1f-%.1f" % (np.min(period_h), np.max(period_h)) if period_h.size else "-",
         "escaping": int(np.sum(esc & multi)),
         "esc_mass": float(np.sum(mass[esc]) / total),
+        "largest_esc": float(np.max(mass[esc & multi]) / total) if np.any(esc & multi) else 0.0,
         "max_fE": float(np.nanmax(f_e[multi])) if np.any(np.isfinite(f_e[multi])) else float("nan"),
         "max_fE_singles": float(np.nanmax(f_e[~multi])) if np.any(np.isfinite(f_e[~multi])) else float("nan"),
         "1-e0": 1.0 - e0,
@@ -134,7 +136,7 @@ def main():
         return 2
     keys = list(rows[0].keys())
     fmt = {"dt_s": "%.2e", "wall_s": "%.0f", "largest": "%.3f", "median_ca": "%.2f", "min_ca": "%.2f",
-           "esc_mass": "%.3f", "max_fE": "%.2f", "max_fE_singles": "%.2f", "1-e0": "%.1e", "crit_1-e0": "%.2e", "paper_crit": "%.2e"}
+           "esc_mass": "%.3f", "largest_esc": "%.3f", "max_fE": "%.2f", "max_fE_singles": "%.2f", "1-e0": "%.1e", "crit_1-e0": "%.2e", "paper_crit": "%.2e"}
     cells = [[(fmt.get(k, "%s") % r[k]) for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     print("  ".join(k.rjust(w) for k, w in zip(keys, widths)))
