@@ -24,22 +24,16 @@ import argparse
 import os
 import sys
 
-import matplotlib
+import numpy as np
+from matplotlib.collections import PatchCollection
+from matplotlib.patches import Circle, Ellipse
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle, Ellipse  # noqa: E402
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # figure_style, when imported from elsewhere
+import figure_style as style  # noqa: E402  (also puts python/, the tidalfrag package, on sys.path)
 import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
 
 MIN_MASS = 1e6  # kg, the paper's threshold for Figs. 1-2
 DEFAULT_MIN_SPHERES = 2  # core/fragment_rule.hpp: kDefaultFragmentMinSpheres
-ESCAPING = np.array([0.85, 0.15, 0.1])
-BOUND = np.array([0.15, 0.35, 0.8])
 
 
 def fragment_mask(d):
@@ -128,45 +122,97 @@ def load_any(path):
     return load_table(path) if path.endswith(".csv") else load(path)
 
 
-def spin_vs_shape(ax, d, title):
+def left_out_counts(d):
+    """How many rows a spin-vs-shape panel does not draw: groups below the fragment rule,
+    fragments below 1e6 kg."""
+    return f"{int((~d['is_fragment']).sum())}, {int((d['is_fragment'] & (d['mass'] < MIN_MASS)).sum())}"
+
+
+def left_out(d):
+    """What a spin-vs-shape panel does not draw, in words."""
+    small = "single spheres" if d["min_spheres"] == 2 else f"groups < {d['min_spheres']} spheres"
+    n_small, n_light = left_out_counts(d).split(", ")
+    return f"{n_small} {small}, {n_light} < 1e6 kg"
+
+
+def spin_vs_shape(ax, d, title, say_left_out=True):
     """Only fragments under the recorded rule: a single sphere has c/a = 1 by
-    construction and would stack up as a column at the right edge."""
-    heavy = d["mass"] >= MIN_MASS
-    keep = d["is_fragment"] & heavy
-    n_small = int((~d["is_fragment"]).sum())
-    n_light = int((d["is_fragment"] & ~heavy).sum())
+    construction and would stack up as a column at the right edge. Marker area is
+    proportional to the semi-major axis a (style.marker_area, explained by the size
+    legend of spin_vs_shape_figure). say_left_out: the title says what is not drawn
+    (side-by-side panels say it once, below)."""
+    keep = d["is_fragment"] & (d["mass"] >= MIN_MASS)
     period_h = d["effective_spin_period"][keep] / 3600.0
-    sc = ax.scatter(d["c_over_a"][keep], period_h, c=d["rotation_index"][keep], cmap="coolwarm",
-                    vmin=-1, vmax=1, s=np.clip(d["a"][keep], 1, None) * 0.8, edgecolors="k",
-                    linewidths=0.3)
-    ax.set_xlabel("c/a")
+    sc = ax.scatter(d["c_over_a"][keep], period_h, c=d["rotation_index"][keep], cmap=style.ROTATION_CMAP,
+                    vmin=-1, vmax=1, s=style.marker_area(d["a"][keep]), edgecolors="k", linewidths=0.3)
+    ax.set_xlabel("axis ratio c/a")
     ax.set_ylabel("effective spin period T (h)")
     ax.set_yscale("log")
-    # Hours as plain numbers at 1, 2, 3, 5 x 10^k (not 6 x 10^0), no minor labels to collide.
-    ax.yaxis.set_major_locator(LogLocator(subs=(1, 2, 3, 5)))
-    ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
-    ax.yaxis.set_minor_formatter(NullFormatter())
+    style.plain_log_axis(ax, "y")  # hours as plain numbers at 1, 2, 3, 5 x 10^k
     ax.set_xlim(0, 1)
-    small = "single spheres" if d["min_spheres"] == 2 else f"groups of < {d['min_spheres']} spheres"
     n_kept = int(keep.sum())
-    ax.set_title(f"{title}\n{n_kept} fragment{'' if n_kept == 1 else 's'} of >= {d['min_spheres']} spheres, >= 1e6 kg\n"
-                 f"left out: {n_small} {small}, {n_light} < 1e6 kg", fontsize=8)
+    ax.set_title(f"{title}\n{n_kept} fragment{'' if n_kept == 1 else 's'}"
+                 + (f" >= 1e6 kg\nnot shown: {left_out(d)}" if say_left_out else ""), loc="left")
     return sc
 
 
+def heavy_a(d):
+    """Semi-major axes (m) of the fragments a spin-vs-shape panel draws."""
+    return d["a"][d["is_fragment"] & (d["mass"] >= MIN_MASS)]
+
+
+def spin_vs_shape_figure(loaded, path, dpi=style.DPI):
+    """Spin-vs-shape panels of one or more runs side by side (the paper's Fig. 2 a, b):
+    one period axis, one colour bar, one size legend in a column of its own (it covers no
+    data); with several panels one line below says what each leaves out."""
+    n = len(loaded)
+    fig = style.plt.figure(figsize=(min(style.DOUBLE, style.SINGLE * (0.55 + 0.5 * n)), 3.0))
+    grid = fig.add_gridspec(1, n + 1, width_ratios=[1.0] * n + [0.32 if n > 1 else 0.45])
+    axes = [fig.add_subplot(grid[0, 0])]
+    axes += [fig.add_subplot(grid[0, k], sharey=axes[0]) for k in range(1, n)]
+    sc = None
+    for ax, (label, d) in zip(axes, loaded):
+        sc = spin_vs_shape(ax, d, label, say_left_out=n == 1)
+    for ax in axes[1:]:
+        ax.set_ylabel("")
+        ax.tick_params(labelleft=False)
+    fig.colorbar(sc, ax=axes, label=style.ROTATION_LABEL, aspect=30)
+    key = fig.add_subplot(grid[0, n])
+    key.set_axis_off()
+    style.size_legend(key, np.concatenate([heavy_a(d) for _, d in loaded]), loc="center left",
+                      title="size:\na (m)", frameon=False)
+    if n > 1:
+        fig.supxlabel("fragments of >= 1e6 kg; not shown: groups below the fragment rule (single spheres), "
+                      "fragments < 1e6 kg\n" + ";   ".join(f"{label}: {left_out_counts(d)}" for label, d in loaded),
+                      fontsize=style.plt.rcParams["font.size"])
+    style.save(fig, path, dpi=dpi)
+
+
 def mass_histogram(ax, d, title):
-    m = d["mass"][d["is_fragment"]]
+    """Fragment masses on log bins over the data, escaping and bound stacked; whole-number
+    counts; the 1e6 kg threshold of Figs. 1-2 drawn only where it falls among the data."""
+    frag = d["is_fragment"]
+    m = d["mass"][frag]
     if m.size == 0:
-        ax.set_title(f"{title}: no fragment of >= {d['min_spheres']} spheres")
+        ax.set_title(f"{title}: no fragment of >= {d['min_spheres']} spheres", loc="left")
         return
-    bins = np.logspace(np.log10(m.min()), np.log10(m.max()) + 1e-9, 25) if m.min() < m.max() else 10
-    ax.hist(m, bins=bins, color="tab:gray", edgecolor="k")
-    ax.axvline(MIN_MASS, color="tab:red", ls="--", label="1e6 kg")
+    lo, hi = m.min(), m.max()
+    bins = np.logspace(np.log10(lo) - 0.05, np.log10(hi) + 0.05, 21)
+    esc = d["escaping"][frag] == 1
+    ax.hist([m[esc], m[~esc]], bins=bins, stacked=True, color=[style.ESCAPING, style.BOUND], edgecolor="k",
+            linewidth=0.4, label=[f"escaping ({int(esc.sum())})", f"bound ({int((~esc).sum())})"])
     ax.set_xscale("log")
-    ax.set_xlabel(f"fragment mass (kg), fragments of >= {d['min_spheres']} spheres")
-    ax.set_ylabel("count")
-    ax.set_title(title)
-    ax.legend()
+    ax.set_xlim(bins[0] / 1.3, bins[-1] * 1.3)
+    if bins[0] / 1.3 <= MIN_MASS <= bins[-1] * 1.3:
+        ax.axvline(MIN_MASS, color="k", ls="--", lw=0.8, label="1e6 kg (Figs. 1-2 cut)")
+        note = ""
+    else:
+        note = "; all >= 1e6 kg" if lo >= MIN_MASS else "; all < 1e6 kg"
+    style.integer_axis(ax, "y")
+    ax.set_xlabel("fragment mass (kg)")
+    ax.set_ylabel("fragments (count)")
+    ax.set_title(f"{title}: {m.size} fragments of >= {d['min_spheres']} spheres{note}", loc="left")
+    ax.legend(loc="upper left")
 
 
 def principal_frame(x, r, m):
@@ -194,9 +240,7 @@ def nice_length(x):
     return max(s * k for s in (1, 2, 5) if s * k <= x)
 
 
-def kg(m):
-    """1.2e9 rather than 1.2e+09."""
-    return f"{m:.2g}".replace("e+0", "e").replace("e+", "e")
+kg = style.sci  # 1.2e9 rather than 1.2e+09
 
 
 def fragment_view(d, row):
@@ -226,7 +270,7 @@ def fragment_panel(ax, d, row, view, half):
     Spheres are drawn from the far side (most negative b coordinate) to the near side
     and shaded lighter towards the viewer, so overlapping discs keep some depth."""
     u, w, depth, r, a, c = view
-    base = ESCAPING if d["escaping"][row] == 1 else BOUND
+    base = np.array(style.ESCAPING if d["escaping"][row] == 1 else style.BOUND)
     span = np.ptp(depth)
     near = (depth - depth.min()) / span if span > 0 else np.zeros_like(depth)
     colours = base + (1.0 - base) * 0.55 * near[:, None]   # lighter = nearer the viewer
@@ -243,10 +287,10 @@ def fragment_panel(ax, d, row, view, half):
     bar = nice_length(0.4 * half)
     y0 = -0.6 * half
     ax.plot([-0.95 * half, -0.95 * half + bar], [y0, y0], color="k", lw=1.5)
-    ax.text(-0.95 * half + bar + 0.04 * half, y0, f"{bar:g} m", va="center", fontsize=7)
+    ax.text(-0.95 * half + bar + 0.04 * half, y0, f"{bar:g} m", va="center")
     state = "escaping" if d["escaping"][row] == 1 else "bound"
-    ax.set_title(f"#{row}: {len(u)} spheres, {kg(d['mass'][row])} kg, {state}\n"
-                 f"c/a = {d['c_over_a'][row]:.2f}, b/a = {d['b_over_a'][row]:.2f}", fontsize=7.5)
+    ax.set_title(f"#{row}: {len(u)} spheres, {kg(d['mass'][row])} kg\n"
+                 f"c/a {d['c_over_a'][row]:.2f}, b/a {d['b_over_a'][row]:.2f}, {state}")
 
 
 def fragments_figure(d, name, largest):
@@ -256,10 +300,10 @@ def fragments_figure(d, name, largest):
     rows = rows[np.argsort(-d["mass"][rows], kind="stable")][:largest]
     views = [fragment_view(d, row) for row in rows]
     half = max((view_extent(v) for v in views), default=1.0)
-    # Always four columns (unused panels blank), so the two-line title fits and the panels
-    # keep their size when there are few fragments.
+    # Always four columns (unused panels blank), so the panels keep their size when
+    # there are few fragments.
     ncol, nrow = 4, max(1, -(-len(rows) // 4))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(2.6 * ncol, 1.85 * nrow + 0.9), squeeze=False)
+    fig, axes = style.subplots(style.DOUBLE, 1.45 * nrow + 0.55, nrow, ncol, squeeze=False)
     for ax in axes.flat:
         ax.set_axis_off()
     for ax, row, view in zip(axes.flat, rows, views):
@@ -269,11 +313,10 @@ def fragments_figure(d, name, largest):
     if len(rows) == 0:
         axes[0, 0].text(0.5, 0.5, f"no fragment of >= {d['min_spheres']} spheres", ha="center",
                         transform=axes[0, 0].transAxes)
-    fig.suptitle(f"{name}: the {len(rows)} most massive of {n} fragments (>= {d['min_spheres']} spheres) at "
-                 f"t = {d['end_time'] / 3600:.1f} h, one scale\neach on its a-c principal plane (long axis "
-                 "horizontal), spheres to scale; red escaping, blue bound; dashed: equivalent ellipse",
-                 fontsize=9)
-    fig.tight_layout()
+    fig.suptitle(f"{name}: the {len(rows)} most massive of {n} fragments (>= {d['min_spheres']} spheres), "
+                 f"t = {d['end_time'] / 3600:.1f} h after periastron\n"
+                 "each on its a-c principal plane, long axis horizontal; spheres and panels to one scale\n"
+                 "red escaping, blue bound; dashed: the equivalent ellipse")
     return fig
 
 
@@ -290,20 +333,11 @@ def main():
         out = args.output or os.path.dirname(os.path.abspath(path))
         os.makedirs(out, exist_ok=True)
         loaded.append((name, d))
-        fig, ax = plt.subplots(figsize=(5, 4))
-        sc = spin_vs_shape(ax, d, name)
-        fig.colorbar(sc, ax=ax, label="rotation index lambda")
-        fig.tight_layout()
-        tidalfrag.savefig(fig, os.path.join(out, f"{name}_spin_vs_shape.png"), dpi=150)
-        plt.close(fig)
-        fig, ax = plt.subplots(figsize=(5, 4))
+        spin_vs_shape_figure([(name, d)], os.path.join(out, f"{name}_spin_vs_shape.png"))
+        fig, ax = style.subplots(style.SINGLE, 2.6)
         mass_histogram(ax, d, name)
-        fig.tight_layout()
-        tidalfrag.savefig(fig, os.path.join(out, f"{name}_mass_histogram.png"), dpi=150)
-        plt.close(fig)
-        fig = fragments_figure(d, name, args.largest)
-        tidalfrag.savefig(fig, os.path.join(out, f"{name}_fragments.png"), dpi=150)
-        plt.close(fig)
+        style.save(fig, os.path.join(out, f"{name}_mass_histogram.png"))
+        style.save(fragments_figure(d, name, args.largest), os.path.join(out, f"{name}_fragments.png"))
         frag = d["is_fragment"]
         print(f"{path}: {int(frag.sum())} fragments of >= {d['min_spheres']} spheres "
               f"({len(d['mass']) - int(frag.sum())} smaller groups), "
@@ -312,14 +346,7 @@ def main():
               f"{int(d['escaping'][frag].sum())} escaping")
     if len(loaded) > 1:
         out = args.output or os.path.dirname(os.path.abspath(args.files[0]))
-        fig, axes = plt.subplots(1, len(loaded), figsize=(4 * len(loaded), 4.3), sharey=True, squeeze=False)
-        for ax, (name, d) in zip(axes[0], loaded):
-            sc = spin_vs_shape(ax, d, name)
-        for ax in axes[0][1:]:
-            ax.set_ylabel("")
-        fig.colorbar(sc, ax=list(axes[0]), label="rotation index lambda")
-        tidalfrag.savefig(fig, os.path.join(out, "spin_vs_shape_panels.png"), dpi=150, bbox_inches="tight")
-        plt.close(fig)
+        spin_vs_shape_figure(loaded, os.path.join(out, "spin_vs_shape_panels.png"))
 
 
 if __name__ == "__main__":

@@ -2,12 +2,13 @@
 """Figure 1- and Figure 2-style pictures of flyby runs, from their dem.h5 artifacts.
 
     /usr/bin/python3 scripts/plot_flyby_figures.py out/A/dem.h5 [out/B/dem.h5 | docs/data/B_fragments.csv ...] \\
-        [-o docs/figures] [--labels A,B] [--dpi 90] [--zoom 3] [--tables docs/data]
+        [-o docs/figures] [--labels A,B] [--titles "A title;B title"] [--dpi 150] [--zoom 3] [--tables docs/data]
 
 fig1_<label>.png, one per file (paper Fig. 1): the particles at the end of the flyby
 projected on the orbital plane and turned so that the stream's long axis is horizontal,
 each fragment coloured escaping (red) or bound (blue),
-single spheres and groups below flyby.fragments.min_spheres in grey. The main panel
+single spheres and groups below flyby.fragments.min_spheres in grey, marker area
+proportional to the sphere's radius squared (not to the km scale of the axes). The main panel
 keeps an equal aspect by widening the data limits to the panel (matplotlib
 adjustable="datalim"), so a long debris stream is not squashed into a sliver; the row
 below zooms on the `--zoom` largest elongated fragments (lowest c/a among those of at
@@ -17,7 +18,9 @@ with a scale bar, with their c/a, mass and spin period.
 
 fig2_spin_vs_shape.png (paper Fig. 2): effective spin period against c/a for the
 fragments of >= 1e6 kg under the recorded fragment rule, coloured by rotation index
-lambda, one panel per file.
+lambda, marker area proportional to the semi-major axis a, one panel per file
+(plot_dem.spin_vs_shape_figure). --titles gives the panels' titles (default: the labels,
+which also name the files).
 
 --tables DIR writes each artifact's fragment table as DIR/<label>_fragments.csv
 (plot_dem.write_table); such a .csv given as an input draws its Fig. 2 panel (no Fig. 1:
@@ -32,19 +35,12 @@ import argparse
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_style as style  # noqa: E402
 import plot_dem  # noqa: E402
-import tidalfrag  # noqa: E402  (on sys.path through plot_dem)
 
-ESCAPING = (0.85, 0.15, 0.1)
-BOUND = (0.15, 0.35, 0.8)
-DEBRIS = (0.6, 0.6, 0.6)
 ZOOM_MIN_SPHERES = 10
 
 
@@ -52,9 +48,9 @@ def particle_colours(d):
     frag = d["fragment"]
     is_frag = d["is_fragment"][frag]
     esc = d["escaping"][frag] == 1
-    c = np.tile(np.array(DEBRIS), (len(frag), 1))
-    c[is_frag & esc] = ESCAPING
-    c[is_frag & ~esc] = BOUND
+    c = np.tile(np.array(style.DEBRIS), (len(frag), 1))
+    c[is_frag & esc] = style.ESCAPING
+    c[is_frag & ~esc] = style.BOUND
     return c
 
 
@@ -81,15 +77,18 @@ def along_stream(d):
     return lambda q: (q[:, :2] - c) @ rot.T
 
 
-def figure1(d, label, path, dpi, zoom):
+def figure1(d, label, path, dpi, zoom, title=None):
     rotate = along_stream(d)
     pos, r = rotate(d["position"]), d["radius"]
     com = rotate(d["centre_of_mass"])
     colours = particle_colours(d)
     rows = elongated(d, zoom)
-    ncol = max(len(rows), 1)
-    fig = plt.figure(figsize=(3.2 * max(ncol, 3), 6.4))
-    grid = fig.add_gridspec(2, ncol, height_ratios=[1.25, 1])
+    # Equal aspect: the main panel is as tall as the stream is wide at the figure's width
+    # (between 1.1 and 2.7 in), so a long thin stream does not leave the panel empty.
+    span = np.ptp(pos, axis=0) + 2 * r.max()
+    main = float(np.clip(0.9 * style.DOUBLE * span[1] / max(span[0], 1e-9), 1.1, 2.7)) + 0.9
+    fig = style.plt.figure(figsize=(style.DOUBLE, main + (1.75 if len(rows) else 0)))
+    grid = fig.add_gridspec(2 if len(rows) else 1, max(len(rows), 1), height_ratios=[main, 1.75] if len(rows) else [1])
     ax = fig.add_subplot(grid[0, :])
     order = np.argsort(-r)
     ax.scatter(pos[order, 0] / 1e3, pos[order, 1] / 1e3, s=(r[order] / r.max()) ** 2 * 14, c=colours[order],
@@ -98,12 +97,15 @@ def figure1(d, label, path, dpi, zoom):
     frag = d["is_fragment"]
     n_esc = int((frag & (d["escaping"] == 1)).sum())
     n_frag = int(frag.sum())
-    ax.set_title(f"{label}: t = {d['end_time'] / 3600:.1f} h after periastron; {n_frag} "
-                 f"fragment{'' if n_frag == 1 else 's'} of "
-                 f">= {d['min_spheres']} spheres, {n_esc} escaping (red), bound (blue), smaller groups grey",
-                 fontsize=9)
-    ax.set_xlabel("along the stream (km, orbital plane, from the centre of mass)")
+    ax.set_title(f"{title or label}\nt = {d['end_time'] / 3600:.1f} h after periastron\n{n_frag} "
+                 f"fragment{'' if n_frag == 1 else 's'} of >= {d['min_spheres']} spheres, {n_esc} escaping",
+                 loc="left")
+    ax.set_xlabel("along the stream (km; orbital plane, from the centre of mass)")
     ax.set_ylabel("across (km)")
+    style.colour_key(ax, [(style.ESCAPING, "escaping fragment"), (style.BOUND, "bound fragment"),
+                          (style.DEBRIS, f"groups of < {d['min_spheres']} spheres")],
+                     loc="lower right", bbox_to_anchor=(1.0, 1.0), borderaxespad=0.2,
+                     title="marker area ~ sphere radius$^2$ (not to scale)")
     # The zooms use plot_dem's view: each fragment on its own a-c principal plane (long
     # axis horizontal, short axis vertical, seen along the intermediate axis), one scale
     # for all, so the c/a in the title is the shape on the panel. The orbital-plane
@@ -115,32 +117,18 @@ def figure1(d, label, path, dpi, zoom):
         plot_dem.fragment_panel(sub, d, row, view, half)
         period = d["effective_spin_period"][row] / 3600
         sub.set_title(f"#{row}: {d['count'][row]} spheres, c/a {d['c_over_a'][row]:.2f}\n"
-                      f"{plot_dem.kg(d['mass'][row])} kg, T {period:.1f} h", fontsize=8)
-        ax.annotate(f"#{row}", (com[row, 0] / 1e3, com[row, 1] / 1e3),
-                    fontsize=7, xytext=(3, 3), textcoords="offset points")
-    fig.tight_layout()
-    tidalfrag.savefig(fig, path, dpi=dpi)
-    plt.close(fig)
-
-
-def figure2(loaded, path, dpi):
-    fig, axes = plt.subplots(1, len(loaded), figsize=(3.6 * len(loaded) + 1.0, 3.6), sharey=True, squeeze=False)
-    sc = None
-    for ax, (label, d) in zip(axes[0], loaded):
-        sc = plot_dem.spin_vs_shape(ax, d, label)
-    for ax in axes[0][1:]:
-        ax.set_ylabel("")
-    fig.colorbar(sc, ax=list(axes[0]), label="rotation index lambda")
-    tidalfrag.savefig(fig, path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+                      f"{plot_dem.kg(d['mass'][row])} kg, T {period:.1f} h")
+        ax.annotate(f"#{row}", (com[row, 0] / 1e3, com[row, 1] / 1e3), xytext=(3, 3), textcoords="offset points")
+    style.save(fig, path, dpi=dpi)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("files", nargs="+")
     ap.add_argument("-o", "--output", default=".", help="output directory")
-    ap.add_argument("--labels", default=None, help="comma-separated panel labels (default: folder names)")
-    ap.add_argument("--dpi", type=int, default=90)
+    ap.add_argument("--labels", default=None, help="comma-separated labels, in file names (default: folder names)")
+    ap.add_argument("--titles", default=None, help="semicolon-separated panel titles (default: the labels)")
+    ap.add_argument("--dpi", type=int, default=style.DPI)
     ap.add_argument("--zoom", type=int, default=3, help="number of elongated fragments to zoom on")
     ap.add_argument("--tables", default=None, metavar="DIR",
                     help="also write each artifact's fragment table as DIR/<label>_fragments.csv")
@@ -149,28 +137,28 @@ def main():
         os.path.basename(os.path.dirname(os.path.abspath(f))) or "dem" for f in args.files]
     if len(labels) != len(args.files):
         raise SystemExit("--labels must name every file")
+    titles = args.titles.split(";") if args.titles else labels
+    if len(titles) != len(args.files):
+        raise SystemExit("--titles must give a title for every file")
     os.makedirs(args.output, exist_ok=True)
     if args.tables:
         os.makedirs(args.tables, exist_ok=True)
     loaded = []
-    for label, path in zip(labels, args.files):
+    for label, title, path in zip(labels, titles, args.files):
         d = plot_dem.load_any(path)
-        loaded.append((label, d))
+        loaded.append((title, d))
         if "position" not in d:  # a .csv table: the Fig. 2 panel only
             print(f"{path}: a fragment table, no particles: no fig1_{label}.png")
             continue
         if "centre_of_mass" not in d:
             raise SystemExit(f"{path}: no fragments/centre_of_mass")
         out = os.path.join(args.output, f"fig1_{label}.png")
-        figure1(d, label, out, args.dpi, args.zoom)
-        print(out)
+        figure1(d, label, out, args.dpi, args.zoom, title)
         if args.tables:
             out = os.path.join(args.tables, f"{label}_fragments.csv")
             plot_dem.write_table(d, out, label)
             print(out)
-    out = os.path.join(args.output, "fig2_spin_vs_shape.png")
-    figure2(loaded, out, args.dpi)
-    print(out)
+    plot_dem.spin_vs_shape_figure(loaded, os.path.join(args.output, "fig2_spin_vs_shape.png"), args.dpi)
 
 
 if __name__ == "__main__":
