@@ -11,13 +11,12 @@ import os
 import sys
 
 import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import figure_style as style  # also puts python/ (tidalfrag) on sys.path
 import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
+
+plt = style.plt
 
 GYR = 3.15576e16
 DAY = 86400.0
@@ -30,7 +29,7 @@ def plot_drift(f, out):
     vterm = f["bodies/terminal_speed"][()] / 1e3
     v_d0 = float(f["stellar_dispersion_speed"][()])
     tau = float(f["heating_time"][()]) / GYR
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig, ax = style.subplots(style.DOUBLE * 0.75, 3.3)
     n = len(speed)
     # Every body is drawn; with more than a handful a legend cannot name them, so the
     # colour is the body's semi-minor axis c (the size that sets its drag) on a colour bar.
@@ -47,17 +46,17 @@ def plot_drift(f, out):
             ax.axhline(vterm[i], color=line.get_color(), ls=":", lw=0.9)
     if many:
         sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-        fig.colorbar(sm, ax=ax, label=f"semi-minor axis c (m), {n} bodies")
+        bar = fig.colorbar(sm, ax=ax, label=f"semi-minor axis c (m), {n} bodies")
+        style.plain_log_axis(bar.ax, "y")
     ax.plot([], [], color="grey", ls=":", lw=0.9, label="terminal speed (dotted, per body)")
     ax.plot(t, v_d0 / 1e3 * np.sqrt(t / tau), "k--", lw=1, label="stars $v_d(\\tau)$")
     ax.axhline(10.0, color="tab:red", lw=0.8, alpha=0.6, label="'Oumuamua ~10 km/s")
     ax.set_xlabel("time since ejection (Gyr)")
     ax.set_ylabel("speed relative to the LSR (km/s)")
-    ax.set_title(f"drift ({f.attrs.get('effects', '')}; ISM {f.attrs.get('ism_history', '')})", fontsize=10)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "drift_speed.png"), dpi=120)
-    plt.close(fig)
+    effects = str(f.attrs.get("effects", "")).replace("_", " ").replace(",", ", ")
+    ax.set_title(f"drift through the ISM: {effects}; ISM history {f.attrs.get('ism_history', '')}", loc="left")
+    ax.legend(loc="best")
+    style.save(fig, os.path.join(out, "drift_speed.png"))
 
     if not f.names("population"):  # no population datasets: none was run
         return
@@ -66,7 +65,7 @@ def plot_drift(f, out):
     v = p["final_speed"][()] / 1e3
     edges = p["bin_edges"][()]
     mid = np.sqrt(edges[1:] * edges[:-1])
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = style.subplots(style.DOUBLE * 0.75, 3.3)
     ax.scatter(c, v, s=4, alpha=0.35, color="tab:blue", label="ISOs")
     ok = np.isfinite(p["bin_median_speed"][()])
     ax.errorbar(mid[ok], p["bin_median_speed"][()][ok] / 1e3,
@@ -81,11 +80,9 @@ def plot_drift(f, out):
     ax.set_xscale("log")
     ax.set_xlabel("semi-minor axis c (m)")
     ax.set_ylabel(f"speed at {age:.3g} Gyr (km/s)")
-    ax.set_title(f"ISO population ({len(c)} bodies)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "drift_population.png"), dpi=120)
-    plt.close(fig)
+    ax.set_title(f"ISO population ({len(c)} bodies)", loc="left")
+    ax.legend()
+    style.save(fig, os.path.join(out, "drift_population.png"))
 
 
 def plot_outgassing(f, out):
@@ -93,7 +90,7 @@ def plot_outgassing(f, out):
     r = f["span/distance"][()] / AU
     q_req = np.atleast_2d(f["span/required_rate"][()])
     q_max = np.atleast_2d(f["span/maximum_rate"][()])
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = style.subplots(style.DOUBLE * 0.75, 3.3)
     ax.plot(t, q_req[0], "tab:red", label="required $Q = m a_{ng}/v_{th}$")
     ax.plot(t, q_max[0], "tab:blue",
             label=f"sublimation limit ({f.attrs.get('rate_area', '')} area)")
@@ -102,19 +99,19 @@ def plot_outgassing(f, out):
         ax.plot(t, q_model[0], "tab:green",
                 label=f"thermal model, receding ice ({f['bodies/matched_area'][0]:.3g} m$^2$)")
     ax.set_yscale("log")
-    ax.set_xlabel("days since perihelion")
+    ax.set_xlabel("time since perihelion (d)")
     ax.set_ylabel("H$_2$O production rate (kg/s)")
     verdict = f["bodies/verdict"][()][0]
     verdict = verdict.decode() if isinstance(verdict, bytes) else str(verdict)
     ax.set_title(verdict.split(":")[0].split(" by ")[0] + f" (needed {f['bodies/required_mass_span'][0]:.3g} kg, "
-                 f"ice {f['bodies/inventory'][0]:.3g} kg)", fontsize=10)
+                 f"ice {f['bodies/inventory'][0]:.3g} kg)", loc="left")
     top = ax.secondary_xaxis("top", functions=(lambda d: np.interp(d, t, r),
                                                lambda x: np.interp(x, r, t)))
+    ticks = matplotlib.ticker.MaxNLocator(7).tick_values(r.min(), r.max())
+    top.set_xticks([x for x in ticks if r.min() <= x <= r.max()])  # none piled up at the clamped ends
     top.set_xlabel("heliocentric distance (AU)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "outgassing_rates.png"), dpi=120)
-    plt.close(fig)
+    ax.legend()
+    style.save(fig, os.path.join(out, "outgassing_rates.png"))
 
 
 def main():

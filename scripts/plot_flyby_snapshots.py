@@ -9,15 +9,10 @@ tidalfrag.dem_snapshot); every snapshot found is drawn, x-y plane, equal aspect.
 import argparse
 import glob
 import os
-import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import figure_style as style  # also puts python/ (tidalfrag) on sys.path
 import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
 
 
@@ -31,7 +26,8 @@ def main():
     files = sorted(glob.glob(os.path.join(a.out_dir, "dem_snapshots", "snapshot_*.h5")))
     if not files:
         raise SystemExit(f"plot_flyby_snapshots: no dem_snapshots/snapshot_*.h5 under {a.out_dir}")
-    fig, axes = plt.subplots(1, len(files), figsize=(4 * len(files), 4.2), squeeze=False)
+    width = min(style.DOUBLE, 2.0 * len(files) + 0.4)
+    fig, axes = style.subplots(width, width / len(files) + 0.6, 1, len(files), squeeze=False)
     for ax, path in zip(axes[0], files):
         f = tidalfrag.load(path)
         x = f["particles/position"]
@@ -45,13 +41,12 @@ def main():
             colour[g == b] = i
         ax.scatter(x[:, 0] / 1e3, x[:, 1] / 1e3, s=0.3, c=colour, cmap="tab10", vmin=0, vmax=9)
         ax.set_aspect("equal", adjustable="datalim")
-        ax.set_title(f"t = {t:+.1f} h, {np.sum(counts >= 2)} groups of >= 2")
+        ax.set_title(f"t = {t:+.1f} h\n{np.sum(counts >= 2)} groups of >= 2 spheres")
         ax.set_xlabel("x (km)")
         ax.set_ylabel("y (km)")
     if a.title:
         fig.suptitle(a.title)
-    fig.tight_layout()
-    tidalfrag.savefig(fig, a.png, dpi=80)
+    style.save(fig, a.png)
 
 
 if __name__ == "__main__":

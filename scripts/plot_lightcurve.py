@@ -11,14 +11,12 @@ Usage: plot_lightcurve.py lightcurve.h5 OUTPUT_DIR
 import os
 import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import figure_style as style  # also puts python/ (tidalfrag) on sys.path
 import tidalfrag  # noqa: E402  (python/tidalfrag: artifacts as numpy arrays, strings as str)
+
+plt = style.plt
 
 HOUR = 3600.0
 
@@ -37,6 +35,7 @@ def load(path):
         "deepest": np.atleast_2d(f["curves/deepest"]),
         "threshold": float(f["amplitude_threshold"]),
         "phase": f["geometry/phase_angle"],
+        "start": style.resolved_scene(f).get("lightcurve", {}).get("geometry", {}).get("start_date"),
     }
     d["ca"] = d["c"] / d["a"]
     d["ba"] = d["b"] / d["a"]
@@ -44,53 +43,51 @@ def load(path):
 
 
 def plot_curves(d, out):
+    """The deepest curve of the four most elongated bodies, offset one below the other,
+    with 'Oumuamua's range as a bar at the right; the legend above the axes covers none."""
     order = np.argsort(d["ca"])
     dem = [i for i in order if d["source"][i] == "dem"]
     chosen = (dem if dem else list(order))[:4]
-    fig, ax = plt.subplots(figsize=(8, 4.8))
+    fig, ax = style.subplots(style.DOUBLE, 3.4)
     offset = 0.0
     for i in chosen:
         m = d["deepest"][i]
         m = m - m.min()
         ax.plot(d["t"], m + offset, lw=1.0,
-                label=f"{d['names'][i]}  c/a={d['ca'][i]:.2f}, amp {m.max():.2f} mag")
+                label=f"{d['names'][i]}: c/a {d['ca'][i]:.2f}, amplitude {m.max():.2f} mag")
         offset += m.max() + 0.5
     x0 = d["t"][-1] * 1.02
     ax.add_patch(plt.Rectangle((x0, 0.0), d["t"][-1] * 0.03, d["threshold"], color="tab:red", alpha=0.35))
-    ax.text(x0, d["threshold"] + 0.05, f"'Oumuamua\n{d['threshold']:.1f} mag", color="tab:red", fontsize=8)
+    ax.text(x0, d["threshold"] + 0.1, f"'Oumuamua\n{d['threshold']:.1f} mag", color="tab:red", va="top")
     ax.set_xlim(d["t"][0], d["t"][-1] * 1.12)
     ax.invert_yaxis()
-    ax.set_xlabel("time since span start (h)")
-    ax.set_ylabel("reduced magnitude - minimum (mag), offset")
-    ax.set_title("deepest of the draws, most elongated bodies; phase %.0f-%.0f deg"
-                 % (np.degrees(d["phase"].min()), np.degrees(d["phase"].max())), fontsize=10)
-    ax.legend(fontsize=7, loc="lower left")
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "lightcurve_curves.png"), dpi=110)
-    plt.close(fig)
+    ax.set_xlabel(f"time since the span's start{' (' + str(d['start']) + ')' if d['start'] else ''} (h)")
+    ax.set_ylabel("magnitude - its minimum (mag),\ncurves offset")
+    ax.set_title("deepest of the draws, most elongated bodies; phase angle %.0f-%.0f deg"
+                 % (np.degrees(d["phase"].min()), np.degrees(d["phase"].max())), loc="left")
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.08), ncol=2, borderaxespad=0.0)
+    style.save(fig, os.path.join(out, "lightcurve_curves.png"))
 
 
 def plot_amplitudes(d, out):
     order = [i for i in np.argsort(d["ca"])][:40]
-    fig, ax = plt.subplots(figsize=(max(6, 0.3 * len(order) + 3), 4.5))
+    fig, ax = style.subplots(style.DOUBLE, 4.4)
     ax.boxplot([d["amp"][i] for i in order], whis=(5, 95), showfliers=False)
     ax.axhline(d["threshold"], color="tab:red", lw=1, label=f"'Oumuamua {d['threshold']:.1f} mag")
     ax.set_xticks(range(1, len(order) + 1))
-    ax.set_xticklabels([f"{d['names'][i]}\n{d['ca'][i]:.2f}" for i in order], rotation=90, fontsize=6)
+    ax.set_xticklabels([f"{d['names'][i]} ({d['ca'][i]:.2f})" for i in order], rotation=90)
+    ax.set_xlabel("body (c/a), sorted by c/a")
     ax.set_ylabel("peak-to-peak amplitude (mag)")
-    ax.set_title("amplitude over isotropic orientations (box 25-75%, whiskers 5-95%), sorted by c/a",
-                 fontsize=9)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "lightcurve_amplitudes.png"), dpi=110)
-    plt.close(fig)
+    ax.set_title("amplitude over isotropic orientations (box 25-75%, whiskers 5-95%)", loc="left")
+    ax.legend(loc="upper right")
+    style.save(fig, os.path.join(out, "lightcurve_amplitudes.png"))
 
 
 def plot_probability(d, out):
     ideal = [i for i in range(len(d["names"])) if d["source"][i] == "ideal"]
     if not ideal:
         return
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    fig, ax = style.subplots(style.SINGLE * 1.3, 3.2)
     groups = {}
     for i in ideal:
         if abs(d["ba"][i] - d["ca"][i]) < 1e-9:
@@ -107,14 +104,12 @@ def plot_probability(d, out):
                 ls=":" if len(idx) > 1 else "none", label=f"{shape}, rotation index {lam:g}")
     ax.plot([1 / 8], [0.16], "k*", ms=12, label="cited: prolate 1/8, 16%")
     ax.plot([1 / 6], [0.91], "kP", ms=11, label="cited: oblate 1/6, 91%")
-    ax.set_xlabel("c/a")
+    ax.set_xlabel("axis ratio c/a")
     ax.set_ylabel(f"P(amplitude >= {d['threshold']:.1f} mag)")
     ax.set_ylim(-0.02, 1.02)
-    ax.legend(fontsize=8)
-    ax.set_title("idealised ellipsoids, random angular-momentum direction", fontsize=10)
-    fig.tight_layout()
-    tidalfrag.savefig(fig, os.path.join(out, "lightcurve_probability.png"), dpi=110)
-    plt.close(fig)
+    ax.legend(loc="upper right")
+    ax.set_title("idealised ellipsoids, random angular-momentum direction", loc="left")
+    style.save(fig, os.path.join(out, "lightcurve_probability.png"))
 
 
 def main():
