@@ -110,23 +110,20 @@ def main():
             w.writerows(rows)
         os.replace(a.csv + ".tmp", a.csv)
     if a.plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        for (sweep, point), piles in points.items():
+        import figure_style as style  # the shared look; writes through a fresh temporary, never a link
+        fig, ax = style.subplots(style.DOUBLE, 3.4)
+        styles = ["-", "--", "-.", ":"]
+        for n, ((sweep, point), piles) in enumerate(points.items()):
             runs = [piles[k] for k in sorted(piles)]
             curve = np.mean([r["curve"] for r in runs], axis=0)
-            ax.plot(runs[0]["curve_x"], curve, label=f"{point} ({len(runs)} piles)")
+            # 10 colours, then the next line style: no two curves alike
+            ax.plot(runs[0]["curve_x"], curve, ls=styles[(n // 10) % 4], label=f"{point} ({len(runs)} piles)")
         ax.set_xscale("log")
-        ax.set_xlabel("1 - e$_0$")
+        ax.set_xlabel("1 - e$_0$ (eccentricity of the parent's orbit)")
         ax.set_ylabel("escaping mass fraction (fragments)")
         ax.axvline(1e-6, color="0.6", lw=0.8, ls=":")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        tmp = a.plot + ".tmp.png"
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, a.plot)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        style.save(fig, a.plot)
     return 0
 
 

@@ -234,11 +234,9 @@ def main():
 
 
 def plot(labels, results, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    plt.rcParams.update({"font.size": 9})
-    fig, ax = plt.subplots(3, 2, figsize=(7.2, 8.0), constrained_layout=True)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import figure_style as style  # the shared look; writes through a fresh temporary, never a link
+    fig, ax = style.subplots(style.DOUBLE, 7.8, 3, 2)
     panels = [("f_spin", "spin / orbital rate at periastron, f"), ("a_over_Rp", "long semi-axis a / R_p"),
               ("lag_deg", "long-axis lag behind the star (deg)"), ("c_over_a", "c/a of all spheres"),
               ("largest_mass_fraction", "largest group (mass fraction)")]
@@ -261,15 +259,12 @@ def plot(labels, results, path):
         a.set_ylabel(title)
         a.axvline(0.0, color="0.7", lw=0.6)
     ax[0, 0].axhline(1.0, color="0.5", ls="--", lw=0.8)
-    ax[0, 0].text(-1.45, 0.95, "paper: f ~ 1", fontsize=8, color="0.4", va="top")
-    ax[0, 0].legend(fontsize=8, title="dotted: top fragment separates", title_fontsize=7)
+    ax[0, 0].text(-1.45, 0.95, "paper: f ~ 1", color="0.4", va="top")
+    ax[0, 0].legend(title="dotted: top fragment separates")
     ax[2, 1].axhline(1.0, color="0.5", ls="--", lw=0.8)
-    ax[2, 1].text(-1.45, 1.05, "escape at 1 - e0 = 1e-6", fontsize=8, color="0.4")
-    ax[2, 1].legend(fontsize=7, title=" / ".join("%s %s" % (styles[n % 4], l) for n, l in enumerate(labels)),
-                    title_fontsize=7)
-    tmp = os.path.splitext(path)[0] + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, path)
+    ax[2, 1].text(-1.45, 1.05, "escape at 1 - e0 = 1e-6", color="0.4")
+    ax[2, 1].legend(title=" / ".join("%s %s" % (styles[n % 4], l) for n, l in enumerate(labels)))
+    style.save(fig, path)
 
 
 if __name__ == "__main__":
