@@ -166,8 +166,8 @@ def spin_vs_shape_figure(loaded, path, dpi=style.DPI):
     one period axis, one colour bar, one size legend in a column of its own (it covers no
     data); with several panels one line below says what each leaves out."""
     n = len(loaded)
-    fig = style.plt.figure(figsize=(min(style.DOUBLE, style.SINGLE * (0.55 + 0.5 * n)), 3.0))
-    grid = fig.add_gridspec(1, n + 1, width_ratios=[1.0] * n + [0.32 if n > 1 else 0.45])
+    fig = style.plt.figure(figsize=(min(style.DOUBLE, style.SINGLE * (0.75 + 0.5 * n)), 3.0))
+    grid = fig.add_gridspec(1, n + 1, width_ratios=[1.0] * n + [0.3])
     axes = [fig.add_subplot(grid[0, 0])]
     axes += [fig.add_subplot(grid[0, k], sharey=axes[0]) for k in range(1, n)]
     sc = None

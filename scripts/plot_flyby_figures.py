@@ -2,7 +2,8 @@
 """Figure 1- and Figure 2-style pictures of flyby runs, from their dem.h5 artifacts.
 
     /usr/bin/python3 scripts/plot_flyby_figures.py out/A/dem.h5 [out/B/dem.h5 | docs/data/B_fragments.csv ...] \\
-        [-o docs/figures] [--labels A,B] [--titles "A title;B title"] [--dpi 150] [--zoom 3] [--tables docs/data]
+        [-o docs/figures] [--labels A,B] [--titles "A title;B title"] [--fig2 NAME.png] [--dpi 150] [--zoom 3] \\
+        [--tables docs/data]
 
 fig1_<label>.png, one per file (paper Fig. 1): the particles at the end of the flyby
 projected on the orbital plane and turned so that the stream's long axis is horizontal,
@@ -19,8 +20,8 @@ with a scale bar, with their c/a, mass and spin period.
 fig2_spin_vs_shape.png (paper Fig. 2): effective spin period against c/a for the
 fragments of >= 1e6 kg under the recorded fragment rule, coloured by rotation index
 lambda, marker area proportional to the semi-major axis a, one panel per file
-(plot_dem.spin_vs_shape_figure). --titles gives the panels' titles (default: the labels,
-which also name the files).
+(plot_dem.spin_vs_shape_figure); --fig2 names it otherwise. --titles gives the panels'
+titles (default: the labels, which also name the files).
 
 --tables DIR writes each artifact's fragment table as DIR/<label>_fragments.csv
 (plot_dem.write_table); such a .csv given as an input draws its Fig. 2 panel (no Fig. 1:
@@ -128,6 +129,7 @@ def main():
     ap.add_argument("-o", "--output", default=".", help="output directory")
     ap.add_argument("--labels", default=None, help="comma-separated labels, in file names (default: folder names)")
     ap.add_argument("--titles", default=None, help="semicolon-separated panel titles (default: the labels)")
+    ap.add_argument("--fig2", default="fig2_spin_vs_shape.png", help="file name of the Fig. 2 picture in -o")
     ap.add_argument("--dpi", type=int, default=style.DPI)
     ap.add_argument("--zoom", type=int, default=3, help="number of elongated fragments to zoom on")
     ap.add_argument("--tables", default=None, metavar="DIR",
@@ -158,7 +160,7 @@ def main():
             out = os.path.join(args.tables, f"{label}_fragments.csv")
             plot_dem.write_table(d, out, label)
             print(out)
-    plot_dem.spin_vs_shape_figure(loaded, os.path.join(args.output, "fig2_spin_vs_shape.png"), args.dpi)
+    plot_dem.spin_vs_shape_figure(loaded, os.path.join(args.output, args.fig2), args.dpi)
 
 
 if __name__ == "__main__":
