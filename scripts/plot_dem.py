@@ -12,13 +12,16 @@ For each file, named after the folder that holds it (out/fig1_dp3.5e8 -> fig1_dp
   red escaping, blue bound; the dashed outline is the equivalent ellipse (a, c).
 <name>_spin_vs_shape.png: effective spin period against c/a for the fragments of at
   least flyby.fragments.min_spheres spheres (dem.h5 fragment_min_spheres) and >= 1e6 kg,
-  colour = rotation index lambda, marker size = a; the title counts what was left out.
-<name>_mass_histogram.png: fragment masses.
+  colour = rotation index lambda, marker area proportional to a (a size key beside the
+  colour bar); the title counts what was left out.
+<name>_mass_histogram.png: fragment masses on log bins over the data, escaping and bound
+  stacked, whole-number counts, the 1e6 kg cut drawn where it falls among the data.
 
 With several files the scatter panels are also put side by side in
 spin_vs_shape_panels.png (Fig. 2 style). The whole debris stream (Fig. 1's main
 panel) is drawn by scripts/plot_flyby_figures.py. Reads the artifact through the tidalfrag
-Python package (python/tidalfrag, h5py underneath); numpy and matplotlib (Agg).
+Python package (python/tidalfrag, h5py underneath); numpy and matplotlib (Agg), in the
+shared print-size style of scripts/figure_style.py.
 """
 import argparse
 import os
