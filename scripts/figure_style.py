@@ -152,11 +152,22 @@ def symlog_axis(ax, lo, hi, linthresh=1.0, axis="x", spacing=0.3):
     axis_obj.set_minor_formatter(NullFormatter())
 
 
-def plain_log_axis(ax, axis="y", subs=(1, 2, 3, 5)):
-    """A log axis labelled as plain numbers at 1, 2, 3, 5 x 10^k (hours, kilometres),
-    no minor labels to collide."""
+class _PlainLogLocator(LogLocator):
+    """Major ticks at 1, 2, 3, 5 x 10^k; at 1, 1.5, 2, 3, 4, 5, 7 x 10^k where the axis
+    spans less than about a decade, so that it still carries three or more labels."""
+
+    def tick_values(self, vmin, vmax):
+        lo, hi = sorted((vmin, vmax))
+        narrow = lo > 0 and hi / lo < 12.0
+        self._subs = np.array((1, 1.5, 2, 3, 4, 5, 7) if narrow else (1, 2, 3, 5), dtype=float)
+        return super().tick_values(vmin, vmax)
+
+
+def plain_log_axis(ax, axis="y"):
+    """A log axis labelled as plain numbers (hours, kilometres) at 1, 2, 3, 5 x 10^k,
+    more on a narrow axis; no minor labels to collide."""
     a = getattr(ax, f"{axis}axis")
-    a.set_major_locator(LogLocator(subs=subs))
+    a.set_major_locator(_PlainLogLocator(subs=(1, 2, 3, 5)))
     a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     a.set_minor_formatter(NullFormatter())
 
