@@ -59,7 +59,7 @@ def plot_curves(d, out):
     x0 = d["t"][-1] * 1.02
     ax.add_patch(plt.Rectangle((x0, 0.0), d["t"][-1] * 0.03, d["threshold"], color="tab:red", alpha=0.35))
     ax.text(x0, d["threshold"] + 0.1, f"'Oumuamua\n{d['threshold']:.1f} mag", color="tab:red", va="top")
-    ax.set_xlim(d["t"][0], d["t"][-1] * 1.12)
+    ax.set_xlim(d["t"][0], d["t"][-1] * 1.17)
     ax.invert_yaxis()
     ax.set_xlabel(f"time since the span's start{' (' + str(d['start']) + ')' if d['start'] else ''} (h)")
     ax.set_ylabel("magnitude - its minimum (mag),\ncurves offset")
