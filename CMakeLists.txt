@@ -123,7 +123,7 @@ install(DIRECTORY python/tidalfrag DESTINATION ${CMAKE_INSTALL_DATADIR}/tidalfra
         PATTERN "__pycache__" EXCLUDE)
 install(PROGRAMS ${CMAKE_CURRENT_SOURCE_DIR}/examples/figure3.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tidalfrag/examples)
-file(GLOB _tidalfrag_plot_scripts ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.py)
+file(GLOB _tidalfrag_plot_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*.py)
 install(PROGRAMS ${_tidalfrag_plot_scripts} DESTINATION ${CMAKE_INSTALL_DATADIR}/tidalfrag/scripts)
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tidalfrag/configs)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -28,6 +28,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import flyby_study  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (tidalfrag.replaced: a fresh temporary renamed over the target, never a link)
 
 XS = (1e-6, 1e-7, 1e-8)
 
@@ -104,11 +106,10 @@ def main():
         print("| " + " | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in r) + " |")
     if a.csv:
         os.makedirs(os.path.dirname(os.path.abspath(a.csv)), exist_ok=True)
-        with open(a.csv + ".tmp", "w", newline="") as f:
+        with tidalfrag.replaced(a.csv, "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(header)
             w.writerows(rows)
-        os.replace(a.csv + ".tmp", a.csv)
     if a.plot:
         import figure_style as style  # the shared look; writes through a fresh temporary, never a link
         fig, ax = style.subplots(style.DOUBLE, 3.4)

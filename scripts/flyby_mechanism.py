@@ -35,6 +35,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (tidalfrag.replaced: a fresh temporary renamed over the target, never a link)
+
 try:
     import h5py
 except ImportError:
@@ -221,14 +224,12 @@ def main():
               % (s["fE_paper_measured"], s["fE_paper_half_radius"]))
 
     if args.csv:
-        tmp = args.csv + ".tmp"
-        with open(tmp, "w", newline="") as out:
+        with tidalfrag.replaced(args.csv, "w", newline="") as out:
             w = csv.writer(out)
             w.writerow(["run"] + keys)
             for label, res in zip(labels, results):
                 for row in res["rows"]:
                     w.writerow([label] + ["%.6g" % row[k] for k in keys])
-        os.replace(tmp, args.csv)
     if args.plot:
         plot(labels, results, args.plot)
 
@@ -260,7 +261,7 @@ def plot(labels, results, path):
         a.axvline(0.0, color="0.7", lw=0.6)
     ax[0, 0].axhline(1.0, color="0.5", ls="--", lw=0.8)
     ax[0, 0].text(-1.45, 0.95, "paper: f ~ 1", color="0.4", va="top")
-    ax[0, 0].legend(title="dotted: top fragment separates")
+    ax[0, 0].legend(title="dotted: top fragment separates", loc="upper right", bbox_to_anchor=(1.0, 0.94))
     ax[2, 1].axhline(1.0, color="0.5", ls="--", lw=0.8)
     ax[2, 1].text(-1.45, 1.05, "escape at 1 - e0 = 1e-6", color="0.4")
     ax[2, 1].legend(title=" / ".join("%s %s" % (styles[n % 4], l) for n, l in enumerate(labels)))

@@ -17,6 +17,9 @@ import sys
 
 import h5py
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (tidalfrag.replaced: a fresh temporary renamed over the target, never a link)
+
 SCENE = "configs/outgassing_ice_retreat.yaml"
 POINTS = [
     ("base (k 0.001 W/m/K, porosity 0.5, grain 100 um, f 0.5, sub-solar)", []),
@@ -78,12 +81,10 @@ def main():
               f"| {r['produced_kg']:.3g} | {r['needed_kg']:.3g} | {r['min_Q_over_Qreq']:.3g} "
               f"| {r['mass_margin']:.3g} |", flush=True)
     if a.csv:
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-        with open(a.csv + ".tmp", "w", newline="") as f:
+        with tidalfrag.replaced(a.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
             w.writeheader()
             w.writerows(rows)
-        os.replace(a.csv + ".tmp", a.csv)
 
 
 if __name__ == "__main__":

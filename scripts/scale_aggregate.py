@@ -7,18 +7,21 @@ a 100 m pile scaled by 2e5 is the paper's 2e7 m super-Earth with the same packin
 
 The copy is a plain HDF5 file (h5py writes no tidalfrag checksum block, so the flyby
 reads it unverified); its artifact_hash names the factor and the source's hash. The
-file appears only once written whole (written to DST.tmp, then renamed)."""
+file appears only once written whole (a fresh temporary in DST's folder, renamed over
+DST: never written through a planted link)."""
 import os
 import sys
 
 import h5py
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+import tidalfrag  # noqa: E402  (tidalfrag.replaced: a fresh temporary renamed over the target, never a link)
+
 SCALED = {"particles/position": 1, "particles/radius": 1, "particles/mass": 3}  # power of S
 
 
 def scale_aggregate(src_path, dst_path, s):
-    tmp = dst_path + ".tmp"
-    with h5py.File(src_path, "r") as src, h5py.File(tmp, "w") as dst:
+    with h5py.File(src_path, "r") as src, tidalfrag.replaced(dst_path, "wb") as out, h5py.File(out, "w") as dst:
         for k, v in src.attrs.items():
             dst.attrs[k] = v
 
@@ -31,7 +34,6 @@ def scale_aggregate(src_path, dst_path, s):
         src.visititems(copy)
         dst.attrs["body_radius"] = src.attrs["body_radius"] * s
         dst.attrs["artifact_hash"] = "scaled-x%g-of-%s" % (s, src.attrs["artifact_hash"])
-    os.replace(tmp, dst_path)
 
 
 def main(argv):
