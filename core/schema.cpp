@@ -1,6 +1,7 @@
 #include "core/schema.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -8,11 +9,19 @@ namespace tidalfrag {
 
 namespace {
 
+// Magnitudes a stage can square and cube without overflow or subnormal results: a
+// checked value has |v| <= 1e100, and a positive one v >= 1e-100 (a mass of 5e-324, a
+// radius of 1e-300 or 1e300, a position of 1e200 pass "finite and > 0" but give a zero
+// volume, an infinite density or an overflowing square later).
+constexpr double kLargestMagnitude = 1e100;
+constexpr double kSmallestPositive = 1e-100;
+
 bool holds(ValueRule rule, double v) {
   if (rule == ValueRule::any) return true;
-  if (rule == ValueRule::positive_or_infinite) return v > 0.0;  // NaN fails, +inf holds
-  if (!std::isfinite(v)) return false;
-  if (rule == ValueRule::positive) return v > 0.0;
+  if (rule == ValueRule::positive_or_infinite)  // NaN fails, +inf holds
+    return v >= kSmallestPositive && (v <= kLargestMagnitude || v == std::numeric_limits<double>::infinity());
+  if (!std::isfinite(v) || std::abs(v) > kLargestMagnitude) return false;
+  if (rule == ValueRule::positive) return v >= kSmallestPositive;
   if (rule == ValueRule::nonnegative) return v >= 0.0;
   return true;
 }
@@ -35,10 +44,10 @@ std::string show(double v) {
 const char* describe(ValueRule rule) {
   switch (rule) {
     case ValueRule::any: return "any value";
-    case ValueRule::finite: return "finite";
-    case ValueRule::positive: return "finite and > 0";
-    case ValueRule::nonnegative: return "finite and >= 0";
-    case ValueRule::positive_or_infinite: return "> 0 (+inf allowed), not NaN";
+    case ValueRule::finite: return "finite, |v| <= 1e100";
+    case ValueRule::positive: return "1e-100 <= v <= 1e100";
+    case ValueRule::nonnegative: return "0 <= v <= 1e100";
+    case ValueRule::positive_or_infinite: return "1e-100 <= v <= 1e100, or +inf; not NaN";
   }
   return "";
 }

@@ -19,7 +19,9 @@ namespace tidalfrag {
 
 // What a dataset's (or a numeric attribute's) values must be; the pipeline refuses a
 // file that breaks it (`tidalfrag verify`, and before a stage reads its inputs).
-// `positive_or_infinite`: > 0, +inf allowed (a period of a body that does not turn).
+// Every rule but `any` also bounds the magnitude to what can be squared and cubed:
+// |v| <= 1e100, and v >= 1e-100 where it must be positive (core/schema.cpp).
+// `positive_or_infinite`: positive, or +inf (a period of a body that does not turn).
 enum class ValueRule { any, finite, positive, nonnegative, positive_or_infinite };
 
 // One dataset of an artifact. `name` is the path in the file ("fragments/mass"), or,

@@ -18,7 +18,8 @@
 #   absurd_derived         expected_max_speed 1e300 m/s, k_N 1e308 N/m: the derived stiffness or
 #                          contact time is not finite: exit 2 naming the key, no dem.h5
 #   crafted_arrays         aggregate.h5 with a short, empty or scalar column, float16 or bool
-#                          values, a NaN position: info/validate/run exit 2 naming the dataset
+#                          values, a NaN position, a subnormal mass, a radius of 1e-300 or
+#                          1e300, a position of 1e200: info/validate/run exit 2 naming the dataset
 #   crafted_thermal        thermal.h5 with an empty or two-valued peak_surface_temperature:
 #                          info/report exit 2 naming the dataset
 #   crafted_lightcurve     lightcurve.h5 with per-body columns of unequal length: info exits 2
@@ -213,8 +214,13 @@ craft("short_mass", "particles/mass", lambda m: m[:5])
 craft("float16_mass", "particles/mass", lambda m: m.astype(np.float16))
 craft("bool_spin", "particles/spin", lambda w: np.zeros(w.shape, dtype=bool))
 craft("nan_position", "particles/position", lambda x: np.where(np.arange(x.size).reshape(x.shape) == 4, np.nan, x))
+craft("subnormal_mass", "particles/mass", lambda m: np.where(np.arange(m.size) == 3, 5e-324, m))
+craft("tiny_radius", "particles/radius", lambda r: np.where(np.arange(r.size) == 3, 1e-300, r))
+craft("huge_radius", "particles/radius", lambda r: np.where(np.arange(r.size) == 3, 1e300, r))
+craft("far_position", "particles/position", lambda x: np.where(np.arange(x.size).reshape(x.shape) == 4, 1e200, x))
 PY
-    for crafted in short_velocity empty_velocity scalar_radius short_mass float16_mass bool_spin nan_position; do
+    for crafted in short_velocity empty_velocity scalar_radius short_mass float16_mass bool_spin nan_position \
+                   subnormal_mass tiny_radius huge_radius far_position; do
       flyby_scene_on "$dir/$crafted.yaml" "$crafted" "$dir/$crafted.h5" "$dir/out_$crafted"
       for command in info validate run; do
         case $command in

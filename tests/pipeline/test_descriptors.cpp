@@ -102,7 +102,7 @@ TEST(ArtifactSchema, AFileIsCheckedAgainstItsContract) {
     const std::string what = e.what();
     EXPECT_NE(what.find("particles/radius"), std::string::npos) << what;
     EXPECT_NE(what.find("element 1 is -2"), std::string::npos) << what;
-    EXPECT_NE(what.find("finite and > 0"), std::string::npos) << what;
+    EXPECT_NE(what.find("1e-100 <= v <= 1e100"), std::string::npos) << what;
   }
   ArtifactReader p(partial);
   EXPECT_EQ(first_missing_dataset(p, schema), "particles/speed");
