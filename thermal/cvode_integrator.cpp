@@ -239,7 +239,7 @@ CvodeIntegrator::Event CvodeIntegrator::advance(double t_stop) {
   CVodeGetNumSteps(h_->cvode, &steps);
   if (steps >= max_steps_) {
     h_->last_message = "more than " + std::to_string(max_steps_) +
-                       " steps (raise solver.max_steps if the run really needs them)";
+                       " steps (raise thermal.solver.max_steps if the run really needs them, or shorten the span)";
     fail("CVode", CV_TOO_MUCH_WORK);
   }
   sunrealtype t = t_;

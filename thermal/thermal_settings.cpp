@@ -62,6 +62,29 @@ IceRetreat read_ice_retreat(ConfigNode r, const ThermalMaterial& material) {
   return out;
 }
 
+// A bound orbit brings the body back to periastron every period, and the thermal model
+// follows each passage (~1e4 solver steps apiece, so the default solver.max_steps of 5e6
+// covers ~500): a span holding more passages is a scene error before any step is taken,
+// not CV_TOO_MUCH_WORK minutes later (orbit.eccentricity = 0.5 on Fig. 3b's 720-year
+// formation span: 1.6e6 passages).
+constexpr double kMaxPeriastronPassages = 500;
+
+void check_periastron_passages(const ConfigNode& p, const PassageSettings& s, const std::string& orbit_key) {
+  const double e = s.orbit.eccentricity;
+  if (!(e < 1.0) || !(s.star.mass > 0.0)) return;  // unbound: one passage
+  const double a = s.orbit.periastron_distance / (1.0 - e);
+  const double period = 2.0 * constants::pi * std::sqrt(a * a * a / (constants::G * s.star.mass));
+  // Periastron times k P with start_time <= k P <= end_time.
+  const double passages = std::floor(s.end_time / period) - std::ceil(s.start_time / period) + 1.0;
+  if (passages > kMaxPeriastronPassages)
+    p.fail("start_time", "the orbit (" + orbit_key + ".eccentricity = " + readable_number(e) +
+                             ") is bound with a period of " + readable_number(period / constants::day, 4) +
+                             " d, so [start_time, end_time] holds " + readable_number(passages, 3) +
+                             " periastron passages; the thermal model follows each one (at most " +
+                             readable_number(kMaxPeriastronPassages) +
+                             "): shorten the span or give an unbound orbit (eccentricity >= 1)");
+}
+
 PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool formation) {
   PassageSettings out;
   if (formation) {
@@ -75,6 +98,7 @@ PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool format
   out.end_time = p.quantity("end_time", dim::time);
   if (!(out.end_time > out.start_time))
     p.fail("end_time", "must be later than start_time (" + readable_number(out.start_time) + " s)");
+  check_periastron_passages(p, out, formation ? "orbit" : p.path() + ".orbit");
   out.initial_temperature =
       p.quantity("initial_temperature", dim::temperature, 10.0, Range::positive());
   if (formation) {

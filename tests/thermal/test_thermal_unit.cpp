@@ -281,6 +281,21 @@ TEST(ThermalSettings, UnknownEffectIsAnError) {
   EXPECT_NE(config_error(s), "");
 }
 
+// Issue 32 item 10: a bound orbit with many periastron passages in the span is a scene
+// error naming the span and the orbit, not CV_TOO_MUCH_WORK after minutes; an orbit
+// that returns a few times in the span still reads.
+TEST(ThermalSettings, ABoundOrbitWithTooManyPassagesIsASceneError) {
+  std::string s = scene("0.001 W/m/K", "0.95", "{depth: 20 m}");
+  s.replace(s.find("eccentricity: 1.0"), 17, "eccentricity: 0.5");  // period 0.165 d: 121 passages in 20 d
+  std::string bound_many = s;
+  bound_many.replace(bound_many.find("start_time: -10 d, end_time: 10 d"), 33, "start_time: -100 d, end_time: 10 d");
+  const std::string m = config_error(bound_many);
+  EXPECT_NE(m.find("key 'thermal.formation.start_time'"), std::string::npos) << m;
+  EXPECT_NE(m.find("orbit.eccentricity = 0.5"), std::string::npos) << m;
+  EXPECT_NE(m.find("665 periastron passages"), std::string::npos) << m;  // 110 d / 0.1653 d
+  EXPECT_EQ(config_error(s), "") << "121 passages are within the limit";
+}
+
 TEST(SampleTimes, AsinhSpacingIsDenseNearPeriastron) {
   const auto t = sample_times(-153000 * 86400.0, 110000 * 86400.0, 2000, "asinh", 864.0);
   ASSERT_EQ(t.size(), 2000u);
