@@ -21,7 +21,7 @@ if(TARGET tidalfrag)
                 duplicate_key duplicate_section empty_value null_value empty_override underflow underflow_in_unit
                 second_document snapshot_after_end snapshot_before_start unused_input fifo dev_zero oversized
                 map_alias_cycle list_alias_cycle override_duplicate_key override_second_document override_cycle
-                nul_in_value)
+                nul_in_value absurd_star_mass)
     add_test(NAME cli.bad_scene.${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_scene.sh $<TARGET_FILE:tidalfrag> ${_case})
     set_tests_properties(cli.bad_scene.${_case} PROPERTIES LABELS unit TIMEOUT 20)

@@ -65,6 +65,7 @@ print('stages: [drift]')" > "$scene"; line="" ;;
   override_duplicate_key) printf '%s\n' "$header" > "$scene"; extra=(--set 'star={mass: 1 M_sun, mass: 2 M_sun}'); where="--set star="; expect="duplicate key" ;;
   override_second_document) printf '%s\n' "$header" > "$scene"; extra=(--set $'seed=5\n---\n6'); where="--set seed="; expect="second YAML document" ;;
   override_cycle)    printf '%s\n' "$header" > "$scene"; extra=(--set 'star=&s {mass: 1 M_sun, self: *s}'); where="--set star="; expect="cycle" ;;
+  absurd_star_mass)  printf 'stages: [drift]\nstar: {mass: 1e300 kg}\norbit: {periastron_distance: 1 AU}\n' > "$scene"; line=2; expect="key 'star.mass'" ;;
   nul_in_value)      printf 'stages: [drift]\nstar: {mass: "0.5 M_sun\\0junk"}\norbit: {periastron_distance: 1 AU}\n' > "$scene"; line=2; expect="NUL" ;;
   *) echo "unknown case $case_name"; exit 1 ;;
 esac
