@@ -359,13 +359,23 @@ ArtifactWriter::ArtifactWriter(const std::filesystem::path& final_path, const Pr
   hid_t f = -1;
   for (int attempt = 0; attempt < 8 && f < 0; ++attempt) {
     temp_path_ = temporary_name(final_path_);
-    f = H5Fcreate(temp_path_.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT);
     struct stat st {};
-    if (f < 0 && ::lstat(temp_path_.c_str(), &st) != 0) break;  // not a name clash
+    const bool taken = ::lstat(temp_path_.c_str(), &st) == 0;
+    f = H5Fcreate(temp_path_.c_str(), H5F_ACC_EXCL, fcpl.get(), H5P_DEFAULT);
+    if (f >= 0 || taken) continue;  // created, or a name clash: draw another
+    // Absent before, so a file there now is ours, created and then not written (a full
+    // disk fails the superblock after the create): remove it, leave no empty temporary.
+    if (::lstat(temp_path_.c_str(), &st) == 0) ::unlink(temp_path_.c_str());
+    break;
   }
   if (f < 0) {
     const std::string detail = hdf5_error_detail();
-    temp_path_.clear();  // nothing of ours to remove
+    temp_path_.clear();  // nothing of ours is left
+    const bool full = detail.find(std::strerror(ENOSPC)) != std::string::npos ||
+                      detail.find(std::strerror(EDQUOT)) != std::string::npos;
+    if (full)
+      throw ArtifactWriteError("cannot write " + final_path_.string() + ": the disk is full or the quota is used up (" +
+                               detail + "); free space there or write elsewhere with --out");
     throw ArtifactError("cannot create " + final_path_.string() + ".tmp~tidalfrag-*: " + detail +
                         " (is the directory writable?)");
   }

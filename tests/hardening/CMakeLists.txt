@@ -28,10 +28,10 @@ if(TARGET tidalfrag)
   endforeach()
   # tidalfrag run into an unusable, full or busy output directory.
   foreach(_case unwritable_output_dir disk_full locked_output_dir concurrent_runs memory_budget work_budget validate_on_pile absurd_derived
-                crafted_arrays crafted_thermal crafted_lightcurve)
+                crafted_arrays crafted_thermal crafted_lightcurve disk_completely_full)
     add_test(NAME cli.run_faults.${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_faults.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR} ${_case})
-    set_tests_properties(cli.run_faults.${_case} PROPERTIES LABELS unit TIMEOUT 60)
+    set_tests_properties(cli.run_faults.${_case} PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
   endforeach()
   # Injection attempts through scene names, output directories and report paths.
   foreach(_case output_dir_quote name_quote name_semicolon name_subshell name_backticks name_quote_subshell

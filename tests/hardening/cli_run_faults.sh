@@ -23,6 +23,8 @@
 #   crafted_thermal        thermal.h5 with an empty or two-valued peak_surface_temperature:
 #                          info/report exit 2 naming the dataset
 #   crafted_lightcurve     lightcurve.h5 with per-body columns of unequal length: info exits 2
+#   disk_completely_full   a filesystem with no free block: "the disk is full", exit 1, no
+#                          empty temporaries (skipped, 77, where tmpfs cannot be mounted)
 #   cli_run_faults.sh TIDALFRAG SOURCE_DIR CASE
 set -u
 tidalfrag=$1
@@ -293,6 +295,22 @@ PY
     echo "info: rc $rc: $(tail -1 <<< "$out")"
     [ $rc -eq 2 ] || fail "info exited $rc, expected 2: $out"
     grep -qF "bodies/fraction_amplitude" <<< "$out" || fail "info does not name the short column: $out"
+    ;;
+  disk_completely_full)
+    # A filesystem with no free block (a 64 KiB tmpfs, filled): the run says the disk is
+    # full, exits 1, and leaves no empty temporary. Skipped (77) where tmpfs cannot be
+    # mounted (no root, or a container without the capability).
+    mkdir -p "$dir/full"
+    mount -t tmpfs -o size=64k tmpfs "$dir/full" 2> /dev/null || { echo "skipped: cannot mount a tmpfs"; exit 77; }
+    trap 'umount "$dir/full" 2> /dev/null; rm -rf "$dir"' EXIT
+    dd if=/dev/zero of="$dir/full/fill" bs=4k 2> /dev/null || true
+    out=$("$tidalfrag" -q run "$drift_scene" --out "$dir/full/out" --no-report 2>&1); rc=$?
+    echo "$out"
+    [ $rc -eq 1 ] || fail "exit code $rc, expected 1 (runtime failure)"
+    grep -q "the disk is full" <<< "$out" || fail "the message does not say the disk is full"
+    grep -q "writable" <<< "$out" && fail "a full disk is reported as an unwritable directory"
+    leftovers=$(find "$dir/full/out" -name '*.tmp~tidalfrag-*')
+    [ -z "$leftovers" ] || fail "temporaries left: $leftovers"
     ;;
   *) fail "unknown case" ;;
 esac
