@@ -11,6 +11,6 @@ aggregate:
   bulk_density: 2000 kg/m^3
   integration: {gravity_interval: 5}
   # Kept at the earlier default, so that the two N = 2,000 piles behind the tables of
-  # docs/scene_flyby.md (seeds 1 and 2) rebuild bit for bit with the portable build;
+  # docs/flyby_results.md (seeds 1 and 2) rebuild bit for bit with the portable build;
   # the default, 1e-8, ends the rest phase sooner (docs/performance.md, "Settled piles").
   rest_tolerance: 1e-10

@@ -1,6 +1,6 @@
 # Super-Earth: R_p = 2e7 m (11 M_earth, bulk density ~2000 kg/m^3), e_0 = 0.999, d_p = 4e8 m, no cohesion; about half the fragments escape, largest ~0.1 M_p
 # Paper Methods 'Tidal disintegration of super-Earths'. N = 20,000 is the paper's resolution; for a quick run lower
-# aggregate.count (e.g. 2000; see docs/scene_flyby.md for measured wall times).
+# aggregate.count (e.g. 2000; see docs/flyby_results.md for measured wall times).
 name: superearth
 stages: [aggregate, flyby]
 output_dir: out/superearth

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The flyby's time step at N = 2,000 (docs/scene_flyby.md, "Step, refresh and end"):
+# The flyby's time step at N = 2,000 (docs/flyby_results.md, "Step, refresh and end"):
 # the Figure 1 scene (configs/fig1_dp3.5e8.yaml) on the two settled 2,000-sphere piles
 # (configs/aggregate_small.yaml, seeds 1 and 2), one thread, ended at +12 h, with only
 # the step changed: 15 and 10 steps per contact, and the paper's fixed 0.01 s. The

@@ -2,7 +2,7 @@
 # Material calibration by spin-up to failure (bench/dem/spin_failure.cpp): the four
 # friction presets without cohesion and with c_p (default 400 Pa, the C5.2 preset),
 # two runs at a time, then a table preset -> paper phi -> measured phi and
-# c_p -> paper C -> measured C (docs/scene_flyby.md).
+# c_p -> paper C -> measured C (docs/flyby_results.md).
 #   scripts/spin_calibration.sh AGGREGATE.h5 OUTDIR [c_p] [extra spin_failure options]
 set -euo pipefail
 agg=$1
