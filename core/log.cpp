@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -13,14 +15,61 @@ namespace tidalfrag::log {
 
 namespace {
 std::atomic<int> g_level{static_cast<int>(Level::info)};
-std::mutex g_mutex;
+std::mutex g_mutex;                 // guards the console, the captures and their files
+std::vector<Capture*> g_captures;  // innermost last
 
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+}  // namespace
+
+void emit_to_captures(const char* tag, const std::string& message) {
+  for (Capture* c : g_captures) c->see(tag, message);
+}
+
+namespace {
 void emit(Level lvl, const char* tag, const std::string& message) {
-  if (static_cast<int>(lvl) < g_level.load()) return;
   std::lock_guard<std::mutex> lock(g_mutex);
+  if (lvl >= Level::info) emit_to_captures(tag, message);
+  if (static_cast<int>(lvl) < g_level.load()) return;
   std::cerr << "[" << tag << "] " << message << std::endl;
 }
 }  // namespace
+
+Capture::Capture(int fd) : fd_(fd) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_captures.push_back(this);
+}
+
+Capture::~Capture() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_captures.erase(std::remove(g_captures.begin(), g_captures.end(), this), g_captures.end());
+}
+
+void Capture::record(const std::string& tag, const std::string& message) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  see(tag.c_str(), message);
+}
+
+std::vector<std::string> Capture::take_warnings() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  return std::move(warnings_);
+}
+
+void Capture::see(const char* tag, const std::string& message) {
+  if (std::string(tag) == "warn") warnings_.push_back(message);
+  if (fd_ < 0) return;
+  const std::string line = utc_now() + " [" + tag + "] " + message + "\n";
+  std::size_t done = 0;
+  while (done < line.size()) {  // a full disk loses log lines, never the run
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+}
 
 void set_level(Level level) { g_level = static_cast<int>(level); }
 Level level() { return static_cast<Level>(g_level.load()); }
@@ -28,6 +77,10 @@ void debug(const std::string& m) { emit(Level::debug, "debug", m); }
 void info(const std::string& m) { emit(Level::info, "info", m); }
 void warn(const std::string& m) { emit(Level::warn, "warn", m); }
 void error(const std::string& m) { emit(Level::error, "error", m); }
+void record(const std::string& m) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  emit_to_captures("info", m);
+}
 
 }  // namespace tidalfrag::log
 
@@ -51,7 +104,7 @@ ProgressReporter::ProgressReporter(std::string label, double interval_seconds, s
       interval_(interval_seconds),
       eta_label_(std::move(eta_label)),
       terminal_(isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+      start_(std::chrono::steady_clock::now()), last_(start_), last_logged_(start_) {}
 
 ProgressReporter::~ProgressReporter() {
   if (!finished_ && terminal_) std::cerr << std::endl;
@@ -64,33 +117,42 @@ double estimate_remaining(double elapsed, double first_fraction, double fraction
 
 void ProgressReporter::update(double fraction, const std::string& detail) {
   if (first_fraction_ < 0.0) first_fraction_ = std::max(0.0, fraction);
-  if (log::level() > log::Level::info) return;
+  const bool console = log::level() <= log::Level::info;
   auto now = std::chrono::steady_clock::now();
-  double since_last = std::chrono::duration<double>(now - last_).count();
-  double min_interval = terminal_ ? 0.25 : interval_;
-  if (since_last < min_interval) return;
-  last_ = now;
+  const double since_console = std::chrono::duration<double>(now - last_).count();
+  const double since_log = std::chrono::duration<double>(now - last_logged_).count();
+  const bool rewrite = console && terminal_ && since_console >= 0.25;  // the line in place
+  const bool line_due = since_log >= interval_;                        // a plain line, and run.log's
+  if (!rewrite && !line_due) return;
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double eta = estimate_remaining(elapsed, first_fraction_, fraction);
   char head[192];
   std::snprintf(head, sizeof head, "%s %5.1f%%  elapsed %s  %s %s  ", label_.c_str(),
                 100.0 * std::min(1.0, std::max(0.0, fraction)), format_duration(elapsed).c_str(),
                 eta_label_.c_str(), format_duration(eta).c_str());
-  if (terminal_) {
+  if (rewrite) {
+    last_ = now;
     std::cerr << '\r' << head << detail << "\033[K" << std::flush;
-  } else {
-    log::info(std::string(head) + detail);
+  }
+  if (line_due) {
+    last_logged_ = now;
+    // On a terminal the console has the rewritten line: run.log alone takes this one.
+    if (terminal_ && console) log::record(std::string(head) + detail);
+    else log::info(std::string(head) + detail);
   }
 }
 
 void ProgressReporter::finish(const std::string& detail) {
   if (finished_) return;
   finished_ = true;
-  if (log::level() > log::Level::info) return;
   double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string line = label_ + " done in " + format_duration(elapsed) + (detail.empty() ? "" : "  " + detail);
-  if (terminal_) std::cerr << '\r' << line << "\033[K" << std::endl;
-  else log::info(line);
+  if (terminal_ && log::level() <= log::Level::info) {
+    std::cerr << '\r' << line << "\033[K" << std::endl;
+    log::record(line);
+  } else {
+    log::info(line);
+  }
 }
 
 }  // namespace tidalfrag

@@ -2,6 +2,7 @@
 // Minimal leveled logging to stderr, and a one-line progress report.
 #include <chrono>
 #include <string>
+#include <vector>
 
 namespace tidalfrag::log {
 
@@ -12,6 +13,31 @@ void debug(const std::string& message);
 void info(const std::string& message);
 void warn(const std::string& message);
 void error(const std::string& message);
+// Only to the captures (run.log), never to the console: a line the console already
+// shows in another form (the progress line rewritten in place on a terminal).
+void record(const std::string& message);
+
+// Sees every line logged while it lives, at info and above whatever the console level
+// (-q included): appends each, with its time, to `fd` when that is >= 0 (a run's
+// run.log, opened by the caller, which also closes it), and keeps the warnings for
+// take_warnings() (a stage's, recorded in its artifact). Captures nest; each sees
+// every line.
+class Capture {
+ public:
+  explicit Capture(int fd = -1);
+  ~Capture();
+  Capture(const Capture&) = delete;
+  Capture& operator=(const Capture&) = delete;
+  // A line that never reached the logger (an error the caller is about to report).
+  void record(const std::string& tag, const std::string& message);
+  std::vector<std::string> take_warnings();
+
+ private:
+  friend void emit_to_captures(const char* tag, const std::string& message);
+  void see(const char* tag, const std::string& message);
+  int fd_;
+  std::vector<std::string> warnings_;
+};
 
 }  // namespace tidalfrag::log
 
@@ -38,7 +64,8 @@ class ProgressReporter {
   bool finished_ = false;
   double first_fraction_ = -1.0;  // fraction at the first update (< 0: none yet)
   std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point last_;
+  std::chrono::steady_clock::time_point last_;         // last rewrite of the terminal line
+  std::chrono::steady_clock::time_point last_logged_;  // last plain line (console and run.log)
 };
 
 // Seconds still to go when `elapsed` seconds took the run from `first_fraction` to

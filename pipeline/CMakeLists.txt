@@ -3,6 +3,7 @@ add_library(tidalfrag_pipeline
   registry.cpp
   plan.cpp
   runner.cpp
+  run_log.cpp
   summary.cpp
   report.cpp
   sweep.cpp

@@ -143,6 +143,11 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
        << (reader.has_attribute("/", "git_commit") ? reader.attribute("/", "git_commit") : "?") << "\n\n";
     std::string summary = physics_summary(path);
     if (!summary.empty()) md << "```\n" << summary << "```\n\n";
+    if (const auto warnings = artifact_warnings(reader); !warnings.empty()) {
+      md << "**Warnings of the stage that wrote it:**\n\n";
+      for (const auto& w : warnings) md << "- " << w << "\n";
+      md << "\n";
+    }
     artifacts_json[artifact] = artifact_json(path, false, false);  // the scene: scene.resolved.yaml
     auto script = plot_scripts().find(artifact);
     if (make_plots && script != plot_scripts().end()) {

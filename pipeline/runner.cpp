@@ -24,6 +24,7 @@
 #include "pipeline/content_checks.hpp"
 #include "pipeline/output_folder.hpp"
 #include "pipeline/registry.hpp"
+#include "pipeline/run_log.hpp"
 #include "pipeline/thread_policy.hpp"
 
 namespace tidalfrag::pipeline {
@@ -244,8 +245,10 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   OutputLock lock(plan.output_dir);
   check_output_folder(plan, options.force);  // another scene's results: refused
   std::optional<TemporaryRecord> record;  // what this run's temporaries are, for the next run's cleanup
+  std::optional<RunLog> run_log;           // <output_dir>/run.log: every line of every run, appended
   if (!options.dry_run) {
     record.emplace(plan.output_dir);
+    run_log.emplace(plan.output_dir, plan.scene_file);
     report_removed_leftovers(*record, plan.output_dir);
   }
   int threads = 0;  // chosen when the first stage runs: run_threads() samples the load
@@ -253,6 +256,8 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   std::set<std::string> current;    // artifacts this run wrote or found up to date
   bool scene_written = false;
 
+  // The error that stops the run (a budget refused, a stage failed) ends its run.log.
+  try {
   for (auto& s : plan.stages) {
     if (!s.selected) continue;
     const std::string name = s.stage->name();
@@ -345,7 +350,9 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     {
       ArtifactWriter writer(path, provenance);
       writer.set_attribute("/", "stage_config", s.config_yaml);
+      log::Capture stage_lines;  // its warnings travel with its artifact (report, summary.json, info)
       s.stage->run(context, writer);
+      writer.set_attribute("/", "warnings", join_lines(stage_lines.take_warnings()));
       writer.commit();
     }
     set_interrupted_stage("");
@@ -359,6 +366,10 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     current.insert(artifact);
     log::info("stage " + name + ": done in " + format_duration(outcome.seconds));
     outcomes.push_back(outcome);
+  }
+  } catch (const std::exception& e) {
+    if (run_log) run_log->record_error(e.what());
+    throw;
   }
   // Every selected stage is now current with this scene: its copy says so.
   if (!options.dry_run && options.only.empty() && options.from.empty() && !scene_written) write_resolved_scene(plan);

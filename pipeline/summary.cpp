@@ -91,6 +91,15 @@ void write_root_attributes(const ArtifactReader& r, const std::set<std::string>&
   for (const auto& line : lines) out << "  " << line << "\n";
 }
 
+std::vector<std::string> artifact_warnings(const ArtifactReader& r) {
+  std::vector<std::string> lines;
+  if (!r.has_attribute("/", "warnings") || r.attribute_is_numeric("/", "warnings")) return lines;
+  std::istringstream in(r.attribute("/", "warnings"));
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
 std::string describe_artifact(const std::filesystem::path& path) {
   ArtifactReader r(path);
   std::ostringstream out;
@@ -100,7 +109,14 @@ std::string describe_artifact(const std::filesystem::path& path) {
                                                "artifact_hash"};
   for (const std::string& key : provenance)
     if (r.has_attribute("/", key)) out << "  " << key << ": " << r.attribute("/", key) << "\n";
-  write_root_attributes(r, {provenance.begin(), provenance.end()}, out);
+  std::set<std::string> shown(provenance.begin(), provenance.end());
+  shown.insert("warnings");  // below, a line each
+  write_root_attributes(r, shown, out);
+  const std::vector<std::string> warnings = artifact_warnings(r);
+  if (!warnings.empty()) {
+    out << "warnings (of the stage that wrote it):\n";
+    for (const auto& w : warnings) out << "  " << w << "\n";
+  }
   std::string phys = physics_summary(path);
   if (!phys.empty()) {
     out << "summary:\n";
@@ -185,6 +201,7 @@ Json artifact_json(const std::filesystem::path& path, bool with_datasets, bool w
   out["path"] = path.string();
   out["attributes"] = attributes_json(r, "/", with_scene);
   out["summary"] = Json(lines_of(physics_summary(path)));
+  out["warnings"] = Json(artifact_warnings(r));
   if (with_datasets) {
     Json list = Json::array();
     datasets_json(r, "/", list);

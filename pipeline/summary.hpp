@@ -3,7 +3,9 @@
 // summary and the Markdown report.
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "core/artifact.hpp"
 #include "core/json.hpp"
 
 namespace tidalfrag::pipeline {
@@ -20,6 +22,10 @@ Json artifact_json(const std::filesystem::path& path, bool with_datasets, bool w
 // A few lines of physics from one artifact (fragments, ice depths, speeds, verdict),
 // read through the contract in docs/artifacts.md. Empty if the artifact is unknown.
 std::string physics_summary(const std::filesystem::path& path);
+
+// The warnings the stage logged while it made this artifact (its root attribute
+// `warnings`, a line each); empty for an artifact written before they were kept.
+std::vector<std::string> artifact_warnings(const ArtifactReader& reader);
 // The fragment table of a `tidalfrag fragments` file or dem.h5, one row a fragment
 // (spheres, mass, axes and their ratios, escaping, v_inf, spin period), for
 // `tidalfrag fragments --print`.

@@ -134,7 +134,8 @@ YAML
     echo "$out" | grep -qF "lower aggregate.count" || fail "message does not name the key"
     echo "$out" | grep -qF "limits.memory_gib" || fail "message does not name the budget"
     (( $(echo "$elapsed < 5" | bc) )) || fail "refusal took $elapsed s, expected at once"
-    [ -z "$(ls -A "$dir/out" | grep -vE '^\.tidalfrag\.(lock|temporaries)$')" ] || fail "files written: $(ls -A "$dir/out")"
+    [ -z "$(ls -A "$dir/out" | grep -vE '^(\.tidalfrag\.(lock|temporaries)|run\.log)$')" ] || fail "files written: $(ls -A "$dir/out")"
+    grep -qF "[error] stage 'aggregate' would need about 3.5 GiB" "$dir/out/run.log" || fail "run.log does not say why the run stopped"
     ;;
   work_budget)
     tiny=$source_dir/configs/tiny_flyby.yaml

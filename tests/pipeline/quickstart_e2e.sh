@@ -46,6 +46,14 @@ summary = json.load(open(f"{out}/summary.json"))
 k_N = summary["artifacts"]["dem"]["attributes"]["k_N"]
 assert k_N["units"] == "N/m" and k_N["value"] > 0, k_N
 assert summary["artifacts"]["dem"]["summary"][0].startswith("fragments"), summary["artifacts"]["dem"]["summary"]
+# Each stage's warnings travel with its artifact: the pile's "not at rest" exactly when it did not settle.
+assert all(isinstance(a["warnings"], list) for a in summary["artifacts"].values()), summary["artifacts"].keys()
+with h5py.File(f"{out}/aggregate.h5", "r") as f:
+    settled = int(f.attrs["settled"])
+unsettled_warned = any("not at rest" in w for w in summary["artifacts"]["aggregate"]["warnings"])
+assert unsettled_warned == (settled == 0), (settled, summary["artifacts"]["aggregate"]["warnings"])
+if not settled:
+    assert "not at rest" in open(f"{out}/report.md").read(), "report.md does not show the pile's warning"
 print("h5py: all six artifacts open, carry provenance, units and descriptions, every root attribute documented; "
       "summary.json reads")
 PY
@@ -62,6 +70,10 @@ before=$(stamp)
 "$tf" -q run "$src/configs/quickstart.yaml" "${small[@]}" --no-report > "$out/run2.txt"
 [ "$(grep -c ': reused' "$out/run2.txt")" -eq 6 ] || { cat "$out/run2.txt"; fail "unchanged rerun recomputed something"; }
 [ "$(stamp)" = "$before" ] || fail "unchanged rerun touched an artifact"
+# run.log keeps both runs, each from its header, with the stages' lines (-q or not).
+[ "$(grep -c '\[run\] tidalfrag' "$out/run.log")" -eq 2 ] || fail "run.log does not hold two runs: $(head "$out/run.log")"
+grep -q "\[info\] stage flyby: running on" "$out/run.log" || fail "run.log lacks the flyby's lines"
+grep -q "\[info\] stage flyby: up to date" "$out/run.log" || fail "run.log lacks the rerun's lines"
 # A report of unchanged artifacts redraws nothing; --force redraws every plot.
 "$tf" report "$out" > "$out/report2.txt"
 grep -q "unchanged, not redrawn" "$out/report2.txt" || { cat "$out/report2.txt"; fail "report redrew plots of unchanged artifacts"; }
