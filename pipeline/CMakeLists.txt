@@ -19,8 +19,8 @@ target_compile_definitions(tidalfrag_pipeline PRIVATE TIDALFRAG_SOURCE_DIR="${PR
 # pipeline/stage_table.hpp is generated from it: every name and artifact the scene
 # format knows (built or not), and the factories of the stages this build has.
 set(TIDALFRAG_STAGES
-  aggregate:aggregate:dem:dem/aggregate_stage.hpp:dem.make_aggregate_stage
-  flyby:dem:dem:dem/flyby_stage.hpp:dem.make_flyby_stage
+  aggregate:aggregate:dem:dem/aggregate/aggregate_stage.hpp:dem.make_aggregate_stage
+  flyby:dem:dem:dem/flyby/flyby_stage.hpp:dem.make_flyby_stage
   thermal:thermal:thermal:thermal/thermal_stage.hpp:thermal.make_thermal_stage
   drift:drift:dynamics:dynamics/drift_stage.hpp:dynamics.make_drift_stage
   outgassing:outgassing:dynamics:dynamics/outgassing_stage.hpp:dynamics.make_outgassing_stage

@@ -20,7 +20,7 @@
 // Throughput: every pile spins rigidly at 0.3 of the breakup rate (so particles move
 // through the neighbour cells as a tumbling fragment does), all four contact components,
 // phi35 material with k_N from 1% overlap at the escape speed (the flyby defaults;
-// the pile is first relaxed at that k_N, dem/relax.hpp), Barnes-Hut
+// the pile is first relaxed at that k_N, dem/flyby/relax.hpp), Barnes-Hut
 // theta 0.5, gravity every step (k = 1) and every k = 20 steps. Prints particle-steps/s,
 // time per phase, contacts, resident memory per particle, and the fitted cost exponent.
 //
@@ -43,12 +43,12 @@
 #include <vector>
 
 #include "core/constants.hpp"
-#include "dem/aggregate_builder.hpp"
-#include "dem/aggregate_io.hpp"
-#include "dem/build_info.hpp"
-#include "dem/gravity/gravity.hpp"
-#include "dem/relax.hpp"
-#include "dem/simulation.hpp"
+#include "dem/aggregate/aggregate_builder.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/engine/build_info.hpp"
+#include "dem/engine/gravity/gravity.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/engine/simulation.hpp"
 #include "dense_pile.hpp"
 
 using namespace tidalfrag;
@@ -402,7 +402,7 @@ int main(int argc, char** argv) {
 
   std::vector<ParticleArrays> piles;
   for (const auto& f : files) {
-    // Re-equilibrate at the flyby's k_N first, as the flyby stage does (dem/relax.hpp).
+    // Re-equilibrate at the flyby's k_N first, as the flyby stage does (dem/flyby/relax.hpp).
     RelaxReport rr;
     const auto t = std::chrono::steady_clock::now();
     piles.push_back(relax_under_contact_law(read_aggregate(f).particles, flyby_material(),

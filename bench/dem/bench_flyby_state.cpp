@@ -19,10 +19,10 @@
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
-#include "dem/build_info.hpp"
-#include "dem/material.hpp"
-#include "dem/simulation.hpp"
-#include "dem/tidal_field.hpp"
+#include "dem/engine/build_info.hpp"
+#include "dem/engine/material.hpp"
+#include "dem/engine/simulation.hpp"
+#include "dem/flyby/tidal_field.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "core/constants.hpp"
-#include "dem/aggregate_builder.hpp"
-#include "dem/material.hpp"
-#include "dem/relax.hpp"
-#include "dem/simulation.hpp"
+#include "dem/aggregate/aggregate_builder.hpp"
+#include "dem/engine/material.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/engine/simulation.hpp"
 
 namespace tidalfrag::bench {
 namespace {

@@ -6,7 +6,7 @@
 // linear central field (a = -g r / R, the interior field of a uniform sphere, a few
 // hundred times the pile's own gravity so the collapse takes ~10^4 steps); then friction,
 // rolling and twisting on, self-gravity on, the field ramped down to zero and the pile
-// relaxed at the flyby's k_N (dem/relax.hpp). The stiffness used throughout is the
+// relaxed at the flyby's k_N (dem/flyby/relax.hpp). The stiffness used throughout is the
 // flyby's (1% overlap at the final pile's escape speed), so no contact is re-sprung
 // after jamming and the contact network survives the unloading.
 //
@@ -21,7 +21,7 @@
 #include <filesystem>
 #include <string>
 
-#include "dem/particles.hpp"
+#include "dem/engine/particles.hpp"
 
 namespace tidalfrag::bench {
 

@@ -37,10 +37,10 @@
 #include <string>
 
 #include "core/constants.hpp"
-#include "dem/aggregate_io.hpp"
-#include "dem/material.hpp"
-#include "dem/relax.hpp"
-#include "dem/simulation.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/engine/material.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/engine/simulation.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;

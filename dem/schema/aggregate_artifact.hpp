@@ -1,6 +1,6 @@
 #pragma once
 // The contract of aggregate.h5 (schema tidalfrag.aggregate), written by the aggregate
-// stage (dem/aggregate_stage.cpp) and read by the flyby and the pipeline
+// stage (dem/aggregate/aggregate_stage.cpp) and read by the flyby and the pipeline
 // (docs/artifacts.md). Header-only, core only (core/schema.hpp).
 #include "core/schema.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // The contract of dem.h5 (schema tidalfrag.dem), written by the flyby stage
-// (dem/flyby_stage.cpp, the table by dem/fragments.cpp) and read by the thermal, drift,
+// (dem/flyby/flyby_stage.cpp, the table by dem/flyby/fragments.cpp) and read by the thermal, drift,
 // outgassing and light-curve stages and the pipeline; also of the files the flyby
 // writes beside it: its snapshots, its checkpoint and `tidalfrag fragments` tables
 // (docs/artifacts.md). Header-only, core only (core/schema.hpp): a reader includes
@@ -104,7 +104,7 @@ inline const ArtifactSchema& snapshot_schema() {
   return s;
 }
 // flyby_checkpoint/simulation.h5: the engine's state, and in group run/ the flyby's
-// record so far (dem/flyby_checkpoint.hpp).
+// record so far (dem/flyby/flyby_checkpoint.hpp).
 inline const ArtifactSchema& checkpoint_schema() {
   static const ArtifactSchema s{"tidalfrag.dem_checkpoint", 1, {particle_position, particle_radius, particle_mass},
                                 {}, {}};

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <random>
 
-#include "dem/simulation.hpp"
+#include "dem/engine/simulation.hpp"
 
 namespace tidalfrag::dem::testing {
 

@@ -8,8 +8,8 @@
 
 #include "core/artifact.hpp"
 #include "core/scene.hpp"
-#include "dem/aggregate_builder.hpp"
-#include "dem/aggregate_stage.hpp"
+#include "dem/aggregate/aggregate_builder.hpp"
+#include "dem/aggregate/aggregate_stage.hpp"
 #include "tests/support/stage_artifact.hpp"
 
 using namespace tidalfrag;

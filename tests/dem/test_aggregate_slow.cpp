@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "dem/aggregate_builder.hpp"
+#include "dem/aggregate/aggregate_builder.hpp"
 
 using namespace tidalfrag::dem;
 

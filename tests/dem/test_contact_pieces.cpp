@@ -1,15 +1,15 @@
-// Each contact piece of dem/contact/ alone, for one pair, against a hand calculation
+// Each contact piece of dem/engine/contact/ alone, for one pair, against a hand calculation
 // of its force (or torque) and stored energy.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dem/contact/cohesion.hpp"
-#include "dem/contact/damping.hpp"
-#include "dem/contact/normal.hpp"
-#include "dem/contact/rolling.hpp"
-#include "dem/contact/tangential.hpp"
-#include "dem/contact/twisting.hpp"
+#include "dem/engine/contact/cohesion.hpp"
+#include "dem/engine/contact/damping.hpp"
+#include "dem/engine/contact/normal.hpp"
+#include "dem/engine/contact/rolling.hpp"
+#include "dem/engine/contact/tangential.hpp"
+#include "dem/engine/contact/twisting.hpp"
 
 using namespace tidalfrag::dem::contact;
 

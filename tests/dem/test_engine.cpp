@@ -12,10 +12,10 @@
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
-#include "dem/contact_engine.hpp"
-#include "dem/neighbour_list.hpp"
-#include "dem/relax.hpp"
-#include "dem/spatial_order.hpp"
+#include "dem/engine/contact_engine.hpp"
+#include "dem/engine/neighbour_list.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/engine/spatial_order.hpp"
 #include "dem_test_support.hpp"
 
 using namespace tidalfrag;

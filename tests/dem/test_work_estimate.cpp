@@ -1,8 +1,8 @@
-// The engine's cost model for the stages' work estimates (dem/work_estimate.hpp): the
+// The engine's cost model for the stages' work estimates (dem/engine/work_estimate.hpp): the
 // measured per-particle costs, composed by gravity solver and refresh interval.
 #include <gtest/gtest.h>
 
-#include "dem/work_estimate.hpp"
+#include "dem/engine/work_estimate.hpp"
 
 namespace {
 

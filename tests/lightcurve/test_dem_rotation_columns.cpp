@@ -7,7 +7,7 @@
 
 #include "core/artifact.hpp"
 #include "core/rigid_body.hpp"
-#include "dem/fragments.hpp"
+#include "dem/flyby/fragments.hpp"
 
 using namespace tidalfrag;
 

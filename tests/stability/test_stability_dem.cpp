@@ -15,12 +15,12 @@
 #include "core/constants.hpp"
 #include "core/scene.hpp"
 #include "core/stage.hpp"
-#include "dem/aggregate_stage.hpp"
-#include "dem/aggregate_io.hpp"
-#include "dem/flyby_stage.hpp"
-#include "dem/relax.hpp"
-#include "dem/tidal_field.hpp"
-#include "dem/simulation.hpp"
+#include "dem/aggregate/aggregate_stage.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/flyby/flyby_stage.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/flyby/tidal_field.hpp"
+#include "dem/engine/simulation.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;

@@ -11,8 +11,8 @@
 #include "core/constants.hpp"
 #include "core/kepler.hpp"
 #include "core/scene.hpp"
-#include "dem/fragments.hpp"
-#include "dem/tidal_field.hpp"
+#include "dem/flyby/fragments.hpp"
+#include "dem/flyby/tidal_field.hpp"
 
 using namespace tidalfrag;
 

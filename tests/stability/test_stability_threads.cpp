@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "dem/simulation.hpp"
+#include "dem/engine/simulation.hpp"
 
 using namespace tidalfrag::dem;
 

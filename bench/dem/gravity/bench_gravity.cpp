@@ -13,10 +13,10 @@
 #include <map>
 #include <vector>
 
-#include "dem/gravity/force_error.hpp"
-#include "dem/gravity/gravity.hpp"
-#include "dem/gravity/softened_kernel.hpp"
-#include "dem/gravity/uniform_sphere_cloud.hpp"
+#include "dem/engine/gravity/force_error.hpp"
+#include "dem/engine/gravity/gravity.hpp"
+#include "dem/engine/gravity/softened_kernel.hpp"
+#include "dem/engine/gravity/uniform_sphere_cloud.hpp"
 
 using namespace tidalfrag::dem;
 

@@ -8,8 +8,8 @@
 #include "core/config.hpp"
 #include "core/scene.hpp"
 #include "core/stage.hpp"
-#include "dem/aggregate_stage.hpp"
-#include "dem/flyby_stage.hpp"
+#include "dem/aggregate/aggregate_stage.hpp"
+#include "dem/flyby/flyby_stage.hpp"
 
 namespace flyby_test {
 

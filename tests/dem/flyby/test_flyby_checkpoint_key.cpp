@@ -1,4 +1,4 @@
-// Which checkpoint a flyby resumes (dem/flyby_checkpoint.hpp): only its own run's, and
+// Which checkpoint a flyby resumes (dem/flyby/flyby_checkpoint.hpp): only its own run's, and
 // only its own build's unless asked (`tidalfrag run --resume-across-builds`); the builds
 // that ran the segments are carried on.
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "core/config.hpp"
-#include "dem/flyby_checkpoint.hpp"
-#include "dem/material.hpp"
+#include "dem/flyby/flyby_checkpoint.hpp"
+#include "dem/engine/material.hpp"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "core/constants.hpp"
-#include "dem/flyby_snapshots.hpp"
-#include "dem/tidal_field.hpp"
+#include "dem/flyby/flyby_snapshots.hpp"
+#include "dem/flyby/tidal_field.hpp"
 #include "flyby_test_support.hpp"
 
 namespace {
@@ -116,7 +116,7 @@ TEST(FlybyStage, TinyFlybyEndToEnd) {
   EXPECT_GT(lz.back(), 0.0);
   // The out-of-plane part comes from the pile's products of inertia I_xz, I_yz (the tidal
   // torque's x component is 3 G M_s/d^3 r_y (I_zx r_x + I_zy r_y)), so its size depends on
-  // the pile: measured L_z/|L_x| 99 from the jammed start (dem/relax.hpp settle_for_flyby;
+  // the pile: measured L_z/|L_x| 99 from the jammed start (dem/flyby/relax.hpp settle_for_flyby;
   // 88 with an earlier settling schedule), above 100 from the older drag-held relax.
   EXPECT_GT(lz.back(), 50.0 * std::abs(lx.back()));
   // Periastron spin-up of order Omega_f = f V_p/d_p, f ~ 1 (paper, Methods "Ejection

@@ -1,15 +1,15 @@
-// The flyby's jammed start and its converged end (dem/relax.hpp settle_for_flyby,
-// dem/flyby_convergence.hpp) on the tiny test pile (N = 250, soft contacts).
+// The flyby's jammed start and its converged end (dem/flyby/relax.hpp settle_for_flyby,
+// dem/flyby/flyby_convergence.hpp) on the tiny test pile (N = 250, soft contacts).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/constants.hpp"
 #include "core/kepler.hpp"
-#include "dem/aggregate_io.hpp"
-#include "dem/flyby_convergence.hpp"
-#include "dem/relax.hpp"
-#include "dem/tidal_field.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/flyby/flyby_convergence.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/flyby/tidal_field.hpp"
 #include "flyby_test_support.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Fragment finder (dem/fragments.hpp) on constructed clusters, and the per-fragment
+// Fragment finder (dem/flyby/fragments.hpp) on constructed clusters, and the per-fragment
 // orbital quantities against the paper's ejection estimate (Methods "Ejection condition").
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/constants.hpp"
-#include "dem/fragments.hpp"
+#include "dem/flyby/fragments.hpp"
 
 namespace {
 

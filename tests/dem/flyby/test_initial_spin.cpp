@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/constants.hpp"
-#include "dem/initial_spin.hpp"
+#include "dem/flyby/initial_spin.hpp"
 #include "flyby_test_support.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// The Encke-form stellar tide (dem/tidal_field.hpp) against extended-precision direct
+// The Encke-form stellar tide (dem/flyby/tidal_field.hpp) against extended-precision direct
 // differences, and the start criterion of the flyby.
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/constants.hpp"
-#include "dem/tidal_field.hpp"
+#include "dem/flyby/tidal_field.hpp"
 
 namespace {
 

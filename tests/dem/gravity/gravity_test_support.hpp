@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/gravity/gravity.hpp"
-#include "dem/gravity/uniform_sphere_cloud.hpp"
+#include "dem/engine/gravity/gravity.hpp"
+#include "dem/engine/gravity/uniform_sphere_cloud.hpp"
 
 namespace tidalfrag::dem::testing {
 

@@ -1,10 +1,10 @@
-// The pair kernel (dem/gravity/softened_kernel.hpp): exact Newton beyond contact,
+// The pair kernel (dem/engine/gravity/softened_kernel.hpp): exact Newton beyond contact,
 // bounded, C1 and energy-consistent inside it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dem/gravity/softened_kernel.hpp"
+#include "dem/engine/gravity/softened_kernel.hpp"
 
 namespace tidalfrag::dem {
 namespace {

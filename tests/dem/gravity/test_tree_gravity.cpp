@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "core/constants.hpp"
-#include "dem/gravity/force_error.hpp"
-#include "dem/gravity/gravity.hpp"
-#include "dem/gravity/uniform_sphere_cloud.hpp"
+#include "dem/engine/gravity/force_error.hpp"
+#include "dem/engine/gravity/gravity.hpp"
+#include "dem/engine/gravity/uniform_sphere_cloud.hpp"
 #include "gravity_test_support.hpp"
 
 namespace tidalfrag::dem {

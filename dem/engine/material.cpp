@@ -1,0 +1,164 @@
+#include "dem/engine/material.hpp"
+
+#include "dem/engine/contact/damping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+#include "core/number_format.hpp"
+
+namespace tidalfrag::dem {
+namespace {
+
+struct FrictionPreset {
+  const char* name;
+  double mu_S, beta;
+};
+// Paper Methods: (mu_S, beta) -> friction angle phi.
+constexpr FrictionPreset kFriction[] = {
+    {"phi27", 0.2, 0.3}, {"phi32", 0.5, 0.4}, {"phi35", 1.0, 0.5}, {"phi38", 1.3, 0.7}};
+struct CohesionPreset {
+  const char* name;
+  double c_p;
+};
+// Paper Methods: c_p 100/200/400 Pa -> bulk cohesive strength C 0.8/2.1/5.2 Pa at phi 35 deg.
+constexpr CohesionPreset kCohesion[] = {
+    {"none", 0.0}, {"C0.8", 100.0}, {"C2.1", 200.0}, {"C5.2", 400.0}};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> friction_preset_names() {
+  std::vector<std::string> v;
+  for (const auto& p : kFriction) v.emplace_back(p.name);
+  return v;
+}
+
+void apply_friction_preset(MaterialParameters& m, const std::string& name) {
+  for (const auto& p : kFriction)
+    if (name == p.name) {
+      m.mu_S = p.mu_S;
+      m.beta = p.beta;
+      return;
+    }
+  throw std::invalid_argument("unknown friction preset '" + name + "'; allowed: " +
+                              join(friction_preset_names()));
+}
+
+std::vector<std::string> cohesion_preset_names() {
+  std::vector<std::string> v;
+  for (const auto& p : kCohesion) v.emplace_back(p.name);
+  return v;
+}
+
+double cohesion_preset(const std::string& name) {
+  for (const auto& p : kCohesion)
+    if (name == p.name) return p.c_p;
+  throw std::invalid_argument("unknown cohesion preset '" + name + "'; allowed: " +
+                              join(cohesion_preset_names()));
+}
+
+MaterialParameters read_material(ConfigNode node) {
+  MaterialParameters m;
+  apply_friction_preset(m, node.string("preset", std::string("phi35"), friction_preset_names()));
+  m.cohesion = cohesion_preset(
+      node.string("cohesion_preset", std::string("none"), cohesion_preset_names()));
+  const Dimension none = dim::dimensionless;
+  m.mu_S = node.quantity("mu_S", none, m.mu_S, Range::nonnegative());
+  m.beta = node.quantity("beta", none, m.beta, Range::closed(0.0, 1.0));
+  m.cohesion = node.quantity("cohesion", dim::pressure, m.cohesion, Range::nonnegative());
+  m.mu_R = node.quantity("mu_R", none, m.mu_R, Range::nonnegative());
+  m.mu_T = node.quantity("mu_T", none, m.mu_T, Range::nonnegative());
+  m.eps_N = node.quantity("eps_N", none, m.eps_N, Range{0.0, 1.0, false, true});
+  m.eps_S = node.quantity("eps_S", none, m.eps_S, Range{0.0, 1.0, false, true});
+  m.k_N = node.quantity("k_N", dim::stiffness, m.k_N, Range::nonnegative());
+  m.k_S = node.quantity("k_S", dim::stiffness, m.k_S, Range::nonnegative());
+  m.max_overlap_fraction =
+      node.quantity("max_overlap_fraction", none, m.max_overlap_fraction, Range{0.0, 0.5, false, true});
+  // `escape` (default) or a speed.
+  if (node.has("expected_max_speed") && node.string("expected_max_speed") != "escape")
+    m.expected_max_speed = node.quantity("expected_max_speed", dim::velocity, std::nullopt, Range::positive());
+  else {
+    node.string("expected_max_speed", std::string("escape"));  // recorded in the resolved scene
+    m.expected_max_speed = 0.0;
+  }
+  return m;
+}
+
+double damping_coefficient(double k, double m, double eps) {
+  return contact::ViscousDamping(eps).coefficient(k, m);  // the contact model's one damping law
+}
+
+double escape_speed(const ParticleArrays& p) {
+  if (p.size() == 0) throw std::invalid_argument("escape_speed: no particles");
+  double c[3];
+  p.centre_of_mass(c);
+  double extent = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    extent = std::max(extent, std::hypot(p.x[i] - c[0], p.y[i] - c[1], p.z[i] - c[2]) + p.radius[i]);
+  return std::sqrt(2.0 * constants::G * p.total_mass() / extent);
+}
+
+ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArrays& p) {
+  if (p.size() == 0) throw std::invalid_argument("resolve_material: no particles");
+  if (!(m.eps_N > 0.0 && m.eps_N <= 1.0) || !(m.eps_S > 0.0 && m.eps_S <= 1.0))
+    throw std::invalid_argument("material: eps_N and eps_S must lie in (0, 1]");
+  ResolvedMaterial r;
+  r.input = m;
+  const auto [rmin, rmax] = std::minmax_element(p.radius.begin(), p.radius.end());
+  const auto [mmin, mmax] = std::minmax_element(p.mass.begin(), p.mass.end());
+  r.smallest_radius = *rmin;
+  r.largest_radius = *rmax;
+  if (m.k_N > 0.0) {
+    r.k_N = m.k_N;
+  } else {
+    if (!(m.max_overlap_fraction > 0.0) || !(m.expected_max_speed >= 0.0))
+      throw std::invalid_argument(
+          "material: k_N = 0 needs max_overlap_fraction > 0 and expected_max_speed >= 0 (0 = escape speed)");
+    r.impact_speed = m.expected_max_speed > 0.0 ? m.expected_max_speed : escape_speed(p);
+    if (!(r.impact_speed > 0.0))
+      throw std::invalid_argument("material: the escape speed of a massless particle set is 0; give expected_max_speed or k_N");
+    const double x = m.max_overlap_fraction * r.smallest_radius;
+    r.k_N = 0.5 * (*mmax) * r.impact_speed * r.impact_speed / (x * x);
+  }
+  r.k_S = m.k_S > 0.0 ? m.k_S : 2.0 / 7.0 * r.k_N;
+  const double mu = 0.5 * (*mmin);
+  const double c = damping_coefficient(r.k_N, mu, m.eps_N);
+  const double w2 = r.k_N / mu - (c / (2.0 * mu)) * (c / (2.0 * mu));
+  r.contact_time = constants::pi / std::sqrt(w2);
+  return r;
+}
+
+namespace {
+// The key that set k_N, and so every constant derived from it.
+std::string stiffness_key(const MaterialParameters& m) {
+  if (m.k_N > 0.0) return "k_N";
+  return m.expected_max_speed > 0.0 ? "expected_max_speed" : "max_overlap_fraction";
+}
+}  // namespace
+
+std::optional<MaterialFault> material_fault(const ResolvedMaterial& r) {
+  const auto bad = [](double v) { return !(std::isfinite(v) && v > 0.0); };
+  const struct {
+    const char* what;
+    double value;
+  } derived[] = {{"k_N", r.k_N}, {"k_S", r.k_S}, {"contact time", r.contact_time}};
+  for (const auto& d : derived) {
+    if (!bad(d.value)) continue;
+    const std::string key = std::string(d.what) == "k_S" && r.input.k_S > 0.0 ? "k_S" : stiffness_key(r.input);
+    return MaterialFault{key, std::string("gives a derived ") + d.what + " of " + readable_number(d.value) +
+                                  " on this pile (k_N " + readable_number(r.k_N) + " N/m, contact time " +
+                                  readable_number(r.contact_time) +
+                                  " s); allowed: values that make k_N, k_S and the contact time finite and > 0"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace tidalfrag::dem

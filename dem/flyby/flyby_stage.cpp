@@ -1,0 +1,724 @@
+#include "dem/flyby/flyby_stage.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/artifact.hpp"
+#include "core/constants.hpp"
+#include "core/fragment_rule.hpp"
+#include "core/hash.hpp"
+#include "core/log.hpp"
+#include "core/safe_file.hpp"
+#include "core/version.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/flyby/flyby_checkpoint.hpp"
+#include "dem/flyby/flyby_config.hpp"
+#include "dem/flyby/flyby_convergence.hpp"
+#include "dem/flyby/flyby_record.hpp"
+#include "dem/flyby/flyby_snapshots.hpp"
+#include "dem/flyby/fragments.hpp"
+#include "dem/flyby/initial_spin.hpp"
+#include "dem/engine/material.hpp"
+#include "dem/flyby/relax.hpp"
+#include "dem/engine/simulation.hpp"
+#include "dem/flyby/tidal_field.hpp"
+#include "dem/engine/work_estimate.hpp"
+#include "dem/schema/dem_artifact.hpp"
+#include "dem/artifact_summaries.hpp"
+
+namespace tidalfrag::dem {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fmt(double v, int precision = 3) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+// --- signals -----------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_pending_signal = 0;
+extern "C" void flyby_signal_handler(int signal) { g_pending_signal = signal; }
+
+// Catches SIGINT/SIGTERM for the lifetime of the run so a checkpoint can be written,
+// and restores the previous handlers afterwards.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_pending_signal = 0;
+    previous_int_ = std::signal(SIGINT, flyby_signal_handler);
+    previous_term_ = std::signal(SIGTERM, flyby_signal_handler);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  int pending() const { return g_pending_signal; }
+
+ private:
+  using Handler = void (*)(int);
+  Handler previous_int_ = SIG_DFL;
+  Handler previous_term_ = SIG_DFL;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+// A fragment whose (median) surface particle was already on a surface at the first
+// exposure sample, taken at the flyby's start, shows the parent's original surface:
+// that surface has been illuminated since long before the encounter, so the flyby
+// start is only a lower bound on its exposure, not its exposure time.
+std::vector<std::int64_t> parent_surface_flags(const std::vector<Fragment>& fragments, double start) {
+  std::vector<std::int64_t> flags(fragments.size(), 0);
+  for (std::size_t k = 0; k < fragments.size(); ++k)
+    flags[k] = fragments[k].exposure_time <= start ? 1 : 0;
+  return flags;
+}
+
+// The run's headline: fragments under the shared rule (core/fragment_rule.hpp); single
+// spheres below it are counted apart.
+void log_fragment_summary(const std::vector<Fragment>& fragments, const FlybyConfig& cfg,
+                          double body_mass, std::uint64_t steps, double wall_total, std::int64_t segments) {
+  std::size_t counted = 0, big = 0, escaping = 0, below = 0;
+  for (const auto& f : fragments) {
+    if (!is_fragment(static_cast<std::int64_t>(f.body.count), cfg.fragment_min_spheres)) {
+      ++below;
+      continue;
+    }
+    ++counted;
+    if (f.body.mass >= cfg.statistics_min_mass) ++big;
+    if (f.escaping) ++escaping;
+  }
+  log::info("flyby: " + std::to_string(counted) + (counted == 1 ? " fragment" : " fragments") + " of >= " +
+            std::to_string(cfg.fragment_min_spheres) + " spheres (" + std::to_string(big) + " >= " +
+            fmt(cfg.statistics_min_mass) + " kg, " + std::to_string(escaping) + " escaping) and " +
+            std::to_string(below) + " smaller groups; largest " +
+            fmt(fragments.front().body.mass / body_mass, 4) + " of the mass; " + std::to_string(steps) +
+            " steps in " + format_duration(wall_total) +
+            (segments > 1 ? " over " + std::to_string(segments) + " segments (resumed)" : std::string()));
+}
+
+// Start where the tide reaches start_tidal_fraction of the surface gravity, or the
+// scene's start_time.
+double flyby_start_time(const FlybyConfig& cfg, const KeplerOrbit& orbit, double star_mass, double body_mass,
+                        double body_radius, bool warn) {
+  if (cfg.start_time) return *cfg.start_time;
+  double d = tidal_onset_distance(star_mass, body_mass, body_radius, cfg.start_tidal_fraction);
+  if (d <= orbit.periastron_distance()) {
+    if (warn)
+      log::warn("flyby: the tide never reaches " + fmt(cfg.start_tidal_fraction) +
+                " of the surface gravity on this orbit; starting at periastron");
+    d = orbit.periastron_distance();
+  }
+  if (orbit.eccentricity() < 1.0) d = std::min(d, orbit.semi_major_axis() * (1.0 + orbit.eccentricity()));
+  return -orbit.time_at_distance(d);
+}
+
+// --- the stage -----------------------------------------------------------------------
+
+// The stage in one constant (core/stage.hpp): what the pipeline plans, caches, verifies
+// and summarises it by.
+const StageDescriptor& flyby_descriptor() {
+  static const StageDescriptor descriptor = [] {
+    StageDescriptor s;
+    s.name = "flyby";
+    s.description = "DEM tidal flyby of the rubble pile past the star, sintering, fragment statistics";
+    s.artifact = "dem";
+    s.inputs = {"aggregate"};
+    s.sections = {"flyby"};
+    s.effects = flyby_effect_names();
+    // How often progress is printed and when checkpoints are written: a resume is
+    // bit-exact (docs/artifacts.md "Faults"), so neither changes a number in dem.h5.
+    s.result_neutral_keys = {"flyby.progress_interval", "flyby.checkpoint"};
+    s.output = {&dem_artifact::schema(), &dem_summary};
+    s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
+                      {&dem_artifact::fragments_schema(), &fragments_summary},
+                      {&dem_artifact::checkpoint_schema(), nullptr}};
+    return s;
+  }();
+  return descriptor;
+}
+
+class FlybyStage final : public Stage {
+ public:
+  const StageDescriptor& descriptor() const override { return flyby_descriptor(); }
+
+  void configure(ConfigNode& root, const SceneHeader& scene) override {
+    config_ = read_flyby_config(root.child("flyby"), scene);
+    config_->run_identity = root.resolved_sections_yaml({"flyby"}, result_neutral_keys());
+  }
+
+  // Memory and work before the run: the pile's size, and its steps from the contact time
+  // the material gives this pile (the same resolution the run makes), at the engine's
+  // measured cost per particle-step for these options (dem/engine/work_estimate.hpp): a guard
+  // against runs of years, not an ETA.
+  ResourceEstimate estimate(const StageContext& context) const override {
+    ResourceEstimate e;
+    const auto input = context.inputs.find("aggregate");
+    if (!config_ || input == context.inputs.end()) return e;
+    const FlybyConfig& cfg = *config_;
+    const StoredAggregate agg = read_aggregate(input->second);
+    const double n = static_cast<double>(agg.particles.size());
+    const double body_mass = agg.particles.total_mass();
+    const KeplerOrbit orbit = make_reference_orbit(cfg.star.mass, body_mass, cfg.orbit.periastron_distance,
+                                                   cfg.orbit.eccentricity);
+    const double start = flyby_start_time(cfg, orbit, cfg.star.mass, body_mass, agg.body_radius, false);
+    const ResolvedMaterial m = resolve_material(cfg.material, agg.particles);
+    // A stiffness or contact time that overflowed would give a NaN step, 0 steps and a
+    // NaN artifact: refused at the key that set it, before anything runs.
+    if (const auto fault = material_fault(m)) context.scene_error("flyby.material." + fault->key, fault->message);
+    // The engine's own limit (leapfrog on the stiffest pair), checked here so that
+    // `validate` finds it on an existing pile, not only the run after the aggregate.
+    if (cfg.integration.time_step > 0.5 * m.contact_time)
+      throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0,
+                        "flyby.integration.time_step",
+                        "time step " + fmt(cfg.integration.time_step) + " s is more than half the contact time " +
+                            fmt(m.contact_time) + " s of this pile's lightest pair (k_N " + fmt(m.k_N) +
+                            " N/m, " + input->second.string() + "); allowed: at most " + fmt(0.5 * m.contact_time) +
+                            " s, or 0 (contact time / steps_per_contact)");
+    const double dt = cfg.integration.time_step > 0.0 ? cfg.integration.time_step
+                                                       : m.contact_time / cfg.integration.steps_per_contact;
+    double steps = std::max(0.0, cfg.end_time - start) / dt;
+    if (cfg.relax) steps += cfg.relax_criterion.max_contact_times * m.contact_time / dt;
+    e.memory_bytes = 1200.0 * n + 64.0 * 1048576.0;
+    e.key = "the pile's size (inputs.aggregate or aggregate.count)";
+    e.detail = fmt(n) + " spheres x ~1.2 KB";
+    const StepCost cost = engine_step_cost(cfg.integration, agg.particles.size());
+    e.cpu_seconds = steps * n * cost.total();
+    e.work_keys = "flyby.material.max_overlap_fraction (or k_N), flyby.integration.time_step, "
+                  "flyby.integration.gravity_interval, flyby.end_time";
+    // With end_time: converged the end is the cap: the run usually stops well before it.
+    e.work_detail = fmt(n) + " spheres x " + (cfg.end_converged ? "at most " : "") + fmt(steps) + " steps of " +
+                    fmt(dt) + " s" +
+                    (cfg.end_converged
+                         ? " to the convergence cap at +" + fmt(cfg.end_time / constants::hour, 3) + " h"
+                         : std::string()) +
+                    " (contact time " +
+                    fmt(m.contact_time) + " s, k_N " + fmt(m.k_N) + " N/m); " + cost.detail;
+    return e;
+  }
+
+  void run(const StageContext& context, ArtifactWriter& out) override;
+  const std::optional<FlybyConfig>& config() const { return config_; }
+
+ private:
+  std::optional<FlybyConfig> config_;
+};
+
+// The key a checkpoint must carry to be resumed by this run: the resolved flyby
+// section less its result-neutral keys, the star, the orbit and the aggregate, and this
+// build (another build's state only with --resume-across-builds). The key of the whole
+// section (checkpoint settings included), which earlier versions wrote, is accepted too.
+CheckpointKey checkpoint_key(const FlybyConfig& cfg, const StoredAggregate& agg, double body_mass) {
+  const auto run_key = [&](const std::string& section) {
+    std::ostringstream key_text;
+    key_text.precision(17);
+    key_text << section << "|star " << cfg.star.mass << "|orbit " << cfg.orbit.periastron_distance << " "
+             << cfg.orbit.eccentricity << "|aggregate " << agg.hash << " " << agg.particles.size() << " "
+             << body_mass;
+    return content_hash(key_text.str());
+  };
+  return {run_key(cfg.run_identity.empty() ? cfg.resolved : cfg.run_identity),
+          std::string(kSoftwareVersion) + "+" + kGitCommit, run_key(cfg.resolved)};
+}
+
+// The simulation at the flyby's start, with the external fields attached: resumed from
+// this run's checkpoint, or built from the aggregate (settled at the flyby's k_N with
+// `relax`, dem/flyby/relax.hpp; then spun up with `initial_spin`).
+struct FlybyStart {
+  std::optional<Simulation> sim;
+  RunRecord rec;
+  bool resumed = false;
+};
+
+// This run's checkpoint resumed, when `checkpoint` is one and agrees with its state.
+std::optional<FlybyStart> resumed_from(const fs::path& checkpoint, const CheckpointKey& key, bool across_builds,
+                                       const FlybyConfig& cfg, std::size_t n, const SimulationOptions& options,
+                                       const std::vector<std::shared_ptr<const ExternalField>>& fields) {
+  std::uint64_t saved_steps = 0;
+  auto saved = read_checkpoint_record(checkpoint, key, across_builds, &saved_steps);
+  if (!saved) return std::nullopt;
+  Simulation restored = Simulation::read_checkpoint(checkpoint, cfg.material, options, fields);
+  if (restored.step_count() != saved_steps || saved->exposure.size() != n) {
+    log::warn("flyby: checkpoint and its state disagree; starting afresh");
+    return std::nullopt;
+  }
+  FlybyStart s;
+  s.sim.emplace(std::move(restored));
+  s.rec = std::move(*saved);
+  s.resumed = true;
+  log::info("flyby: resuming from " + checkpoint.string() + " at t = " + fmt(s.sim->time() / constants::hour, 4) +
+            " h (step " + std::to_string(s.sim->step_count()) + ")");
+  return s;
+}
+
+FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const SimulationOptions& options,
+                           const std::vector<std::shared_ptr<const ExternalField>>& fields,
+                           const fs::path& checkpoint, const CheckpointKey& key, bool across_builds,
+                           double start) {
+  const std::size_t n = agg.particles.size();
+  if (cfg.resume) {
+    if (auto s = resumed_from(checkpoint, key, across_builds, cfg, n, options, fields)) return std::move(*s);
+    // Not this run's: kept, and this run's own may be among those kept earlier.
+    if (cfg.checkpoints) keep_checkpoint_aside(checkpoint);
+    if (restore_checkpoint(checkpoint, key, across_builds))
+      if (auto s = resumed_from(checkpoint, key, across_builds, cfg, n, options, fields)) return std::move(*s);
+  }
+  // Starting afresh overwrites flyby_checkpoint/simulation.h5 at the first checkpoint:
+  // whatever is there now is kept (with checkpoints off, nothing is written there).
+  if (cfg.checkpoints) keep_checkpoint_aside(checkpoint);
+  FlybyStart s;
+  if (cfg.relax) {
+    // The aggregate was settled with a softer spring; no tide yet. The flyby starts
+    // from the settled pile with its contact histories.
+    const SettledStart settled = settle_for_flyby(std::move(agg.particles), cfg.material, options, cfg.relax_criterion);
+    const StartReport& r = settled.report;
+    s.rec.start = start_values(r);
+    s.rec.relax_stop_reason = r.stop_reason;
+    log::info("flyby: settled the pile at k_N = " + fmt(settled.k_N) + " N/m for " + fmt(r.duration) + " s (" +
+              fmt(r.contact_times, 4) + " contact times, " + std::to_string(r.steps) + " steps, " + r.stop_reason +
+              "): coordination " + fmt(r.stored_coordination) + " -> " + fmt(r.coordination) + ", max overlap " +
+              fmt(100 * r.max_overlap) + "%, K/|U| " + fmt(r.kinetic_to_potential) + ", radius change " +
+              fmt(r.radius_change) + ", " + std::to_string(r.histories) + " contact histories kept");
+    s.sim.emplace(simulation_from_start(settled, cfg.material, options, fields));
+  } else {
+    s.sim.emplace(agg.particles, cfg.material, options);
+    for (const auto& f : fields) s.sim->add_external_field(f);
+  }
+  if (cfg.initial_spin) {
+    // After the settle, so the pile starts rigidly rotating with its contacts intact.
+    s.sim->edit_particles([&](ParticleArrays& p) { set_rigid_rotation(p, *cfg.initial_spin); });
+    const auto& w = *cfg.initial_spin;
+    log::info("flyby: initial rigid spin (" + fmt(w[0]) + ", " + fmt(w[1]) + ", " + fmt(w[2]) + ") rad/s, period " +
+              fmt(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / constants::hour, 4) +
+              " h");
+  }
+  s.rec.exposure.assign(n, kNaN);
+  s.rec.next_exposure = start;
+  s.rec.next_diagnostic = start;
+  return s;
+}
+
+// Each fragment's exposure time: the median over its surface particles of the first
+// exposure sample that found each on a surface.
+void assign_exposure_times(FragmentCatalogue& cat, const ParticleArrays& p, const std::vector<double>& exposure) {
+  const std::vector<char> surface = surface_particles(p, cat.particle_fragment, cat.fragments.size());
+  std::vector<std::vector<double>> times(cat.fragments.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (surface[i]) times[static_cast<std::size_t>(cat.particle_fragment[i])].push_back(exposure[i]);
+  for (std::size_t k = 0; k < cat.fragments.size(); ++k) cat.fragments[k].exposure_time = median(times[k]);
+}
+
+// The reference orbit's frame at time t, for the fragments' heliocentric analysis.
+OrbitalFrame orbital_frame_at(const KeplerOrbit& orbit, const PlanetPotential& planet, double t) {
+  OrbitalFrame f;
+  f.reference = orbit.state_at(t);
+  f.gravitational_parameter = orbit.gravitational_parameter();
+  f.reference_energy = orbit.specific_energy();
+  f.planet = planet;
+  return f;
+}
+
+// The root attributes dem.h5 and a `tidalfrag fragments` file share: the star, the
+// orbit and the fragment rule the table was found under.
+void write_orbit_and_rule_attributes(ArtifactWriter& out, const FlybyConfig& cfg) {
+  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
+  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
+  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
+  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
+  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+}
+
+// How the run went, for dem.h5's root attributes.
+struct FlybyOutcome {
+  double start = 0.0;         // s since periastron
+  double end = 0.0;           // s since periastron, as reached
+  std::string stop_reason;    // end_time, converged or cap
+  const ConvergenceTracker* convergence = nullptr;  // with end_time: converged
+  bool resumed = false;
+  double wall_time = 0.0;          // s, the whole run: every segment, resumed ones included
+  double segment_wall_time = 0.0;  // s, the segment that finished it
+  std::int64_t segments = 1;       // 1 + the number of resumes
+  std::vector<std::string> builds;  // the builds that ran it, in order (one unless resumed across builds)
+};
+
+// dem.h5 (docs/artifacts.md).
+void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simulation& sim,
+                        const FragmentCatalogue& cat, const RunRecord& rec, const OrbitalFrame& frame,
+                        const StoredAggregate& agg, double body_mass, const FlybyOutcome& o) {
+  write_particles(out, "particles", sim.particles());
+  write(out, dem_artifact::particle_fragment, cat.particle_fragment);
+  write(out, dem_artifact::particle_exposure_time, rec.exposure);
+  write_fragment_table(out, cat.fragments);
+  write(out, dem_artifact::parent_surface, parent_surface_flags(cat.fragments, o.start));
+  write_series(out, "diagnostics", rec.series);
+  write_orbit_and_rule_attributes(out, cfg);
+  out.set_attribute("/", "end_time", o.end, "s");
+  out.set_attribute("/", "stop_reason", o.stop_reason);
+  if (o.convergence) {
+    out.set_attribute("/", "convergence_last_change", o.convergence->last_change(), "s");
+    out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
+    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
+    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(o.convergence->checks()), "1");
+    out.set_attribute("/", "convergence_minimum_mass", cfg.convergence.minimum_mass, "kg");
+    out.set_attribute("/", "convergence_mass_tolerance", cfg.convergence.mass_tolerance, "1");
+    out.set_attribute("/", "convergence_count_tolerance", cfg.convergence.count_tolerance, "1");
+  }
+  out.set_attribute("/", "start_time", o.start, "s");
+  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter, "m^3/s^2");
+  out.set_attribute("/", "body_mass", body_mass, "kg");
+  out.set_attribute("/", "body_radius", agg.body_radius, "m");
+  out.set_attribute("/", "bulk_density", agg.bulk_density, "kg/m^3");
+  out.set_attribute("/", "time_step", sim.time_step(), "s");
+  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
+  out.set_attribute("/", "k_N", sim.material().k_N, "N/m");
+  out.set_attribute("/", "impact_speed", sim.material().impact_speed, "m/s");
+  write_start_record(out, rec);
+  if (cfg.initial_spin)
+    out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
+              "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
+  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
+  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
+  out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
+  out.set_attribute("/", "wall_time", o.wall_time, "s");
+  out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
+  out.set_attribute("/", "segments", o.segments, "1");
+  out.write_strings("builds", o.builds,
+                    "the builds (version+commit) that ran the flyby, in order; more than one only after "
+                    "tidalfrag run --resume-across-builds");
+}
+
+// --- the stepping loop and its events -----------------------------------------------
+
+// The run's events between steps, each at its own time: sintering (cohesion switched on
+// at flyby.sintering.time), surface-exposure samples, diagnostics and snapshots. Run
+// after every step, so a checkpoint written afterwards captures them and a resume
+// continues with the same sequence.
+class FlybyEvents {
+ public:
+  FlybyEvents(const FlybyConfig& cfg, const KeplerOrbit& orbit, Simulation& sim, RunRecord& rec,
+              SnapshotSeries& snapshots, double start)
+      : cfg_(cfg),
+        orbit_(orbit),
+        sim_(sim),
+        rec_(rec),
+        snapshots_(snapshots),
+        diagnostic_interval_(cfg.diagnostic_interval > 0.0 ? cfg.diagnostic_interval
+                                                           : (cfg.end_time - start) / 200.0),
+        sintered_(cfg.sintering && sim.time() >= cfg.sintering_time) {}
+
+  // A fresh start takes the events due at the start time (a resumed run took them
+  // before its checkpoint, and its cohesion came back with it).
+  void begin(bool resumed) {
+    if (resumed) return;
+    if (cfg_.sintering && sim_.time() >= cfg_.sintering_time) sinter_now();
+    process();
+  }
+
+  void process() {
+    const double t = sim_.time();
+    if (cfg_.sintering && !sintered_ && t >= cfg_.sintering_time) sinter_now();
+    if (t >= rec_.next_exposure) {
+      sample_exposure(sim_.particles(), touching_groups(sim_.particles(), cfg_.fragments.link_fraction), t,
+                      rec_.exposure);
+      while (rec_.next_exposure <= t) rec_.next_exposure += cfg_.exposure_interval;
+    }
+    if (t >= rec_.next_diagnostic) {
+      record_diagnostics(sim_, orbit_, cfg_.fragments.link_fraction, rec_);
+      while (rec_.next_diagnostic <= t) rec_.next_diagnostic += diagnostic_interval_;
+    }
+    // Simulation::particles() copies the slots into caller order; per step that was 6% of
+    // an N = 20,000 flyby, so it is fetched only when a snapshot is due.
+    if (snapshots_.due(t)) snapshots_.take_due(t, sim_.particles(), cfg_.fragments.link_fraction);
+  }
+
+ private:
+  void sinter_now() {
+    sim_.set_cohesion(cfg_.sintering_cohesion);
+    sintered_ = true;
+    log::info("flyby: sintering at t = " + fmt(sim_.time() / constants::hour, 4) + " h: cohesion c_p = " +
+              fmt(cfg_.sintering_cohesion) + " Pa");
+  }
+
+  const FlybyConfig& cfg_;
+  const KeplerOrbit& orbit_;
+  Simulation& sim_;
+  RunRecord& rec_;
+  SnapshotSeries& snapshots_;
+  double diagnostic_interval_;
+  bool sintered_;
+};
+
+// end_time: converged (dem/flyby/flyby_convergence.hpp): the fragment table is compared every
+// check_interval; the run stops once it has not changed for the window.
+class ConvergenceCheck {
+ public:
+  ConvergenceCheck(const FlybyConfig& cfg, const KeplerOrbit& orbit, RunRecord& rec, double now)
+      : cfg_(cfg), orbit_(orbit), rec_(rec), tracker_(cfg.convergence) {
+    if (!cfg.end_converged) return;
+    if (!rec.convergence.empty())
+      tracker_.restore(rec.convergence);
+    else
+      tracker_.set_next_check(std::max(now, cfg.convergence.after));
+  }
+  const ConvergenceTracker& tracker() const { return tracker_; }
+
+  // True once the table has stopped changing; checks only when one is due.
+  bool converged(const Simulation& sim) {
+    const double t = sim.time();
+    if (!cfg_.end_converged || t < tracker_.next_check()) return false;
+    const FragmentCatalogue now = find_fragments(sim.particles(), cfg_.fragments,
+                                                 orbital_frame_at(orbit_, cfg_.planet, t),
+                                                 constants::G * cfg_.star.mass);
+    const bool done =
+        tracker_.check(t, fragment_signature(now, cfg_.fragment_min_spheres, cfg_.convergence.minimum_mass));
+    double next = tracker_.next_check();
+    while (next <= t) next += cfg_.convergence.check_interval;
+    tracker_.set_next_check(next);
+    rec_.convergence = tracker_.state();
+    return done;
+  }
+
+ private:
+  const FlybyConfig& cfg_;
+  const KeplerOrbit& orbit_;
+  RunRecord& rec_;
+  ConvergenceTracker tracker_;
+};
+
+// When the loop writes a checkpoint: every checkpoint.interval simulated seconds, every
+// checkpoint.wall_interval wall seconds, and on SIGINT or SIGTERM.
+class CheckpointSchedule {
+ public:
+  CheckpointSchedule(const FlybyConfig& cfg, double now)
+      : cfg_(cfg),
+        last_wall_(Clock::now()),
+        next_time_(cfg.checkpoint_interval > 0.0 ? now + cfg.checkpoint_interval : kInf) {}
+  bool due(double t) const {
+    const double wall_since = std::chrono::duration<double>(Clock::now() - last_wall_).count();
+    return cfg_.checkpoints && (t >= next_time_ || wall_since >= cfg_.checkpoint_wall_interval);
+  }
+  void written(double t) {
+    last_wall_ = Clock::now();
+    while (next_time_ <= t) next_time_ += cfg_.checkpoint_interval;
+  }
+
+ private:
+  const FlybyConfig& cfg_;
+  Clock::time_point last_wall_;
+  double next_time_;
+};
+
+struct LoopResult {
+  std::string stop_reason;  // end_time, converged or cap
+  double wall_time = 0.0;   // s
+  bool wrote_checkpoint = false;
+};
+
+// Steps from the current time to the end (end_time, or convergence, or its cap), with
+// the events after every step, and the convergence checks and checkpoints at
+// gravity-interval boundaries, where a restart is exact; a progress line as it goes.
+LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbit& orbit, double start,
+                       FlybyEvents& events, ConvergenceCheck& convergence, const RunRecord& rec,
+                       const CheckpointKey& run_key, const fs::path& checkpoint) {
+  LoopResult result;
+  result.stop_reason = cfg.end_converged ? "cap" : "end_time";
+  const double end = cfg.end_time;
+  const SignalGuard signals;
+  CheckpointSchedule schedule(cfg, sim.time());
+  // With end_time: converged, 100% is the cap and the table's line says how close the
+  // run is to converging.
+  ProgressReporter progress("flyby", cfg.progress_interval, cfg.end_converged ? "cap in" : "ETA");
+  const auto wall_start = Clock::now();
+  auto last_detail_wall = wall_start - std::chrono::hours(1);
+  const std::uint64_t first_step = sim.step_count();
+  const auto interval = static_cast<std::uint64_t>(std::max(1, cfg.integration.gravity_interval));
+  std::string detail;
+  const auto progress_detail = [&](double t) {
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
+    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
+           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s" +
+           (cfg.end_converged ? "  " + convergence_progress(convergence.tracker(), t) : std::string());
+  };
+
+  while (sim.time() + 0.5 * sim.time_step() < end) {
+    sim.step();
+    events.process();
+    const double t = sim.time();
+    if (sim.step_count() % interval == 0 && convergence.converged(sim)) {
+      result.stop_reason = "converged";
+      log::info("flyby: the fragment table has not changed since t = " +
+                fmt(convergence.tracker().last_change() / constants::hour, 4) + " h; stopping at t = " +
+                fmt(t / constants::hour, 4) + " h");
+      break;
+    }
+    if (sim.step_count() % interval == 0) {
+      if (signals.pending() != 0 || schedule.due(t)) {
+        write_checkpoint(sim, rec, run_key, checkpoint,
+                         std::chrono::duration<double>(Clock::now() - wall_start).count());
+        result.wrote_checkpoint = true;
+        schedule.written(t);
+      }
+      if (signals.pending() != 0)
+        throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
+                                 " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
+                                 checkpoint.string() + "; run the scene again to resume");
+    }
+    if ((sim.step_count() & 63u) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
+        detail = progress_detail(t);
+        last_detail_wall = now;
+      }
+      progress.update((t - start) / (end - start), detail);
+    }
+  }
+  result.wall_time = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  progress.finish(progress_detail(sim.time()));  // at the final time, not the last update's
+  return result;
+}
+
+void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
+  if (!config_) throw std::logic_error("flyby: run() called before configure()");
+  const FlybyConfig& cfg = *config_;
+  const auto input = context.inputs.find("aggregate");
+  if (input == context.inputs.end())
+    throw std::runtime_error("flyby: needs the 'aggregate' artifact (aggregate.h5) as input");
+  StoredAggregate agg = read_aggregate(input->second);
+  const std::size_t n = agg.particles.size();
+  const double body_mass = agg.particles.total_mass();
+  const double star_mass = cfg.star.mass;
+  const KeplerOrbit orbit = make_reference_orbit(star_mass, body_mass, cfg.orbit.periastron_distance,
+                                                 cfg.orbit.eccentricity);
+
+  const double start = flyby_start_time(cfg, orbit, star_mass, body_mass, agg.body_radius, true);
+  if (!(start < cfg.end_time))
+    context.scene_error("flyby.end_time", "the flyby starts at " + fmt(start) + " s, not before end_time " +
+                                              fmt(cfg.end_time) + " s (times are seconds since periastron)");
+  if (!cfg.snapshot_times.empty() && cfg.snapshot_times.front() < start)
+    throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0, "flyby.snapshots.times",
+                      "snapshot time " + fmt(cfg.snapshot_times.front()) + " s is before the flyby starts (t = " +
+                          fmt(start) + " s, where the tide reaches start_tidal_fraction); allowed: times within "
+                          "the run, or set flyby.start_time");
+  SimulationOptions options = cfg.integration;
+  options.threads = context.threads;
+  options.start_time = start;
+
+  const CheckpointKey run_key = checkpoint_key(cfg, agg, body_mass);
+  const fs::path checkpoint = checkpoint_file(context.output_dir);
+  std::vector<std::shared_ptr<const ExternalField>> fields;
+  if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit, options.threads));
+  FlybyStart begun =
+      start_or_resume(cfg, agg, options, fields, checkpoint, run_key, context.resume_across_builds, start);
+  Simulation& sim = *begun.sim;
+  RunRecord& rec = begun.rec;
+  const bool resumed = begun.resumed;
+
+  SnapshotSeries snapshots(context.output_dir, cfg.snapshot_times, n, sim.time(), resumed);
+  FlybyEvents events(cfg, orbit, sim, rec, snapshots, start);
+  events.begin(resumed);
+  ConvergenceCheck convergence(cfg, orbit, rec, sim.time());
+  FlybyOutcome outcome;
+  outcome.start = start;
+  outcome.convergence = cfg.end_converged ? &convergence.tracker() : nullptr;
+  outcome.resumed = resumed;
+  const LoopResult loop = step_to_end(sim, cfg, orbit, start, events, convergence, rec, run_key, checkpoint);
+  outcome.stop_reason = loop.stop_reason;
+  outcome.segment_wall_time = loop.wall_time;
+  outcome.wall_time = rec.earlier_wall_time + loop.wall_time;
+  outcome.segments = rec.earlier_segments + 1;
+  outcome.builds = builds_with(rec, run_key.build);
+  const bool wrote_checkpoint = loop.wrote_checkpoint;
+  const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
+
+  // Fragments at the end time.
+  outcome.end = sim.time();
+  const OrbitalFrame frame = frame_at(outcome.end);
+  FragmentCatalogue cat = find_fragments(sim.particles(), cfg.fragments, frame, constants::G * star_mass);
+  sample_exposure(sim.particles(), cat.particle_fragment, outcome.end, rec.exposure);
+  assign_exposure_times(cat, sim.particles(), rec.exposure);
+  if (!rec.series.count("time") || rec.series["time"].back() < outcome.end)
+    record_diagnostics(sim, orbit, cfg.fragments.link_fraction, rec);
+
+  write_dem_artifact(out, cfg, sim, cat, rec, frame, agg, body_mass, outcome);
+  snapshots.finish(outcome.end);
+  log_fragment_summary(cat.fragments, cfg, body_mass, sim.step_count(), outcome.wall_time, outcome.segments);
+
+  // A finished run has no use for its checkpoint (the artifact cache takes over).
+  if (wrote_checkpoint || resumed) remove_checkpoint_file(checkpoint);
+}
+
+// The time a particle state was taken: `time` of a snapshot or checkpoint, `end_time`
+// of dem.h5.
+double state_time(const ArtifactReader& r) {
+  if (r.has_attribute("/", "time")) return r.attribute_double("/", "time");
+  if (r.has_attribute("/", "end_time")) return r.attribute_double("/", "end_time");
+  throw ArtifactError(r.path().string() + ": neither a 'time' nor an 'end_time' attribute (not a flyby state)");
+}
+
+}  // namespace
+
+std::unique_ptr<tidalfrag::Stage> make_flyby_stage() { return std::make_unique<FlybyStage>(); }
+
+std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, const fs::path& out_path) {
+  const auto* stage = dynamic_cast<const FlybyStage*>(&flyby);
+  if (!stage || !stage->config())
+    throw std::logic_error("write_fragments_of_state: needs a configured flyby stage");
+  const FlybyConfig& cfg = *stage->config();
+  ArtifactReader r(state);
+  const std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
+  if (schema != dem_artifact::snapshot_schema().name && schema != dem_artifact::schema().name &&
+      schema != dem_artifact::checkpoint_schema().name)
+    throw ArtifactError(state.string() + ": schema '" + schema + "' holds no flyby state; give a snapshot (" +
+                        dem_artifact::snapshot_schema().name + "), a flyby checkpoint (flyby_checkpoint/simulation.h5) or dem.h5");
+  const ParticleArrays p = read_particle_state(r, "particles");
+  const double t = state_time(r);
+  const double body_mass = p.total_mass();
+  const KeplerOrbit orbit = make_reference_orbit(cfg.star.mass, body_mass, cfg.orbit.periastron_distance,
+                                                 cfg.orbit.eccentricity);
+  const OrbitalFrame frame = orbital_frame_at(orbit, cfg.planet, t);
+  const FragmentCatalogue cat = find_fragments(p, cfg.fragments, frame, constants::G * cfg.star.mass);
+
+  Provenance prov;
+  prov.schema_name = dem_artifact::fragments_schema().name;
+  prov.resolved_scene_yaml = cfg.resolved;
+  ArtifactWriter out(out_path, prov);
+  write_particles(out, "particles", p);
+  write(out, dem_artifact::particle_fragment, cat.particle_fragment);
+  write_fragment_table(out, cat.fragments);
+  out.set_attribute("/", "source", state.string());
+  out.set_attribute("/", "source_schema", schema);
+  out.set_attribute("/", "time", t, "s");
+  write_orbit_and_rule_attributes(out, cfg);
+  out.set_attribute("/", "body_mass", body_mass, "kg");
+  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  out.commit();
+  return cat.fragments.size();
+}
+
+}  // namespace tidalfrag::dem
