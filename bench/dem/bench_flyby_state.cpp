@@ -22,6 +22,7 @@
 #include "dem/engine/build_info.hpp"
 #include "dem/engine/material.hpp"
 #include "dem/engine/simulation.hpp"
+#include "dem/scene/engine_sections.hpp"
 #include "dem/flyby/tidal_field.hpp"
 
 using namespace tidalfrag;

@@ -4,4 +4,4 @@ add_library(tidalfrag_dem_aggregate
   aggregate_io.cpp
   aggregate_stage.cpp
 )
-target_link_libraries(tidalfrag_dem_aggregate PUBLIC tidalfrag_dem_engine tidalfrag_dem_artifacts GSL::gsl)
+target_link_libraries(tidalfrag_dem_aggregate PUBLIC tidalfrag_dem_scene tidalfrag_dem_engine tidalfrag_dem_artifacts GSL::gsl)

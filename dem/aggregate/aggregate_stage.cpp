@@ -9,6 +9,7 @@
 #include "dem/aggregate/aggregate_builder.hpp"
 #include "dem/artifact_summaries.hpp"
 #include "dem/schema/aggregate_artifact.hpp"
+#include "dem/scene/engine_sections.hpp"
 #include "dem/engine/work_estimate.hpp"
 
 namespace tidalfrag::dem {

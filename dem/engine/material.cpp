@@ -65,33 +65,6 @@ double cohesion_preset(const std::string& name) {
                               join(cohesion_preset_names()));
 }
 
-MaterialParameters read_material(ConfigNode node) {
-  MaterialParameters m;
-  apply_friction_preset(m, node.string("preset", std::string("phi35"), friction_preset_names()));
-  m.cohesion = cohesion_preset(
-      node.string("cohesion_preset", std::string("none"), cohesion_preset_names()));
-  const Dimension none = dim::dimensionless;
-  m.mu_S = node.quantity("mu_S", none, m.mu_S, Range::nonnegative());
-  m.beta = node.quantity("beta", none, m.beta, Range::closed(0.0, 1.0));
-  m.cohesion = node.quantity("cohesion", dim::pressure, m.cohesion, Range::nonnegative());
-  m.mu_R = node.quantity("mu_R", none, m.mu_R, Range::nonnegative());
-  m.mu_T = node.quantity("mu_T", none, m.mu_T, Range::nonnegative());
-  m.eps_N = node.quantity("eps_N", none, m.eps_N, Range{0.0, 1.0, false, true});
-  m.eps_S = node.quantity("eps_S", none, m.eps_S, Range{0.0, 1.0, false, true});
-  m.k_N = node.quantity("k_N", dim::stiffness, m.k_N, Range::nonnegative());
-  m.k_S = node.quantity("k_S", dim::stiffness, m.k_S, Range::nonnegative());
-  m.max_overlap_fraction =
-      node.quantity("max_overlap_fraction", none, m.max_overlap_fraction, Range{0.0, 0.5, false, true});
-  // `escape` (default) or a speed.
-  if (node.has("expected_max_speed") && node.string("expected_max_speed") != "escape")
-    m.expected_max_speed = node.quantity("expected_max_speed", dim::velocity, std::nullopt, Range::positive());
-  else {
-    node.string("expected_max_speed", std::string("escape"));  // recorded in the resolved scene
-    m.expected_max_speed = 0.0;
-  }
-  return m;
-}
-
 double damping_coefficient(double k, double m, double eps) {
   return contact::ViscousDamping(eps).coefficient(k, m);  // the contact model's one damping law
 }

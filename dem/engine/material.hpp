@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "core/config.hpp"
 #include "dem/engine/particles.hpp"
 
 namespace tidalfrag::dem {
@@ -41,14 +40,6 @@ void apply_friction_preset(MaterialParameters& m, const std::string& name);
 //   none 0, C0.8 100 Pa, C2.1 200 Pa, C5.2 400 Pa.
 std::vector<std::string> cohesion_preset_names();
 double cohesion_preset(const std::string& name);
-
-// Reads a scene's material section (keys documented in docs/scene_dem.md):
-//   preset (phi27|phi32|phi35|phi38, default phi35), cohesion_preset (none|C0.8|C2.1|C5.2),
-//   mu_S, beta, cohesion (Pa; override the presets), mu_R, mu_T, eps_N, eps_S,
-//   k_N, k_S (N/m, 0 = derived), max_overlap_fraction, expected_max_speed (m/s, or
-//   `escape`, the default).
-// An undefined node gives the defaults (phi35, no cohesion).
-MaterialParameters read_material(ConfigNode node);
 
 // Damping coefficient of a spring k on an effective mass m for restitution eps
 // (docs/model.md section 4): 2 |ln eps| sqrt(k m / (pi^2 + ln^2 eps)). eps = 1 gives 0.

@@ -43,29 +43,6 @@ std::vector<std::string> engine_effect_names() {
   return {"self_gravity", "friction", "rolling", "twisting", "cohesion"};
 }
 
-SimulationOptions read_integration(ConfigNode node, const std::vector<std::string>& effects) {
-  SimulationOptions o;
-  const Dimension none = dim::dimensionless;
-  o.time_step = node.quantity("time_step", dim::time, 0.0, Range::nonnegative());
-  o.steps_per_contact = node.quantity("steps_per_contact", none, 30.0, Range::at_least(5.0));
-  o.gravity_interval = static_cast<int>(node.integer("gravity_interval", 1, 1, 100000));
-  const std::string solver = node.string("gravity_solver", std::string("tree"), {"tree", "direct"});
-  o.opening_angle = node.quantity("opening_angle", none, 0.5, Range{0.0, 1.5, false, true});
-  o.tree_leaf_size = static_cast<int>(node.integer("tree_leaf_size", 8, 1, 256));
-  o.quadrupole = node.boolean("quadrupole", true);
-  o.skin_fraction = node.quantity("skin_fraction", none, 0.5, Range{0.0, 10.0, false, true});
-  o.overlap_warning = node.quantity("overlap_warning", none, 0.03, Range::positive());
-  o.overlap_abort = node.quantity("overlap_abort", none, 0.25, Range{0.0, 1.0, false, true});
-  if (o.overlap_abort <= o.overlap_warning)
-    node.fail("overlap_abort", "must exceed overlap_warning (" +
-                                   readable_number(o.overlap_warning) + ")");
-  o.effects.clear();
-  for (const auto& e : effects)
-    if (contains(engine_effect_names(), e)) o.effects.push_back(e);
-  o.gravity = contains(o.effects, "self_gravity") ? solver : "none";
-  return o;
-}
-
 Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
                        SimulationOptions options)
     : particles_(std::move(particles)), options_(std::move(options)) {

@@ -16,7 +16,6 @@
 #include <utility>
 #include <vector>
 
-#include "core/config.hpp"
 #include "dem/engine/material.hpp"
 #include "dem/engine/particles.hpp"
 
@@ -70,14 +69,6 @@ struct SimulationOptions {
   // Changes speed only, never a result; off is for the tests that show that.
   bool spatial_order = true;
 };
-
-// Reads a scene's integration section (docs/scene_dem.md): time_step, steps_per_contact,
-// gravity_interval, gravity_solver (tree|direct), opening_angle, tree_leaf_size,
-// quadrupole, skin_fraction, overlap_warning, overlap_abort. `effects` is the stage's
-// already-validated effects list; the engine's effects are taken from it (others, such
-// as stellar_tide or sintering, are left to the caller). gravity = "none" unless
-// self_gravity is among them.
-SimulationOptions read_integration(ConfigNode node, const std::vector<std::string>& effects);
 
 class SimulationError : public std::runtime_error {
  public:

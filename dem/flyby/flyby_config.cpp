@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/number_format.hpp"
+#include "dem/scene/engine_sections.hpp"
 
 namespace tidalfrag::dem {
 

@@ -16,6 +16,7 @@
 #include "dem/engine/neighbour_list.hpp"
 #include "dem/flyby/relax.hpp"
 #include "dem/engine/spatial_order.hpp"
+#include "dem/scene/engine_sections.hpp"
 #include "dem_test_support.hpp"
 
 using namespace tidalfrag;

@@ -8,6 +8,7 @@
 #include "core/config.hpp"
 #include "dem/flyby/flyby_checkpoint.hpp"
 #include "dem/engine/material.hpp"
+#include "dem/scene/engine_sections.hpp"
 
 namespace {
 

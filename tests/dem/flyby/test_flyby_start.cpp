@@ -9,6 +9,7 @@
 #include "dem/aggregate/aggregate_io.hpp"
 #include "dem/flyby/flyby_convergence.hpp"
 #include "dem/flyby/relax.hpp"
+#include "dem/scene/engine_sections.hpp"
 #include "dem/flyby/tidal_field.hpp"
 #include "flyby_test_support.hpp"
 
