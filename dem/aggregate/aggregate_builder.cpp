@@ -158,29 +158,32 @@ SettleOutcome settle(const std::string& phase, ParticleArrays p, const MaterialP
                      const SimulationOptions& options, double drag_time, double time_limit, double tolerance,
                      double potential_scale) {
   Simulation sim(std::move(p), material, options);
-  const double factor = std::exp(-sim.time_step() / drag_time);
   const std::uint64_t check_every = 50;
+  const std::uint64_t first_step = sim.step_count();
   int quiet_checks = 0;
   double last_overlap = -1.0;
   SettleOutcome out;
   ProgressReporter progress("aggregate " + phase, 10.0);
-  while (sim.time() - options.start_time < time_limit) {
-    sim.step();
-    sim.damp_velocities(factor);
-    if (sim.step_count() % check_every) continue;
-    const double ratio = kinetic_energy(sim.particles()) / potential_scale;
-    const double overlap = sim.quick_diagnostics().max_overlap_fraction;
+  // Every check_every steps: at rest when K < tolerance |U| at two checks in a row with
+  // the largest overlap steady.
+  const auto settled_now = [&](const Simulation& s) {
+    const double ratio = kinetic_energy(s.particles()) / potential_scale;
+    const double overlap = s.quick_diagnostics().max_overlap_fraction;
     const bool steady = last_overlap >= 0.0 && std::fabs(overlap - last_overlap) < 1e-2 * std::max(overlap, 1e-6);
     quiet_checks = (ratio < tolerance && steady) ? quiet_checks + 1 : 0;
     last_overlap = overlap;
-    progress.update((sim.time() - options.start_time) / time_limit,
+    progress.update((s.time() - options.start_time) / time_limit,
                     "K/|U|=" + readable_number(ratio) + " max overlap=" + readable_number(100 * overlap) + "%");
     out.ratio = ratio;
-    if (quiet_checks >= 2) {
+    return quiet_checks >= 2;
+  };
+  step_under_drag(sim, drag_time, [&](const Simulation& s) {
+    if (s.step_count() != first_step && s.step_count() % check_every == 0 && settled_now(s)) {
       out.settled = true;
-      break;
+      return false;
     }
-  }
+    return s.time() - options.start_time < time_limit;
+  });
   progress.finish();
   out.time = sim.time() - options.start_time;
   out.steps = sim.step_count();
@@ -250,9 +253,8 @@ AggregateStepBound aggregate_step_bound(const AggregateSpec& spec, const Materia
     const double central_pressure = 2.0 * constants::pi / 3.0 * constants::G * rho * rho * R * R;
     m.k_N = central_pressure * constants::pi * rmax * rmax / (spec.static_overlap_fraction * rmin);
   }
-  const double contact_time = resolve_material(m, pair).contact_time;
   AggregateStepBound b;
-  b.time_step = options.time_step > 0.0 ? options.time_step : contact_time / spec.steps_per_contact;
+  b.time_step = resolve_time_step(options.time_step, spec.steps_per_contact, resolve_material(m, pair));
   const double t_ff = std::sqrt(3.0 * constants::pi / (32.0 * constants::G * rho));
   b.collapse_steps = spec.time_limit * t_ff / b.time_step;
   b.rest_steps = rest_time_limit(spec) * t_ff / b.time_step;

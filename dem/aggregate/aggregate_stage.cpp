@@ -86,7 +86,12 @@ class AggregateStage : public Stage {
     // settles in a fraction of it), each at the measured cost of a step at its gravity
     // refresh interval (dem/engine/work_estimate.hpp): the collapse refreshes gravity every
     // collapse_gravity_interval steps, the rest at the integration's interval.
-    const AggregateStepBound steps = aggregate_step_bound(spec_, material_, options_);
+    AggregateStepBound steps;
+    try {
+      steps = aggregate_step_bound(spec_, material_, options_);
+    } catch (const SettingError& e) {  // a given step the settling stiffness cannot take
+      context.scene_error("aggregate.integration." + e.key(), e.what());
+    }
     // A settling step that overflowed (an absurd k_N, radius or density) is refused here
     // at the key that sets it, not run as 0 steps of NaN seconds.
     if (!(std::isfinite(steps.time_step) && steps.time_step > 0.0))

@@ -43,6 +43,21 @@ std::vector<std::string> engine_effect_names() {
   return {"self_gravity", "friction", "rolling", "twisting", "cohesion"};
 }
 
+double resolve_time_step(double time_step, double steps_per_contact, const ResolvedMaterial& m) {
+  if (time_step > 0.0) {
+    if (time_step > 0.5 * m.contact_time)
+      throw SettingError("time_step",
+                         "integration.time_step " + readable_number(time_step) + " s is more than half the contact time " +
+                             readable_number(m.contact_time) + " s of the lightest pair (k_N " + readable_number(m.k_N) +
+                             " N/m): leapfrog is unstable above (2/pi) t_contact; give at most " +
+                             readable_number(0.5 * m.contact_time) +
+                             " s, or leave time_step at 0 (contact_time / steps_per_contact)");
+    return time_step;
+  }
+  if (!(steps_per_contact > 0.0)) throw SettingError("steps_per_contact", "Simulation: steps_per_contact must be > 0");
+  return m.contact_time / steps_per_contact;
+}
+
 Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
                        SimulationOptions options)
     : particles_(std::move(particles)), options_(std::move(options)) {
@@ -61,21 +76,7 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
     throw std::invalid_argument("Simulation: skin_fraction must be > 0");
   threads_ = options_.threads > 0 ? options_.threads : omp_get_max_threads();
   material_ = resolve_material(material, particles_);
-  if (options_.time_step > 0.0) {
-    dt_ = options_.time_step;
-    // Leapfrog on a spring is stable for dt < 2/omega = (2/pi) t_contact; below two
-    // steps per contact time the contacts are not resolved at all.
-    if (dt_ > 0.5 * material_.contact_time)
-      throw std::invalid_argument(
-          "integration.time_step " + readable_number(dt_) + " s is more than half the contact time " +
-          readable_number(material_.contact_time) + " s of the lightest pair (k_N " + readable_number(material_.k_N) +
-          " N/m): leapfrog is unstable above (2/pi) t_contact; give at most " +
-          readable_number(0.5 * material_.contact_time) + " s, or leave time_step at 0 (contact_time / steps_per_contact)");
-  } else {
-    if (!(options_.steps_per_contact > 0.0))
-      throw std::invalid_argument("Simulation: steps_per_contact must be > 0");
-    dt_ = material_.contact_time / options_.steps_per_contact;
-  }
+  dt_ = resolve_time_step(options_.time_step, options_.steps_per_contact, material_);
   time_ = clock_origin_ = options_.start_time;
 
   ContactComponents c;
@@ -226,29 +227,39 @@ void Simulation::compute_gravity() {
   timings_.gravity += seconds_since(t0);
 }
 
+namespace {
+
+// The kick of particle i over h: v += a h, and w += alpha h when Spin (the fast forces
+// carry torques, gravity does not).
+template <bool Spin>
+inline void kick_particle(ParticleArrays& p, std::size_t i, const double* ax, const double* ay, const double* az,
+                          const double* alx, const double* aly, const double* alz, double h) {
+  p.vx[i] += ax[i] * h;
+  p.vy[i] += ay[i] * h;
+  p.vz[i] += az[i] * h;
+  if constexpr (Spin) {
+    p.wx[i] += alx[i] * h;
+    p.wy[i] += aly[i] * h;
+    p.wz[i] += alz[i] * h;
+  }
+}
+
+}  // namespace
+
 void Simulation::kick(double h) {
   const std::size_t n = particles_.size();
   ParticleArrays& p = particles_;
 #pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.vx[i] += fax_[i] * h;
-    p.vy[i] += fay_[i] * h;
-    p.vz[i] += faz_[i] * h;
-    p.wx[i] += alx_[i] * h;
-    p.wy[i] += aly_[i] * h;
-    p.wz[i] += alz_[i] * h;
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    kick_particle<true>(p, i, fax_.data(), fay_.data(), faz_.data(), alx_.data(), aly_.data(), alz_.data(), h);
 }
 
 void Simulation::kick_gravity(double h) {
   const std::size_t n = particles_.size();
   ParticleArrays& p = particles_;
 #pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.vx[i] += gax_[i] * h;
-    p.vy[i] += gay_[i] * h;
-    p.vz[i] += gaz_[i] * h;
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    kick_particle<false>(p, i, gax_.data(), gay_.data(), gaz_.data(), nullptr, nullptr, nullptr, h);
 }
 
 // Kick-drift-kick leapfrog inside an impulse (r-RESPA) split: gravity, which changes
@@ -271,12 +282,7 @@ void Simulation::step() {
   // Half kick with the fast forces and drift, fused (one pass over the particles).
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : bad)
   for (std::size_t i = 0; i < n; ++i) {
-    p.vx[i] += fax_[i] * h;
-    p.vy[i] += fay_[i] * h;
-    p.vz[i] += faz_[i] * h;
-    p.wx[i] += alx_[i] * h;
-    p.wy[i] += aly_[i] * h;
-    p.wz[i] += alz_[i] * h;
+    kick_particle<true>(p, i, fax_.data(), fay_.data(), faz_.data(), alx_.data(), aly_.data(), alz_.data(), h);
     p.x[i] += p.vx[i] * dt_;
     p.y[i] += p.vy[i] * dt_;
     p.z[i] += p.vz[i] * dt_;

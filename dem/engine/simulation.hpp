@@ -7,6 +7,7 @@
 // Internally the particles sit in slots sorted along a space-filling curve, re-sorted
 // at neighbour rebuilds (dem/engine/spatial_order.hpp); every result is the same bit for bit
 // as with the caller's order, and everything the engine shows is in the caller's order.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -74,6 +75,26 @@ class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A setting that cannot work with the material (a time step above the stability limit),
+// naming its key in the integration section ("time_step", "steps_per_contact"): a stage
+// reports it at that key of its scene (exit 2).
+class SettingError : public std::invalid_argument {
+ public:
+  SettingError(std::string key, const std::string& message)
+      : std::invalid_argument(message), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+// The contact time step (docs/model.md section 5): `time_step` when > 0, else
+// contact_time / steps_per_contact. A given step above half the contact time t_c of the
+// lightest pair is refused (SettingError at "time_step"): leapfrog on a spring is stable
+// for dt < 2/omega = (2/pi) t_c, and below two steps per contact time the contacts are
+// not resolved at all.
+double resolve_time_step(double time_step, double steps_per_contact, const ResolvedMaterial& material);
 
 struct PhaseTimings {  // wall seconds accumulated since construction
   double neighbours = 0.0;
@@ -216,5 +237,17 @@ class Simulation {
   std::uint64_t gravity_evaluations_ = 0;
   mutable PhaseTimings timings_;
 };
+
+// Settling under a drag of time scale tau (the aggregate builder and the relax): after
+// every step each velocity and spin is multiplied by exp(-dt / tau), while
+// `keep_going(sim)` holds (asked before the first step and after each).
+template <typename KeepGoing>
+void step_under_drag(Simulation& sim, double tau, KeepGoing keep_going) {
+  const double factor = std::exp(-sim.time_step() / tau);
+  while (keep_going(static_cast<const Simulation&>(sim))) {
+    sim.step();
+    sim.damp_velocities(factor);
+  }
+}
 
 }  // namespace tidalfrag::dem

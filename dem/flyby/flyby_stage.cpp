@@ -190,17 +190,15 @@ class FlybyStage final : public Stage {
     // A stiffness or contact time that overflowed would give a NaN step, 0 steps and a
     // NaN artifact: refused at the key that set it, before anything runs.
     if (const auto fault = material_fault(m)) context.scene_error("flyby.material." + fault->key, fault->message);
-    // The engine's own limit (leapfrog on the stiffest pair), checked here so that
-    // `validate` finds it on an existing pile, not only the run after the aggregate.
-    if (cfg.integration.time_step > 0.5 * m.contact_time)
-      throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0,
-                        "flyby.integration.time_step",
-                        "time step " + fmt(cfg.integration.time_step) + " s is more than half the contact time " +
-                            fmt(m.contact_time) + " s of this pile's lightest pair (k_N " + fmt(m.k_N) +
-                            " N/m, " + input->second.string() + "); allowed: at most " + fmt(0.5 * m.contact_time) +
-                            " s, or 0 (contact time / steps_per_contact)");
-    const double dt = cfg.integration.time_step > 0.0 ? cfg.integration.time_step
-                                                       : m.contact_time / cfg.integration.steps_per_contact;
+    // The engine's own step (and its limit, leapfrog on the stiffest pair), resolved here
+    // so that `validate` finds a refused step on an existing pile, not only the run
+    // after the aggregate.
+    double dt = 0.0;
+    try {
+      dt = resolve_time_step(cfg.integration.time_step, cfg.integration.steps_per_contact, m);
+    } catch (const SettingError& e) {
+      context.scene_error("flyby.integration." + e.key(), std::string(e.what()) + " (" + input->second.string() + ")");
+    }
     double steps = std::max(0.0, cfg.end_time - start) / dt;
     if (cfg.relax) steps += cfg.relax_criterion.max_contact_times * m.contact_time / dt;
     e.memory_bytes = 1200.0 * n + 64.0 * 1048576.0;

@@ -16,13 +16,9 @@ ParticleArrays relax_under_contact_law(ParticleArrays pile, const MaterialParame
   options.start_time = 0.0;
   Simulation sim(std::move(pile), material, options);
   const double duration = contact_times * sim.material().contact_time;
-  const double factor = std::exp(-sim.time_step() / (0.1 * duration));
   sim.step();
   r.max_overlap_before = sim.quick_diagnostics().max_overlap_fraction;
-  while (sim.time() < duration) {
-    sim.step();
-    sim.damp_velocities(factor);
-  }
+  step_under_drag(sim, 0.1 * duration, [&](const Simulation& s) { return s.time() < duration; });
   const Diagnostics d = sim.diagnostics();
   r.duration = sim.time();
   r.steps = sim.step_count();
@@ -100,24 +96,16 @@ SettledStart settle_for_flyby(ParticleArrays pile, const MaterialParameters& mat
   const double pop = criterion.pop_contact_times * t_contact;
 
   // The pop: a strong drag (as relax_under_contact_law).
-  if (pop > 0.0) {
-    const double strong = std::exp(-sim.time_step() / (0.1 * pop));
-    while (sim.time() + 0.5 * sim.time_step() < pop) {
-      sim.step();
-      sim.damp_velocities(strong);
-    }
-  }
+  const auto before = [](double t) { return [t](const Simulation& s) { return s.time() + 0.5 * s.time_step() < t; }; };
+  if (pop > 0.0) step_under_drag(sim, 0.1 * pop, before(pop));
   // Then one window at a time under the weak drag: Z and K/|U| at its end against the
   // previous window's.
-  const double weak = std::exp(-sim.time_step() / (criterion.drag_contact_times * t_contact));
+  const double weak = criterion.drag_contact_times * t_contact;
   double z_prev = -1.0;
   r.stop_reason = "cap";
   for (int k = 1;; ++k) {
     const double t_end = std::min(cap, sim.time() + window);
-    while (sim.time() + 0.5 * sim.time_step() < t_end) {
-      sim.step();
-      sim.damp_velocities(weak);
-    }
+    step_under_drag(sim, weak, before(t_end));
     const Diagnostics d = sim.diagnostics();
     const double z = coordination_of(d.contact_count, n);
     const double kin = (d.kinetic_energy + d.rotational_energy) / std::max(std::fabs(d.gravitational_energy), 1e-300);
