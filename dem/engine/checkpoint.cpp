@@ -23,6 +23,53 @@ void split(const Matrix& m, std::vector<double>& a, std::vector<double>& b, std:
   unstack_columns(m, a, b, c, "checkpoint " + what);
 }
 
+// Each piece's history columns as the dataset contacts/<name> its HistorySpec names:
+// one column a vector, several a pairs x width matrix.
+void write_history(ArtifactWriter& w, const ContactHistory& h) {
+  contact::Registry::for_each([&](auto piece) {
+    constexpr std::size_t i = decltype(piece)::value;
+    using Piece = contact::Registry::Piece<i>;
+    constexpr int width = Piece::history_width, offset = contact::Registry::history_offset(i);
+    if constexpr (width > 0) {
+      const std::string name = std::string("contacts/") + Piece::history.name;
+      if constexpr (width == 1) {
+        w.write(name, h.column[offset], Piece::history.units, Piece::history.description);
+      } else {
+        Matrix m;
+        m.rows = h.size();
+        m.cols = width;
+        m.data.resize(m.rows * width);
+        for (std::size_t r = 0; r < m.rows; ++r)
+          for (int c = 0; c < width; ++c) m.data[r * width + c] = h.column[offset + c][r];
+        w.write_matrix(name, m, Piece::history.units, Piece::history.description);
+      }
+    }
+  });
+}
+
+void read_history(const ArtifactReader& r, ContactHistory& h) {
+  contact::Registry::for_each([&](auto piece) {
+    constexpr std::size_t i = decltype(piece)::value;
+    using Piece = contact::Registry::Piece<i>;
+    constexpr int width = Piece::history_width, offset = contact::Registry::history_offset(i);
+    if constexpr (width > 0) {
+      const std::string name = std::string("contacts/") + Piece::history.name;
+      if constexpr (width == 1) {
+        h.column[offset] = r.read_doubles(name);
+      } else {
+        const Matrix m = r.read_matrix(name);
+        if (m.cols != static_cast<std::size_t>(width))
+          throw ArtifactError("dataset checkpoint " + name + " must be N x " + std::to_string(width) + ", found " +
+                              std::to_string(m.rows) + " x " + std::to_string(m.cols));
+        for (int c = 0; c < width; ++c) {
+          h.column[offset + c].resize(m.rows);
+          for (std::size_t row = 0; row < m.rows; ++row) h.column[offset + c][row] = m(row, c);
+        }
+      }
+    }
+  });
+}
+
 }  // namespace
 
 ContactState Simulation::contact_state() const { return contacts_->state(ids_, true); }
@@ -51,11 +98,7 @@ void Simulation::write_checkpoint(const std::filesystem::path& path,
       "first sphere of each contact with a history (caller index)");
   w.write("contacts/second", std::vector<std::int64_t>(c.second.begin(), c.second.end()), "1",
       "second sphere of each contact with a history (caller index)");
-  w.write_matrix("contacts/tangential_spring", columns(h.sx, h.sy, h.sz), "m",
-      "tangential spring displacement (pairs x 3)");
-  w.write_matrix("contacts/rolling_angle", columns(h.rx, h.ry, h.rz), "rad",
-      "rolling spring angle (pairs x 3)");
-  w.write("contacts/twisting_angle", h.twist, "rad", "twisting spring angle");
+  write_history(w, h);
   std::vector<double> f[6];
   const std::vector<double>* slotted[6] = {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_};
   for (int a = 0; a < 6; ++a) to_caller_order(*slotted[a], ids_, f[a]);
@@ -114,9 +157,7 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   const auto first = r.read_ints("contacts/first");
   const auto second = r.read_ints("contacts/second");
   ContactHistory h;
-  split(r.read_matrix("contacts/tangential_spring"), h.sx, h.sy, h.sz, "contacts/tangential_spring");
-  split(r.read_matrix("contacts/rolling_angle"), h.rx, h.ry, h.rz, "contacts/rolling_angle");
-  h.twist = r.read_doubles("contacts/twisting_angle");
+  read_history(r, h);
   sim.restore_contact_state({std::vector<std::uint32_t>(first.begin(), first.end()),
                              std::vector<std::uint32_t>(second.begin(), second.end()), std::move(h)});
   if (r.attribute_double("/", "fast_forces_valid") != 0.0) {

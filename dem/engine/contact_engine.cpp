@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-
+#include <utility>
 
 namespace tidalfrag::dem {
 namespace {
@@ -21,6 +21,10 @@ using contact::cross;
 // the forces and history back.
 constexpr std::size_t kBatch = 32;
 
+using Registry = contact::Registry;
+constexpr int kHistory = Registry::history_width;
+constexpr int kConstants = Registry::constant_width;
+
 struct Batch {
   std::uint32_t pair[kBatch];
   // Inputs: centre offset j - i, radii, v_i - v_j, spins, predicted a_i - a_j, alphas.
@@ -29,123 +33,103 @@ struct Batch {
   double wix[kBatch], wiy[kBatch], wiz[kBatch], wjx[kBatch], wjy[kBatch], wjz[kBatch];
   double dax[kBatch], day[kBatch], daz[kBatch];
   double aix[kBatch], aiy[kBatch], aiz[kBatch], ajx[kBatch], ajy[kBatch], ajz[kBatch];
-  double c_n[kBatch], c_s[kBatch], c_r[kBatch], c_t[kBatch], rr[kBatch];
-  // History (in and out).
-  double sx[kBatch], sy[kBatch], sz[kBatch], rx[kBatch], ry[kBatch], rz[kBatch], tw[kBatch];
+  double rr[kBatch];
+  // The pieces' per-pair constants and history (in and out), registry order.
+  double constant[kConstants > 0 ? kConstants : 1][kBatch];
+  double history[kHistory > 0 ? kHistory : 1][kBatch];
   // Outputs: force on i, torque on i, torque on j, overlap fraction.
   double f[9][kBatch];
   double fraction[kBatch];
 };
 
-// One instance per set of components: each piece of dem/engine/contact/ enters only when its
-// effect is on (if constexpr), so an effect that is off costs nothing in the hot loop.
-// n points from the pair's first particle (i) to its second (j); the contact point sits
-// l_i = r_i - x/2 from i and l_j = r_j - x/2 from j, so l_i + l_j equals the centre
-// distance and the pair's torques conserve angular momentum exactly.
-template <bool Friction, bool Rolling, bool Twisting, bool Cohesion>
-void batch_forces(const ContactEngine::Model& c, Batch& b, std::size_t count, double dt, double hp) {
+// One instance per normal law and set of optional pieces: each piece enters only when
+// it is on (Registry::for_each_active, resolved at compile time), so a piece that is
+// off costs nothing in the hot loop. n points from the pair's first particle (i) to its
+// second (j); the contact point sits l_i = r_i - x/2 from i and l_j = r_j - x/2 from j,
+// so l_i + l_j equals the centre distance and the pair's torques conserve angular
+// momentum exactly.
+template <std::size_t Law, unsigned Mask>
+void batch_forces(const ContactEngine::Model& model, Batch& b, std::size_t count, double dt, double hp) {
+  constexpr bool kReducedRadius = Registry::needs_reduced_radius(Law, Mask);
 #pragma GCC ivdep
   for (std::size_t q = 0; q < count; ++q) {
+    contact::PairKinematics k;
     const double ex = b.ex[q], ey = b.ey[q], ez = b.ez[q];
     const double d2 = ex * ex + ey * ey + ez * ez;
-    const double ri = b.ri[q], rj = b.rj[q];
-    const double s = ri + rj;
+    k.ri = b.ri[q];
+    k.rj = b.rj[q];
+    k.s = k.ri + k.rj;
     const double d = std::sqrt(d2);
     const double inv_d = 1.0 / d;
-    const double n[3] = {ex * inv_d, ey * inv_d, ez * inv_d};
-    const double overlap = s - d;
-    b.fraction[q] = overlap / std::min(ri, rj);
-    const double li = ri - 0.5 * overlap, lj = rj - 0.5 * overlap;
+    k.n[0] = ex * inv_d;
+    k.n[1] = ey * inv_d;
+    k.n[2] = ez * inv_d;
+    const double* n = k.n;
+    k.overlap = k.s - d;
+    b.fraction[q] = k.overlap / std::min(k.ri, k.rj);
+    k.li = k.ri - 0.5 * k.overlap;
+    k.lj = k.rj - 0.5 * k.overlap;
+    const double li = k.li, lj = k.lj;
     const double wi[3] = {b.wix[q], b.wiy[q], b.wiz[q]};
     const double wj[3] = {b.wjx[q], b.wjy[q], b.wjz[q]};
     // Velocity of i's surface relative to j's at the contact point.
     const double wsum[3] = {li * wi[0] + lj * wj[0], li * wi[1] + lj * wj[1], li * wi[2] + lj * wj[2]};
     double wxn[3];
     cross(wsum, n, wxn);
-    const double vc[3] = {b.dvx[q] + wxn[0], b.dvy[q] + wxn[1], b.dvz[q] + wxn[2]};
-    const double approach = vc[0] * n[0] + vc[1] * n[1] + vc[2] * n[2];
+    k.vc[0] = b.dvx[q] + wxn[0];
+    k.vc[1] = b.dvy[q] + wxn[1];
+    k.vc[2] = b.dvz[q] + wxn[2];
+    k.approach = k.vc[0] * n[0] + k.vc[1] * n[1] + k.vc[2] * n[2];
     // Dashpots act on the velocities predicted to the end of the step (v + a_old dt/2):
     // the half-step velocities lag by dt/2 and would bias the restitution by ~2% at
     // 30 steps per contact. Spring histories integrate the half-step velocities.
-    double vd[3] = {vc[0], vc[1], vc[2]};
+    k.vd[0] = k.vc[0];
+    k.vd[1] = k.vc[1];
+    k.vd[2] = k.vc[2];
     const double wpi[3] = {b.aix[q], b.aiy[q], b.aiz[q]}, wpj[3] = {b.ajx[q], b.ajy[q], b.ajz[q]};
     if (hp != 0.0) {
       const double wps[3] = {li * wpi[0] + lj * wpj[0], li * wpi[1] + lj * wpj[1], li * wpi[2] + lj * wpj[2]};
       double wpn[3];
       cross(wps, n, wpn);
-      vd[0] += hp * (b.dax[q] + wpn[0]);
-      vd[1] += hp * (b.day[q] + wpn[1]);
-      vd[2] += hp * (b.daz[q] + wpn[2]);
+      k.vd[0] += hp * (b.dax[q] + wpn[0]);
+      k.vd[1] += hp * (b.day[q] + wpn[1]);
+      k.vd[2] += hp * (b.daz[q] + wpn[2]);
     }
-    const double approach_d = vd[0] * n[0] + vd[1] * n[1] + vd[2] * n[2];
+    k.approach_d = k.vd[0] * n[0] + k.vd[1] * n[1] + k.vd[2] * n[2];
+    // Relative spin (rolling, twisting), half step and predicted.
+    for (int a = 0; a < 3; ++a) k.wrel[a] = k.wd[a] = wi[a] - wj[a];
+    if (hp != 0.0)
+      for (int a = 0; a < 3; ++a) k.wd[a] += hp * (wpi[a] - wpj[a]);
+    k.reduced_radius = kReducedRadius ? b.rr[q] : 0.0;  // R_r = r_i r_j / (r_i + r_j)
 
-    // Normal spring-dashpot, pushing i away from j.
-    const double normal = c.normal.force(overlap, b.c_n[q], approach_d);
-    const double normal_magnitude = std::fabs(normal);
-    double fn = -normal;  // along n, on i
-    if constexpr (Cohesion) fn += c.cohesion.force(ri, rj, s);
-    double f[3] = {fn * n[0], fn * n[1], fn * n[2]};
-    double ti[3] = {0.0, 0.0, 0.0}, tj[3] = {0.0, 0.0, 0.0};
-
-    if constexpr (Friction) {
-      const double ut[3] = {vc[0] - approach * n[0], vc[1] - approach * n[1], vc[2] - approach * n[2]};
-      const double ud[3] = {vd[0] - approach_d * n[0], vd[1] - approach_d * n[1], vd[2] - approach_d * n[2]};
-      double sp[3] = {b.sx[q], b.sy[q], b.sz[q]};
-      double ft[3];
-      c.tangential.force(n, ut, ud, b.c_s[q], normal_magnitude, dt, sp, ft);
-      b.sx[q] = sp[0];
-      b.sy[q] = sp[1];
-      b.sz[q] = sp[2];
-      for (int a = 0; a < 3; ++a) f[a] += ft[a];
-      contact::TangentialSpring::torques(n, ft, li, lj, ti, tj);
+    // The pieces in registry order: the normal law first (|F_N| for the caps), then the
+    // optional pieces, each with its slice of the constants and the history.
+    contact::PairLoad load;
+    Registry::for_each_active<Law, Mask>([&](auto piece) {
+      constexpr std::size_t i = decltype(piece)::value;
+      using Piece = Registry::Piece<i>;
+      constexpr int co = Registry::constant_offset(i), ho = Registry::history_offset(i);
+      double c[Piece::constant_count > 0 ? Piece::constant_count : 1];
+      double h[Piece::history_width > 0 ? Piece::history_width : 1];
+      for (int m = 0; m < Piece::constant_count; ++m) c[m] = b.constant[co + m][q];
+      for (int m = 0; m < Piece::history_width; ++m) h[m] = b.history[ho + m][q];
+      std::get<i>(model).apply(k, c, h, dt, load);
+      for (int m = 0; m < Piece::history_width; ++m) b.history[ho + m][q] = h[m];
+    });
+    for (int a = 0; a < 3; ++a) {
+      b.f[a][q] = load.fn * n[a] + load.ft[a];
+      b.f[3 + a][q] = load.ti[a];
+      b.f[6 + a][q] = load.tj[a];
     }
-
-    if constexpr (Rolling || Twisting) {
-      const double rr = b.rr[q];  // R_r = r_i r_j / (r_i + r_j)
-      const double wrel[3] = {wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]};
-      const double wn = wrel[0] * n[0] + wrel[1] * n[1] + wrel[2] * n[2];
-      double wd[3] = {wrel[0], wrel[1], wrel[2]};
-      if (hp != 0.0) {
-        wd[0] += hp * (wpi[0] - wpj[0]);
-        wd[1] += hp * (wpi[1] - wpj[1]);
-        wd[2] += hp * (wpi[2] - wpj[2]);
-      }
-      const double wdn = wd[0] * n[0] + wd[1] * n[1] + wd[2] * n[2];
-      if constexpr (Rolling) {
-        const double wr[3] = {wrel[0] - wn * n[0], wrel[1] - wn * n[1], wrel[2] - wn * n[2]};
-        const double wrd[3] = {wd[0] - wdn * n[0], wd[1] - wdn * n[1], wd[2] - wdn * n[2]};
-        double th[3] = {b.rx[q], b.ry[q], b.rz[q]};
-        double m[3];
-        c.rolling.torque(n, wr, wrd, rr, b.c_r[q], normal_magnitude, dt, th, m);
-        b.rx[q] = th[0];
-        b.ry[q] = th[1];
-        b.rz[q] = th[2];
-        for (int a = 0; a < 3; ++a) {
-          ti[a] += m[a];
-          tj[a] -= m[a];
-        }
-      }
-      if constexpr (Twisting) {
-        double th = b.tw[q];
-        const double m = c.twisting.torque(wn, wdn, rr, b.c_t[q], normal_magnitude, dt, th);
-        b.tw[q] = th;
-        for (int a = 0; a < 3; ++a) {
-          ti[a] += m * n[a];
-          tj[a] -= m * n[a];
-        }
-      }
-    }
-    b.f[0][q] = f[0]; b.f[1][q] = f[1]; b.f[2][q] = f[2];
-    b.f[3][q] = ti[0]; b.f[4][q] = ti[1]; b.f[5][q] = ti[2];
-    b.f[6][q] = tj[0]; b.f[7][q] = tj[1]; b.f[8][q] = tj[2];
   }
 }
 
-template <bool Friction, bool Rolling, bool Twisting, bool Cohesion>
-double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConstants& pc,
+template <std::size_t Law, unsigned Mask>
+double pair_kernel(const ContactEngine::Model& model, const ContactEngine::PairConstants& pc,
                    const ParticleArrays& p, const NeighbourList& list, ContactHistory& h,
                    std::uint8_t* touched, double dt,
                    const ContactEngine::Predictor& pr, double* buffer, std::size_t begin, std::size_t end) {
+  constexpr bool kReducedRadius = Registry::needs_reduced_radius(Law, Mask);
   double max_fraction = 0.0;
   Batch b;
   for (std::size_t b0 = begin; b0 < end; b0 += kBatch) {
@@ -163,9 +147,11 @@ double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConst
         touched[k] = 0;
         double* out = buffer + 9 * k;
         for (int q = 0; q < 9; ++q) out[q] = 0.0;
-        if constexpr (Friction) h.sx[k] = h.sy[k] = h.sz[k] = 0.0;
-        if constexpr (Rolling) h.rx[k] = h.ry[k] = h.rz[k] = 0.0;
-        if constexpr (Twisting) h.twist[k] = 0.0;
+        Registry::for_each_active<Law, Mask>([&](auto piece) {
+          constexpr std::size_t pi = decltype(piece)::value;
+          constexpr int ho = Registry::history_offset(pi);
+          for (int m = 0; m < Registry::Piece<pi>::history_width; ++m) h.column[ho + m][k] = 0.0;
+        });
         continue;
       }
       touched[k] = 1;
@@ -181,84 +167,83 @@ double pair_kernel(const ContactEngine::Model& c, const ContactEngine::PairConst
         b.aix[q] = pr.alx[i]; b.aiy[q] = pr.aly[i]; b.aiz[q] = pr.alz[i];
         b.ajx[q] = pr.alx[j]; b.ajy[q] = pr.aly[j]; b.ajz[q] = pr.alz[j];
       }
-      b.c_n[q] = pc.normal_dashpot[k];
-      if constexpr (Friction) {
-        b.c_s[q] = pc.tangential_dashpot[k];
-        b.sx[q] = h.sx[k]; b.sy[q] = h.sy[k]; b.sz[q] = h.sz[k];
-      }
-      if constexpr (Rolling || Twisting) b.rr[q] = pc.reduced_radius[k];
-      if constexpr (Rolling) {
-        b.c_r[q] = pc.rolling_dashpot[k];
-        b.rx[q] = h.rx[k]; b.ry[q] = h.ry[k]; b.rz[q] = h.rz[k];
-      }
-      if constexpr (Twisting) {
-        b.c_t[q] = pc.twisting_dashpot[k];
-        b.tw[q] = h.twist[k];
-      }
+      if constexpr (kReducedRadius) b.rr[q] = pc.reduced_radius[k];
+      Registry::for_each_active<Law, Mask>([&](auto piece) {
+        constexpr std::size_t pi = decltype(piece)::value;
+        using Piece = Registry::Piece<pi>;
+        constexpr int co = Registry::constant_offset(pi), ho = Registry::history_offset(pi);
+        for (int m = 0; m < Piece::constant_count; ++m) b.constant[co + m][q] = pc.column[co + m][k];
+        for (int m = 0; m < Piece::history_width; ++m) b.history[ho + m][q] = h.column[ho + m][k];
+      });
     }
     if (pr.h == 0.0)
       for (std::size_t q = 0; q < count; ++q)
         b.dax[q] = b.day[q] = b.daz[q] = b.aix[q] = b.aiy[q] = b.aiz[q] = b.ajx[q] = b.ajy[q] = b.ajz[q] = 0.0;
-    batch_forces<Friction, Rolling, Twisting, Cohesion>(c, b, count, dt, pr.h);
+    batch_forces<Law, Mask>(model, b, count, dt, pr.h);
     for (std::size_t q = 0; q < count; ++q) {
       const std::size_t k = b.pair[q];
       double* out = buffer + 9 * k;
       for (int a = 0; a < 9; ++a) out[a] = b.f[a][q];
       max_fraction = std::max(max_fraction, b.fraction[q]);
-      if constexpr (Friction) {
-        h.sx[k] = b.sx[q]; h.sy[k] = b.sy[q]; h.sz[k] = b.sz[q];
-      }
-      if constexpr (Rolling) {
-        h.rx[k] = b.rx[q]; h.ry[k] = b.ry[q]; h.rz[k] = b.rz[q];
-      }
-      if constexpr (Twisting) h.twist[k] = b.tw[q];
+      Registry::for_each_active<Law, Mask>([&](auto piece) {
+        constexpr std::size_t pi = decltype(piece)::value;
+        constexpr int ho = Registry::history_offset(pi);
+        for (int m = 0; m < Registry::Piece<pi>::history_width; ++m) h.column[ho + m][k] = b.history[ho + m][q];
+      });
     }
   }
   return max_fraction;
 }
 
-template <bool F, bool R, bool T>
-auto pick_cohesion(bool c) {
-  return c ? &pair_kernel<F, R, T, true> : &pair_kernel<F, R, T, false>;
+// Every instance, indexed law * mask_count + mask.
+template <std::size_t... K>
+constexpr std::array<ContactEngine::Kernel, sizeof...(K)> make_kernels(std::index_sequence<K...>) {
+  return {&pair_kernel<K / Registry::mask_count, static_cast<unsigned>(K % Registry::mask_count)>...};
 }
-template <bool F, bool R>
-auto pick_twisting(bool t, bool c) {
-  return t ? pick_cohesion<F, R, true>(c) : pick_cohesion<F, R, false>(c);
-}
-template <bool F>
-auto pick_rolling(bool r, bool t, bool c) {
-  return r ? pick_twisting<F, true>(t, c) : pick_twisting<F, false>(t, c);
-}
+constexpr auto kKernels = make_kernels(std::make_index_sequence<Registry::law_count * Registry::mask_count>{});
 
 }  // namespace
 
 void ContactHistory::resize(std::size_t n) {
-  for (auto* v : {&sx, &sy, &sz, &rx, &ry, &rz, &twist}) v->assign(n, 0.0);
+  for (auto& v : column) v.assign(n, 0.0);
 }
 
-ContactEngine::ContactEngine(const ResolvedMaterial& material, ContactComponents components,
-                             double skin, int threads)
-    : components_(components), skin_(skin), threads_(std::max(1, threads)) {
-  const MaterialParameters& in = material.input;
-  const contact::ViscousDamping normal_damping(in.eps_N), slip_damping(in.eps_S);
-  model_.normal = {material.k_N, normal_damping};
-  model_.tangential = {material.k_S, in.mu_S, slip_damping};
-  model_.rolling = {material.k_N, in.mu_R, in.beta, slip_damping};
-  model_.twisting = {material.k_S, in.mu_T, in.mu_S, in.beta, slip_damping};
-  model_.cohesion = {in.cohesion, in.beta};
-  kernel_ = components.friction
-                ? pick_rolling<true>(components.rolling, components.twisting, components.cohesion)
-                : pick_rolling<false>(components.rolling, components.twisting, components.cohesion);
+bool ContactHistory::held(std::size_t k) const {
+  for (const auto& v : column)
+    if (v[k] != 0.0) return true;
+  return false;
 }
+
+ContactEngine::ContactEngine(const ResolvedMaterial& material, const std::vector<std::string>& effects,
+                             double skin, int threads)
+    : skin_(skin), threads_(std::max(1, threads)) {
+  bool known = false;
+  Registry::for_each([&](auto piece) {
+    constexpr std::size_t i = decltype(piece)::value;
+    using Piece = Registry::Piece<i>;
+    std::get<i>(model_) = Piece::from(material);
+    if constexpr (i < Registry::law_count) {
+      if (material.input.normal_law == Piece::name) {
+        law_ = i;
+        known = true;
+      }
+    } else if (std::find(effects.begin(), effects.end(), Piece::effect) != effects.end()) {
+      mask_ |= 1u << (i - Registry::law_count);
+    }
+  });
+  if (!known) throw std::invalid_argument("ContactEngine: unknown normal law '" + material.input.normal_law + "'");
+  select_kernel();
+}
+
+void ContactEngine::select_kernel() { kernel_ = kKernels[law_ * Registry::mask_count + mask_]; }
 
 void ContactEngine::set_cohesion(double c_p) {
-  model_.cohesion.c_p = c_p;
-  if (!components_.cohesion) {
-    components_.cohesion = true;
-    kernel_ = components_.friction
-                  ? pick_rolling<true>(components_.rolling, components_.twisting, true)
-                  : pick_rolling<false>(components_.rolling, components_.twisting, true);
-  }
+  constexpr std::size_t i = Registry::index_of<contact::Cohesion>();
+  // Switched on without a rebuild: it must need no per-pair constants.
+  static_assert(contact::Cohesion::constant_count == 0 && !contact::Cohesion::needs_reduced_radius);
+  std::get<i>(model_).c_p = c_p;
+  mask_ |= 1u << (i - Registry::law_count);
+  select_kernel();
 }
 
 void ContactEngine::rebuild(const ParticleArrays& p, const std::vector<std::uint32_t>& ids) {
@@ -277,39 +262,38 @@ void ContactEngine::resolve_pair_constants(const ParticleArrays& p) {
   // square root for them.
   const std::size_t np = list_.pair_count();
   PairConstants& pc = pair_constants_;
-  pc.normal_dashpot.resize(np);
-  pc.reduced_radius.resize(components_.rolling || components_.twisting ? np : 0);
-  pc.tangential_dashpot.resize(components_.friction ? np : 0);
-  pc.rolling_dashpot.resize(components_.rolling ? np : 0);
-  pc.twisting_dashpot.resize(components_.twisting ? np : 0);
-  const Model& c = model_;
-  const ContactComponents cc = components_;
+  Registry::for_each([&](auto piece) {
+    constexpr std::size_t i = decltype(piece)::value;
+    constexpr int co = Registry::constant_offset(i);
+    for (int m = 0; m < Registry::Piece<i>::constant_count; ++m) pc.column[co + m].resize(active(i) ? np : 0);
+  });
+  const bool reduced_radius = Registry::needs_reduced_radius(law_, mask_);
+  pc.reduced_radius.resize(reduced_radius ? np : 0);
+  const Model& model = model_;
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = list_.first[k], j = list_.second[k];
     const double mi = p.mass[i], mj = p.mass[j];
-    const double mu = mi * mj / (mi + mj);
-    pc.normal_dashpot[k] = c.normal.dashpot(mu);
-    if (cc.friction) pc.tangential_dashpot[k] = c.tangential.dashpot(mu);
-    if (cc.rolling || cc.twisting) {
-      const double ri = p.radius[i], rj = p.radius[j];
-      const double rr = ri * rj / (ri + rj);
-      const double Ii = p.inertia[i], Ij = p.inertia[j];
-      const double I_red = Ii * Ij / (Ii + Ij);
-      pc.reduced_radius[k] = rr;
-      if (cc.rolling) pc.rolling_dashpot[k] = c.rolling.dashpot(rr, I_red);
-      if (cc.twisting) pc.twisting_dashpot[k] = c.twisting.dashpot(rr, I_red);
-    }
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double Ii = p.inertia[i], Ij = p.inertia[j];
+    const contact::PairProperties pair{mi * mj / (mi + mj), ri * rj / (ri + rj), Ii * Ij / (Ii + Ij)};
+    if (reduced_radius) pc.reduced_radius[k] = pair.reduced_radius;
+    Registry::for_each([&](auto piece) {
+      constexpr std::size_t pi = decltype(piece)::value;
+      using Piece = Registry::Piece<pi>;
+      if (!active(pi)) return;
+      constexpr int co = Registry::constant_offset(pi);
+      double c[Piece::constant_count > 0 ? Piece::constant_count : 1];
+      std::get<pi>(model).pair_constants(pair, c);
+      for (int m = 0; m < Piece::constant_count; ++m) pc.column[co + m][k] = c[m];
+    });
   }
 }
 
 ContactState ContactEngine::state(const std::vector<std::uint32_t>& ids, bool sorted) const {
   const std::size_t np = list_.pair_count();
   const ContactHistory& g = history_;
-  const auto held = [&](std::size_t k) {
-    return !(g.sx[k] == 0.0 && g.sy[k] == 0.0 && g.sz[k] == 0.0 && g.rx[k] == 0.0 && g.ry[k] == 0.0 &&
-             g.rz[k] == 0.0 && g.twist[k] == 0.0);
-  };
+  const auto held = [&](std::size_t k) { return g.held(k); };
   // The pairs that hold a history, in list order, found in parallel: fixed chunks are
   // counted, their counts summed in order, and each chunk fills its own range (this runs
   // at every neighbour rebuild, over every listed pair).
@@ -347,9 +331,7 @@ ContactState ContactEngine::state(const std::vector<std::uint32_t>& ids, bool so
     const std::uint32_t k = order[q];
     out.first[q] = ids[list_.first[k]];
     out.second[q] = ids[list_.second[k]];
-    h.sx[q] = g.sx[k]; h.sy[q] = g.sy[k]; h.sz[q] = g.sz[k];
-    h.rx[q] = g.rx[k]; h.ry[q] = g.ry[k]; h.rz[q] = g.rz[k];
-    h.twist[q] = g.twist[k];
+    for (int c = 0; c < ContactHistory::width; ++c) h.column[c][q] = g.column[c][k];
   }
   return out;
 }
@@ -377,9 +359,7 @@ void ContactEngine::restore_history(const ContactState& s, const std::vector<std
     for (std::uint32_t e = start[a]; e < start[a + 1]; ++e) {
       const std::uint32_t q = entry[e];
       if (s.second[q] != b) continue;
-      history_.sx[k] = old.sx[q]; history_.sy[k] = old.sy[q]; history_.sz[k] = old.sz[q];
-      history_.rx[k] = old.rx[q]; history_.ry[k] = old.ry[q]; history_.rz[k] = old.rz[q];
-      history_.twist[k] = old.twist[q];
+      for (int c = 0; c < ContactHistory::width; ++c) history_.column[c][k] = old.column[c][q];
       break;
     }
   }
@@ -441,19 +421,20 @@ ContactSummary ContactEngine::summary(const ParticleArrays& p) const {
       s.max_i = i;
       s.max_j = j;
     }
-    const double rr = ri * rj / (ri + rj);
-    double e = c.normal.stored_energy(overlap);
-    if (components_.friction) {
-      const double sp[3] = {h.sx[k], h.sy[k], h.sz[k]};
-      e += c.tangential.stored_energy(sp);
-    }
-    if (components_.rolling) {
-      const double th[3] = {h.rx[k], h.ry[k], h.rz[k]};
-      e += c.rolling.stored_energy(rr, th);
-    }
-    if (components_.twisting) e += c.twisting.stored_energy(rr, h.twist[k]);
-    s.spring_energy += e;
-    if (components_.cohesion) s.cohesion_energy += c.cohesion.stored_energy(ri, rj, overlap);
+    const contact::PairGeometry g{ri, rj, overlap, ri * rj / (ri + rj)};
+    double spring = 0.0, cohesive = 0.0;
+    Registry::for_each([&](auto piece) {
+      constexpr std::size_t pi = decltype(piece)::value;
+      using Piece = Registry::Piece<pi>;
+      if (!active(pi)) return;
+      constexpr int ho = Registry::history_offset(pi);
+      double hist[Piece::history_width > 0 ? Piece::history_width : 1];
+      for (int m = 0; m < Piece::history_width; ++m) hist[m] = h.column[ho + m][k];
+      const double e = std::get<pi>(c).energy(g, hist);
+      (Piece::energy_account == contact::EnergyAccount::cohesion ? cohesive : spring) += e;
+    });
+    s.spring_energy += spring;
+    s.cohesion_energy += cohesive;
   }
   return s;
 }

@@ -1,41 +1,65 @@
 #pragma once
 // Soft-sphere contacts (Schwartz et al. 2012; Zhang et al. 2017; docs/scene_dem.md): per
-// pair the normal spring-dashpot (always), tangential spring with Coulomb cap
-// (friction), rolling and twisting springs with caps (rolling, twisting) and the
-// cohesive pull (cohesion), each a piece of dem/engine/contact/ sharing one damping law
-// (dem/engine/contact/damping.hpp). The pieces are composed once, at set-up, as one template
-// instance, so an effect that is off costs nothing in the hot loop.
+// pair the normal law (the linear spring-dashpot, always on), tangential spring with
+// Coulomb cap (friction), rolling and twisting springs with caps (rolling, twisting) and
+// the cohesive pull (cohesion), each a piece of dem/engine/contact/ listed in
+// dem/engine/contact/pieces.hpp. The pieces are composed at compile time: one kernel
+// instance per normal law and set of optional pieces, so a piece that is off costs
+// nothing in the hot loop.
 //
-// Contact history (tangential spring, rolling angle, twisting angle) lives in slots
-// parallel to the Verlet pair list, is carried across rebuilds by a merge of the two
-// sorted lists, is cleared when a pair separates, and is rotated with the contact
-// frame (projected onto the current tangent plane at unchanged length) every step.
+// Contact history (tangential spring, rolling angle, twisting angle: the columns the
+// pieces declare) lives in slots parallel to the Verlet pair list, is carried across
+// rebuilds by a merge of the two sorted lists, is cleared when a pair separates, and is
+// rotated with the contact frame (projected onto the current tangent plane at unchanged
+// length) every step.
+#include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
-#include "dem/engine/contact/cohesion.hpp"
-#include "dem/engine/contact/normal.hpp"
-#include "dem/engine/contact/rolling.hpp"
-#include "dem/engine/contact/tangential.hpp"
-#include "dem/engine/contact/twisting.hpp"
+#include "dem/engine/contact/pieces.hpp"
 #include "dem/engine/material.hpp"
 #include "dem/engine/neighbour_list.hpp"
 #include "dem/engine/particles.hpp"
 
 namespace tidalfrag::dem {
 
-struct ContactComponents {
-  bool friction = false;
-  bool rolling = false;
-  bool twisting = false;
-  bool cohesion = false;
-};
-
+// The history columns of every piece, laid end to end in registry order
+// (contact::Registry::history_offset), one value per pair in each. sx .. twist name the
+// built-in pieces' columns.
 struct ContactHistory {
-  std::vector<double> sx, sy, sz;  // tangential spring displacement (m)
-  std::vector<double> rx, ry, rz;  // accumulated rolling angle (rad, vector in the tangent plane)
-  std::vector<double> twist;       // accumulated twisting angle (rad)
+  static constexpr int width = contact::Registry::history_width;
+  std::array<std::vector<double>, width> column;
+
+  std::vector<double>& sx = column[offset_of<contact::TangentialSpring>()];  // tangential spring displacement (m)
+  std::vector<double>& sy = column[offset_of<contact::TangentialSpring>() + 1];
+  std::vector<double>& sz = column[offset_of<contact::TangentialSpring>() + 2];
+  std::vector<double>& rx = column[offset_of<contact::RollingSpring>()];  // rolling angle (rad, in the tangent plane)
+  std::vector<double>& ry = column[offset_of<contact::RollingSpring>() + 1];
+  std::vector<double>& rz = column[offset_of<contact::RollingSpring>() + 2];
+  std::vector<double>& twist = column[offset_of<contact::TwistingSpring>()];  // twisting angle (rad)
+
+  ContactHistory() = default;
+  ContactHistory(const ContactHistory& o) : column(o.column) {}
+  ContactHistory(ContactHistory&& o) noexcept : column(std::move(o.column)) {}
+  ContactHistory& operator=(const ContactHistory& o) {
+    column = o.column;
+    return *this;
+  }
+  ContactHistory& operator=(ContactHistory&& o) noexcept {
+    column = std::move(o.column);
+    return *this;
+  }
   void resize(std::size_t n);
+  std::size_t size() const { return column[0].size(); }
+  // True when pair k holds a history (some column not at rest).
+  bool held(std::size_t k) const;
+
+ private:
+  template <class Piece>
+  static constexpr std::size_t offset_of() {
+    return static_cast<std::size_t>(contact::Registry::history_offset(contact::Registry::index_of<Piece>()));
+  }
 };
 
 // Pairs of a contact list as caller ids (first < second), with their histories.
@@ -55,11 +79,12 @@ struct ContactSummary {
 
 class ContactEngine {
  public:
-  ContactEngine(const ResolvedMaterial& material, ContactComponents components, double skin,
+  // The normal law material.input.normal_law with the optional pieces whose effects are
+  // listed (friction, rolling, twisting, cohesion; others are ignored).
+  ContactEngine(const ResolvedMaterial& material, const std::vector<std::string>& effects, double skin,
                 int threads);
 
   void set_cohesion(double c_p);
-  const ContactComponents& components() const { return components_; }
   // True when some particle moved more than half the skin since the last rebuild.
   bool needs_rebuild(const ParticleArrays& p) const { return list_.needs_rebuild(p, threads_); }
   // Rebuilds the neighbour list over the slots of `p` (ids[slot]: the particle's
@@ -88,19 +113,15 @@ class ContactEngine {
   const ContactHistory& history() const { return history_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
 
-  // The contact pieces (dem/engine/contact/), resolved from the material.
-  struct Model {
-    contact::NormalSpring normal;
-    contact::TangentialSpring tangential;
-    contact::RollingSpring rolling;
-    contact::TwistingSpring twisting;
-    contact::Cohesion cohesion;
-  };
+  // Every piece of the registry, resolved from the material (the kernel uses those on).
+  using Model = contact::Registry::Model;
 
-  // Per-pair dashpot coefficients and reduced radius, resolved at each neighbour
-  // rebuild (structure of arrays, parallel to the pair list; empty when unused).
+  // Per-pair constants of the pieces (registry order, contact::Registry::constant_offset)
+  // and the reduced radius, resolved at each neighbour rebuild (structure of arrays,
+  // parallel to the pair list; empty when unused).
   struct PairConstants {
-    std::vector<double> normal_dashpot, tangential_dashpot, rolling_dashpot, twisting_dashpot, reduced_radius;
+    std::array<std::vector<double>, contact::Registry::constant_width> column;
+    std::vector<double> reduced_radius;
   };
 
   // Accelerations of the previous step and the half step h they predict over.
@@ -108,15 +129,19 @@ class ContactEngine {
     const double *ax, *ay, *az, *alx, *aly, *alz;
     double h;
   };
-
- private:
-  void resolve_pair_constants(const ParticleArrays& p);
+  // One kernel instance (normal law, optional pieces) over the pairs [begin, end).
   using Kernel = double (*)(const Model&, const PairConstants&, const ParticleArrays&, const NeighbourList&,
                           ContactHistory&, std::uint8_t* touched, double dt, const Predictor&,
                           double* buffer, std::size_t begin, std::size_t end);
+
+ private:
+  void resolve_pair_constants(const ParticleArrays& p);
+  void select_kernel();
+  bool active(std::size_t piece) const { return contact::Registry::active(piece, law_, mask_); }
   Model model_{};
   PairConstants pair_constants_;
-  ContactComponents components_;
+  std::size_t law_ = 0;  // the normal law's registry index
+  unsigned mask_ = 0;    // bit b: optional piece b on
   Kernel kernel_ = nullptr;
   double skin_;
   int threads_;

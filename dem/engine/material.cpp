@@ -1,6 +1,7 @@
 #include "dem/engine/material.hpp"
 
 #include "dem/engine/contact/damping.hpp"
+#include "dem/engine/contact/pieces.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -95,18 +96,40 @@ ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArr
     if (!(m.max_overlap_fraction > 0.0) || !(m.expected_max_speed >= 0.0))
       throw std::invalid_argument(
           "material: k_N = 0 needs max_overlap_fraction > 0 and expected_max_speed >= 0 (0 = escape speed)");
-    r.impact_speed = m.expected_max_speed > 0.0 ? m.expected_max_speed : escape_speed(p);
+    r.impact_speed = impact_speed(m, p);
     if (!(r.impact_speed > 0.0))
       throw std::invalid_argument("material: the escape speed of a massless particle set is 0; give expected_max_speed or k_N");
     const double x = m.max_overlap_fraction * r.smallest_radius;
     r.k_N = 0.5 * (*mmax) * r.impact_speed * r.impact_speed / (x * x);
   }
   r.k_S = m.k_S > 0.0 ? m.k_S : 2.0 / 7.0 * r.k_N;
-  const double mu = 0.5 * (*mmin);
-  const double c = damping_coefficient(r.k_N, mu, m.eps_N);
-  const double w2 = r.k_N / mu - (c / (2.0 * mu)) * (c / (2.0 * mu));
-  r.contact_time = constants::pi / std::sqrt(w2);
+  const PileExtremes pile{*mmin, *mmax, &p};
+  bool known = false;
+  contact::Registry::for_each([&](auto i) {
+    using Law = contact::Registry::Piece<decltype(i)::value>;
+    if constexpr (decltype(i)::value < contact::Registry::law_count)
+      if (m.normal_law == Law::name) {
+        Law::resolve(pile, r);
+        known = true;
+      }
+  });
+  if (!known)
+    throw std::invalid_argument("material: unknown normal_law '" + m.normal_law + "'; allowed: " +
+                                join(normal_law_names()));
   return r;
+}
+
+std::vector<std::string> normal_law_names() {
+  std::vector<std::string> names;
+  contact::Registry::for_each([&](auto i) {
+    if constexpr (decltype(i)::value < contact::Registry::law_count)
+      names.emplace_back(contact::Registry::Piece<decltype(i)::value>::name);
+  });
+  return names;
+}
+
+double impact_speed(const MaterialParameters& m, const ParticleArrays& p) {
+  return m.expected_max_speed > 0.0 ? m.expected_max_speed : escape_speed(p);
 }
 
 namespace {

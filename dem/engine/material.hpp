@@ -29,7 +29,12 @@ struct MaterialParameters {
   double mu_T = 1.3;                   // twisting friction (paper)
   double beta = 0.5;                   // shape parameter (phi35 preset)
   double cohesion = 0.0;               // interparticle tensile strength c_p (Pa)
+  // The normal contact law, one of normal_law_names(): "linear" (spring-dashpot, k_N).
+  std::string normal_law = "linear";
 };
+
+// The normal laws the engine knows (dem/engine/contact/pieces.hpp), by name.
+std::vector<std::string> normal_law_names();
 
 // Friction-angle presets (paper Methods): name -> (mu_S, beta).
 //   phi27 (0.2, 0.3), phi32 (0.5, 0.4), phi35 (1.0, 0.5), phi38 (1.3, 0.7).
@@ -56,6 +61,17 @@ struct ResolvedMaterial {
   double impact_speed = 0.0;    // m/s, the speed k_N was derived for (0 when k_N is given)
 };
 
+// What a normal law resolves its constants and contact time from: the pile's lightest
+// and heaviest spheres (ResolvedMaterial holds the smallest and largest radius).
+struct PileExtremes {
+  double smallest_mass = 0.0, largest_mass = 0.0;  // kg
+  const ParticleArrays* particles = nullptr;
+};
+
+// The collision speed a derived stiffness is sized for: expected_max_speed, or when that
+// is 0 the escape speed of the pile.
+double impact_speed(const MaterialParameters& m, const ParticleArrays& p);
+
 // Escape speed from the surface of a particle set: sqrt(2 G M / R), R the largest
 // distance of a sphere's far side from the centre of mass.
 double escape_speed(const ParticleArrays& p);
@@ -63,8 +79,10 @@ double escape_speed(const ParticleArrays& p);
 // k_N (when 0): the two heaviest particles meeting at expected_max_speed (or, when that
 // is 0, at escape_speed(p)) overlap by
 // max_overlap_fraction of the smallest radius, (1/2) mu v^2 = (1/2) k_N x^2 with
-// mu = m_max/2. The contact time is that of the lightest pair (mu = m_min/2):
-// pi / sqrt(k_N/mu - (c/(2 mu))^2). Throws std::invalid_argument for an empty set.
+// mu = m_max/2. The contact time is the normal law's (dem/engine/contact/normal.hpp):
+// under the linear law that of the lightest pair (mu = m_min/2),
+// pi / sqrt(k_N/mu - (c/(2 mu))^2). Throws std::invalid_argument for an empty set or an
+// unknown normal law.
 ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArrays& p);
 
 // A derived constant of `r` that is not a finite number > 0 (k_N = inf from

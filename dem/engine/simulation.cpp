@@ -79,19 +79,13 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
   dt_ = resolve_time_step(options_.time_step, options_.steps_per_contact, material_);
   time_ = clock_origin_ = options_.start_time;
 
-  ContactComponents c;
-  c.friction = has_effect("friction");
-  c.rolling = has_effect("rolling");
-  c.twisting = has_effect("twisting");
-  c.cohesion = has_effect("cohesion");
-  if (!c.cohesion && material_.input.cohesion > 0.0)
+  if (!has_effect("cohesion") && material_.input.cohesion > 0.0)
     log::warn("DEM: material cohesion " + readable_number(material_.input.cohesion) +
               " Pa is ignored because the effect 'cohesion' is not listed");
-  if (!c.friction && (c.rolling || c.twisting))
+  if (!has_effect("friction") && (has_effect("rolling") || has_effect("twisting")))
     log::info("DEM: rolling/twisting without friction; their caps still scale with |F_N|");
-  contacts_ = std::make_unique<ContactEngine>(material_, c,
-                                              options_.skin_fraction * material_.smallest_radius,
-                                              threads_);
+  contacts_ = std::make_unique<ContactEngine>(material_, options_.effects,
+                                              options_.skin_fraction * material_.smallest_radius, threads_);
   if (has_effect("self_gravity") && options_.gravity != "none") {
     GravityOptions g;
     g.opening_angle = options_.opening_angle;

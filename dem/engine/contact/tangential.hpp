@@ -6,11 +6,18 @@
 // the spring is reset to the stretch that gives the capped force (sliding).
 #include "dem/engine/contact/damping.hpp"
 #include "dem/engine/contact/geometry.hpp"
+#include "dem/engine/contact/pair.hpp"
+#include "dem/engine/material.hpp"
 
 namespace tidalfrag::dem::contact {
 
 struct TangentialSpring {
+  static constexpr const char* effect = "friction";
   static constexpr int history_width = 3;
+  static constexpr HistorySpec history{"tangential_spring", "m", "tangential spring displacement (pairs x 3)"};
+  static constexpr int constant_count = 1;  // the dashpot coefficient
+  static constexpr bool needs_reduced_radius = false;
+  static constexpr EnergyAccount energy_account = EnergyAccount::spring;
   double k = 0.0;          // k_S (N/m)
   double mu = 0.0;         // mu_S
   ViscousDamping damping;  // eps_S
@@ -46,6 +53,27 @@ struct TangentialSpring {
     }
   }
   double stored_energy(const double s[3]) const { return 0.5 * k * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]); }
+
+  // The piece's interface (dem/engine/contact/pair.hpp).
+  static TangentialSpring from(const ResolvedMaterial& m) {
+    return {m.k_S, m.input.mu_S, ViscousDamping(m.input.eps_S)};
+  }
+  void pair_constants(const PairProperties& p, double* c) const { c[0] = dashpot(p.reduced_mass); }
+  void apply(const PairKinematics& q, const double* c, double* s, double dt, PairLoad& load) const {
+    const double* n = q.n;
+    const double ut[3] = {q.vc[0] - q.approach * n[0], q.vc[1] - q.approach * n[1], q.vc[2] - q.approach * n[2]};
+    const double ud[3] = {q.vd[0] - q.approach_d * n[0], q.vd[1] - q.approach_d * n[1],
+                          q.vd[2] - q.approach_d * n[2]};
+    double ft[3], ti[3], tj[3];
+    force(n, ut, ud, c[0], load.normal_magnitude, dt, s, ft);
+    torques(n, ft, q.li, q.lj, ti, tj);
+    for (int a = 0; a < 3; ++a) {
+      load.ft[a] += ft[a];
+      load.ti[a] += ti[a];
+      load.tj[a] += tj[a];
+    }
+  }
+  double energy(const PairGeometry& /*g*/, const double* s) const { return stored_energy(s); }
 };
 
 }  // namespace tidalfrag::dem::contact

@@ -6,11 +6,18 @@
 #include <cmath>
 
 #include "dem/engine/contact/damping.hpp"
+#include "dem/engine/contact/pair.hpp"
+#include "dem/engine/material.hpp"
 
 namespace tidalfrag::dem::contact {
 
 struct TwistingSpring {
+  static constexpr const char* effect = "twisting";
   static constexpr int history_width = 1;
+  static constexpr HistorySpec history{"twisting_angle", "rad", "twisting spring angle"};
+  static constexpr int constant_count = 1;  // the dashpot coefficient
+  static constexpr bool needs_reduced_radius = true;
+  static constexpr EnergyAccount energy_account = EnergyAccount::spring;
   double k_S = 0.0;        // N/m; k_T = 2 k_S (beta R_r)^2
   double mu_T = 0.0;
   double mu_S = 0.0;       // the cap scales with mu_T mu_S
@@ -44,6 +51,23 @@ struct TwistingSpring {
     const double br = beta * reduced_radius;
     return 0.5 * 2.0 * k_S * br * br * th * th;
   }
+
+  // The piece's interface (dem/engine/contact/pair.hpp).
+  static TwistingSpring from(const ResolvedMaterial& m) {
+    return {m.k_S, m.input.mu_T, m.input.mu_S, m.input.beta, ViscousDamping(m.input.eps_S)};
+  }
+  void pair_constants(const PairProperties& p, double* c) const { c[0] = dashpot(p.reduced_radius, p.reduced_inertia); }
+  void apply(const PairKinematics& q, const double* c, double* th, double dt, PairLoad& load) const {
+    const double* n = q.n;
+    const double wn = q.wrel[0] * n[0] + q.wrel[1] * n[1] + q.wrel[2] * n[2];
+    const double wdn = q.wd[0] * n[0] + q.wd[1] * n[1] + q.wd[2] * n[2];
+    const double m = torque(wn, wdn, q.reduced_radius, c[0], load.normal_magnitude, dt, th[0]);
+    for (int a = 0; a < 3; ++a) {
+      load.ti[a] += m * n[a];
+      load.tj[a] -= m * n[a];
+    }
+  }
+  double energy(const PairGeometry& g, const double* th) const { return stored_energy(g.reduced_radius, th[0]); }
 };
 
 }  // namespace tidalfrag::dem::contact
