@@ -1,6 +1,7 @@
 // DEM throughput and accuracy benchmark. Prints its figures.
 //
-//   bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..] [AGGREGATE.h5 ...]
+//   bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..]
+//             [--normal-law linear|hertz] [AGGREGATE.h5 ...]
 //
 // Dense piles (bench/dem/dense_pile.hpp): jammed piles of 2,000 and 20,000 spheres
 // (--large adds 100,000; --dense N,N picks sizes) with the paper's size distribution at
@@ -104,6 +105,7 @@ ParticleArrays replicate(const ParticleArrays& pile, int copies) {
 
 double g_skin_fraction = 0.5;  // --skin
 int g_timed_steps = 0;          // --steps (0: 4e6 / N, at most 2,000)
+std::string g_normal_law = "linear";  // --normal-law (timed rows and accuracy; the piles are prepared linear)
 
 SimulationOptions engine_options(int k, double theta, const std::string& gravity, int threads) {
   SimulationOptions o;
@@ -119,6 +121,7 @@ SimulationOptions engine_options(int k, double theta, const std::string& gravity
 MaterialParameters flyby_material() {
   MaterialParameters m;
   apply_friction_preset(m, "phi35");
+  m.normal_law = g_normal_law;
   return m;
 }
 
@@ -320,7 +323,8 @@ void accuracy(const ParticleArrays& pile, int threads) {
 void usage() {
   std::printf(
       "bench_dem [--large] [--no-accuracy] [--no-settled] [--threads T] [--cache DIR] [--dense N,N,..]\n"
-      "          [--modes tree1,tree20,tree50,field] [--no-confined] [--skin F] [--steps S] [AGGREGATE.h5 ...]\n"
+      "          [--modes tree1,tree20,tree50,field] [--no-confined] [--skin F] [--steps S]\n"
+      "          [--normal-law linear|hertz] [AGGREGATE.h5 ...]\n"
       "  DEM throughput (particle-steps/s, per-contact and per-particle cost, time per phase,\n"
       "  memory) on jammed piles of 2,000 and 20,000 spheres (prepared once, cached in DIR,\n"
       "  default out/bench) and on settled piles from the aggregate stage (default:\n"
@@ -373,6 +377,7 @@ int main(int argc, char** argv) {
     else if (arg == "--no-confined") confined_rows = false;
     else if (arg == "--skin" && a + 1 < argc) g_skin_fraction = std::atof(argv[++a]);
     else if (arg == "--steps" && a + 1 < argc) g_timed_steps = std::atoi(argv[++a]);
+    else if (arg == "--normal-law" && a + 1 < argc) g_normal_law = argv[++a];
     else if (arg == "-h" || arg == "--help") { usage(); return 0; }
     else if (!arg.empty() && arg[0] == '-') { usage(); return 2; }
     else files.emplace_back(arg);

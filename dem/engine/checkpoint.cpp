@@ -115,6 +115,8 @@ void Simulation::write_checkpoint(const std::filesystem::path& path,
   w.set_attribute("/", "time_step", dt_, "s");
   w.set_attribute("/", "k_N", material_.k_N, "N/m");
   w.set_attribute("/", "k_S", material_.k_S, "N/m");
+  // The Hertz law's modulus, when that law runs (a linear-law file keeps its old layout).
+  if (material_.effective_modulus > 0.0) w.set_attribute("/", "effective_modulus", material_.effective_modulus, "Pa");
   w.set_attribute("/", "cohesion", material_.input.cohesion, "Pa");
   w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0), "1");
   if (also) also(w);
@@ -140,6 +142,7 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   // The stored stiffness and step win over re-derivation, so the restart is exact.
   material.k_N = r.attribute_double("/", "k_N");
   material.k_S = r.attribute_double("/", "k_S");
+  if (r.has_attribute("/", "effective_modulus")) material.effective_modulus = r.attribute_double("/", "effective_modulus");
   options.time_step = r.attribute_double("/", "time_step");
   const double time = r.attribute_double("/", "time");
   const auto steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));

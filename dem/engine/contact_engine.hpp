@@ -1,6 +1,6 @@
 #pragma once
 // Soft-sphere contacts (Schwartz et al. 2012; Zhang et al. 2017; docs/scene_dem.md): per
-// pair the normal law (the linear spring-dashpot, always on), tangential spring with
+// pair the normal law (linear spring-dashpot or Hertz, always on), tangential spring with
 // Coulomb cap (friction), rolling and twisting springs with caps (rolling, twisting) and
 // the cohesive pull (cohesion), each a piece of dem/engine/contact/ listed in
 // dem/engine/contact/pieces.hpp. The pieces are composed at compile time: one kernel

@@ -29,8 +29,12 @@ struct MaterialParameters {
   double mu_T = 1.3;                   // twisting friction (paper)
   double beta = 0.5;                   // shape parameter (phi35 preset)
   double cohesion = 0.0;               // interparticle tensile strength c_p (Pa)
-  // The normal contact law, one of normal_law_names(): "linear" (spring-dashpot, k_N).
+  // The normal contact law, one of normal_law_names(): "linear" (spring-dashpot, k_N)
+  // or "hertz" (Hertz with its dashpot, E* derived by the rule that sets k_N).
   std::string normal_law = "linear";
+  // Effective modulus E* (Pa) of the Hertz law. 0 = derive it by the rule that sets
+  // k_N (dem/engine/contact/hertz.hpp).
+  double effective_modulus = 0.0;
 };
 
 // The normal laws the engine knows (dem/engine/contact/pieces.hpp), by name.
@@ -58,7 +62,8 @@ struct ResolvedMaterial {
   double contact_time = 0.0;    // s, damped half period of the softest-loaded pair
   double smallest_radius = 0.0; // m
   double largest_radius = 0.0;  // m
-  double impact_speed = 0.0;    // m/s, the speed k_N was derived for (0 when k_N is given)
+  double impact_speed = 0.0;    // m/s, the speed k_N (or E*) was derived for (0 when k_N is given, linear law)
+  double effective_modulus = 0.0;  // Pa, E* of the Hertz law (0 under the linear law)
 };
 
 // What a normal law resolves its constants and contact time from: the pile's lightest
@@ -79,8 +84,8 @@ double escape_speed(const ParticleArrays& p);
 // k_N (when 0): the two heaviest particles meeting at expected_max_speed (or, when that
 // is 0, at escape_speed(p)) overlap by
 // max_overlap_fraction of the smallest radius, (1/2) mu v^2 = (1/2) k_N x^2 with
-// mu = m_max/2. The contact time is the normal law's (dem/engine/contact/normal.hpp):
-// under the linear law that of the lightest pair (mu = m_min/2),
+// mu = m_max/2. The contact time is the normal law's (dem/engine/contact/normal.hpp,
+// hertz.hpp): under the linear law that of the lightest pair (mu = m_min/2),
 // pi / sqrt(k_N/mu - (c/(2 mu))^2). Throws std::invalid_argument for an empty set or an
 // unknown normal law.
 ResolvedMaterial resolve_material(const MaterialParameters& m, const ParticleArrays& p);

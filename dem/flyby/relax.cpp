@@ -133,6 +133,7 @@ SettledStart settle_for_flyby(ParticleArrays pile, const MaterialParameters& mat
   out.time_step = sim.time_step();
   out.k_N = sim.material().k_N;
   out.k_S = sim.material().k_S;
+  out.effective_modulus = sim.material().effective_modulus;
   out.cohesion = sim.material().input.cohesion;
   const ContactHistory& h = out.contacts.history;
   for (std::size_t k = 0; k < h.sx.size(); ++k)
@@ -157,6 +158,7 @@ Simulation simulation_from_start(const SettledStart& start, MaterialParameters m
   // and the escape speed that sets k_N with them), as in a checkpoint restart.
   material.k_N = start.k_N;
   material.k_S = start.k_S;
+  material.effective_modulus = start.effective_modulus;
   options.time_step = start.time_step;
   Simulation sim(start.particles, std::move(material), std::move(options));
   for (auto& f : fields) sim.add_external_field(std::move(f));

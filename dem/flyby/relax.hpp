@@ -87,6 +87,7 @@ struct SettledStart {
   ParticleArrays particles;
   ContactState contacts;  // the settled contact list and its histories
   double time_step = 0.0, k_N = 0.0, k_S = 0.0, cohesion = 0.0;
+  double effective_modulus = 0.0;  // Pa, the Hertz law's E* (0 under the linear law)
   StartReport report;
 };
 

@@ -30,6 +30,10 @@ MaterialParameters read_material(ConfigNode node) {
   m.k_S = node.quantity("k_S", dim::stiffness, m.k_S, Range::nonnegative());
   m.max_overlap_fraction =
       node.quantity("max_overlap_fraction", none, m.max_overlap_fraction, Range{0.0, 0.5, false, true});
+  // Read only when given, so that a scene without them resolves as before.
+  if (node.has("normal_law")) m.normal_law = node.string("normal_law", std::nullopt, normal_law_names());
+  if (node.has("effective_modulus"))
+    m.effective_modulus = node.quantity("effective_modulus", dim::pressure, std::nullopt, Range::positive());
   // `escape` (default) or a speed.
   if (node.has("expected_max_speed") && node.string("expected_max_speed") != "escape")
     m.expected_max_speed = node.quantity("expected_max_speed", dim::velocity, std::nullopt, Range::positive());

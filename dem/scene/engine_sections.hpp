@@ -15,7 +15,8 @@ namespace tidalfrag::dem {
 //   preset (phi27|phi32|phi35|phi38, default phi35), cohesion_preset (none|C0.8|C2.1|C5.2),
 //   mu_S, beta, cohesion (Pa; override the presets), mu_R, mu_T, eps_N, eps_S,
 //   k_N, k_S (N/m, 0 = derived), max_overlap_fraction, expected_max_speed (m/s, or
-//   `escape`, the default).
+//   `escape`, the default), normal_law (linear|hertz, default linear), effective_modulus
+//   (Pa, the Hertz law's E*; derived when absent).
 // An undefined node gives the defaults (phi35, no cohesion).
 MaterialParameters read_material(ConfigNode node);
 

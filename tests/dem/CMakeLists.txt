@@ -8,6 +8,11 @@ tidalfrag_test(NAME test_dem_contact_pieces
   LIBS tidalfrag_dem
   LABELS unit)
 
+tidalfrag_test(NAME test_dem_hertz
+  SOURCES test_hertz_normal.cpp
+  LIBS tidalfrag_dem
+  LABELS unit physics)
+
 tidalfrag_test(NAME test_dem_engine
   SOURCES test_engine.cpp
   LIBS tidalfrag_dem

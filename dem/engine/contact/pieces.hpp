@@ -10,6 +10,7 @@
 // A new piece: its header (the interface of dem/engine/contact/pair.hpp), one line here,
 // and a test of it in tests/dem/test_contact_pieces.cpp.
 #include "dem/engine/contact/cohesion.hpp"
+#include "dem/engine/contact/hertz.hpp"
 #include "dem/engine/contact/normal.hpp"
 #include "dem/engine/contact/piece_list.hpp"
 #include "dem/engine/contact/rolling.hpp"
@@ -18,7 +19,7 @@
 
 namespace tidalfrag::dem::contact {
 
-using NormalLaws = PieceList<NormalSpring>;
+using NormalLaws = PieceList<NormalSpring, HertzSpring>;
 using OptionalPieces = PieceList<TangentialSpring, RollingSpring, TwistingSpring, Cohesion>;
 
 using Registry = PieceRegistry<NormalLaws, OptionalPieces>;
