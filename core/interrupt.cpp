@@ -45,7 +45,28 @@ extern "C" void tidalfrag_interrupt_handler(int signal) {
   ::raise(signal);
 }
 
+volatile sig_atomic_t g_deferred_signal = 0;
+struct sigaction g_before_int, g_before_term;
+
+extern "C" void tidalfrag_deferring_handler(int signal) { g_deferred_signal = signal; }
+
 }  // namespace
+
+InterruptDeferral::InterruptDeferral() {
+  g_deferred_signal = 0;
+  struct sigaction action {};
+  action.sa_handler = tidalfrag_deferring_handler;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, &g_before_int);
+  ::sigaction(SIGTERM, &action, &g_before_term);
+}
+
+InterruptDeferral::~InterruptDeferral() {
+  ::sigaction(SIGINT, &g_before_int, nullptr);
+  ::sigaction(SIGTERM, &g_before_term, nullptr);
+}
+
+int InterruptDeferral::pending() const { return g_deferred_signal; }
 
 void install_interrupt_cleanup() {
   struct sigaction action {};

@@ -9,9 +9,21 @@
 namespace tidalfrag {
 
 // Installs the handler for SIGINT and SIGTERM (idempotent). The command line calls it
-// once at start; a stage that handles the signals itself (the flyby) installs its own
-// and restores this one afterwards.
+// once at start; a stage that stops at a safe point of its own (the flyby, which writes
+// a checkpoint) holds the signals with an InterruptDeferral meanwhile.
 void install_interrupt_cleanup();
+
+// For its lifetime, SIGINT and SIGTERM are only recorded, so a loop can finish its step
+// and stop where it chooses (pending() says which arrived, 0 for none); the handlers
+// installed before (the cleanup above) are back once it ends. One at a time.
+class InterruptDeferral {
+ public:
+  InterruptDeferral();
+  ~InterruptDeferral();
+  InterruptDeferral(const InterruptDeferral&) = delete;
+  InterruptDeferral& operator=(const InterruptDeferral&) = delete;
+  int pending() const;
+};
 
 // The stage named in the interruption message ("" for none).
 void set_interrupted_stage(const std::string& stage);

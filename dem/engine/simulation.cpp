@@ -346,7 +346,7 @@ Diagnostics Simulation::quick_diagnostics() const {
   return d;
 }
 
-Diagnostics Simulation::diagnostics() const {
+Diagnostics Simulation::diagnostics() {
   Diagnostics d = quick_diagnostics();
   const ParticleArrays& p = particles();  // sums in the caller's order
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -180,8 +180,9 @@ class Simulation {
 
   // Pairs (i < j) whose spheres overlap now, sorted.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts() const;
-  // Energies (the gravitational one costs one potential evaluation), momenta, overlaps.
-  Diagnostics diagnostics() const;
+  // Energies (the gravitational one costs one potential evaluation, which rebuilds the
+  // gravity solver's tree: not const), momenta, overlaps.
+  Diagnostics diagnostics();
   // Cheap subset: overlaps, contacts, counters, timings (no energies, no gravity call).
   Diagnostics quick_diagnostics() const;
 
@@ -235,7 +236,7 @@ class Simulation {
   bool overlap_warned_ = false;
   bool rebuild_pending_ = false;
   std::uint64_t gravity_evaluations_ = 0;
-  mutable PhaseTimings timings_;
+  PhaseTimings timings_;
 };
 
 // Settling under a drag of time scale tau (the aggregate builder and the relax): after

@@ -126,7 +126,7 @@ void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::strin
   if (r.has_attribute(object, "relax_stop_reason")) rec.relax_stop_reason = r.attribute(object, "relax_stop_reason");
 }
 
-void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
+void record_diagnostics(Simulation& sim, const KeplerOrbit& orbit, double link_fraction,
                         RunRecord& rec) {
   const Diagnostics d = sim.diagnostics();
   const auto labels = touching_groups(sim.particles(), link_fraction);

@@ -78,7 +78,7 @@ void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::strin
 void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std::string& group = "");
 
 // Appends one diagnostics sample of `sim` (touching groups at `link_fraction`).
-void record_diagnostics(const Simulation& sim, const KeplerOrbit& orbit, double link_fraction, RunRecord& rec);
+void record_diagnostics(Simulation& sim, const KeplerOrbit& orbit, double link_fraction, RunRecord& rec);
 
 // Marks the particles on a surface of their touching group (`labels`) that have no
 // exposure time yet with time t.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,6 +17,7 @@
 #include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/hash.hpp"
+#include "core/interrupt.hpp"
 #include "core/log.hpp"
 #include "core/safe_file.hpp"
 #include "core/version.hpp"
@@ -51,34 +51,6 @@ std::string fmt(double v, int precision = 3) {
   s << v;
   return s.str();
 }
-
-// --- signals -----------------------------------------------------------------------
-
-volatile std::sig_atomic_t g_pending_signal = 0;
-extern "C" void flyby_signal_handler(int signal) { g_pending_signal = signal; }
-
-// Catches SIGINT/SIGTERM for the lifetime of the run so a checkpoint can be written,
-// and restores the previous handlers afterwards.
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_pending_signal = 0;
-    previous_int_ = std::signal(SIGINT, flyby_signal_handler);
-    previous_term_ = std::signal(SIGTERM, flyby_signal_handler);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-  int pending() const { return g_pending_signal; }
-
- private:
-  using Handler = void (*)(int);
-  Handler previous_int_ = SIG_DFL;
-  Handler previous_term_ = SIG_DFL;
-};
 
 double median(std::vector<double> v) {
   if (v.empty()) return kNaN;
@@ -546,7 +518,7 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
   LoopResult result;
   result.stop_reason = cfg.end_converged ? "cap" : "end_time";
   const double end = cfg.end_time;
-  const SignalGuard signals;
+  const InterruptDeferral signals;
   CheckpointSchedule schedule(cfg, sim.time());
   // With end_time: converged, 100% is the cap and the table's line says how close the
   // run is to converging.
