@@ -23,49 +23,48 @@ void split(const Matrix& m, std::vector<double>& a, std::vector<double>& b, std:
   unstack_columns(m, a, b, c, "checkpoint " + what);
 }
 
-// Each piece's history columns as the dataset contacts/<name> its HistorySpec names:
-// one column a vector, several a pairs x width matrix.
-void write_history(ArtifactWriter& w, const ContactHistory& h) {
+// f(dataset, first column, width, spec) for each piece that keeps history: its columns
+// are the dataset contacts/<name> its HistorySpec names, one column a vector, several a
+// pairs x width matrix.
+template <class F>
+void for_each_history_dataset(F&& f) {
   contact::Registry::for_each([&](auto piece) {
-    constexpr std::size_t i = decltype(piece)::value;
-    using Piece = contact::Registry::Piece<i>;
-    constexpr int width = Piece::history_width, offset = contact::Registry::history_offset(i);
-    if constexpr (width > 0) {
-      const std::string name = std::string("contacts/") + Piece::history.name;
-      if constexpr (width == 1) {
-        w.write(name, h.column[offset], Piece::history.units, Piece::history.description);
-      } else {
-        Matrix m;
-        m.rows = h.size();
-        m.cols = width;
-        m.data.resize(m.rows * width);
-        for (std::size_t r = 0; r < m.rows; ++r)
-          for (int c = 0; c < width; ++c) m.data[r * width + c] = h.column[offset + c][r];
-        w.write_matrix(name, m, Piece::history.units, Piece::history.description);
-      }
+    using Piece = contact::Registry::Piece<decltype(piece)::value>;
+    if constexpr (Piece::history_width > 0)
+      f(std::string("contacts/") + Piece::history.name, contact::Registry::history_offset(decltype(piece)::value),
+        Piece::history_width, Piece::history);
+  });
+}
+
+void write_history(ArtifactWriter& w, const ContactHistory& h) {
+  for_each_history_dataset([&](const std::string& name, int offset, int width, const contact::HistorySpec& spec) {
+    if (width == 1) {
+      w.write(name, h.column[offset], spec.units, spec.description);
+      return;
     }
+    Matrix m;
+    m.rows = h.size();
+    m.cols = static_cast<std::size_t>(width);
+    m.data.resize(m.rows * m.cols);
+    for (std::size_t r = 0; r < m.rows; ++r)
+      for (int c = 0; c < width; ++c) m.data[r * m.cols + c] = h.column[offset + c][r];
+    w.write_matrix(name, m, spec.units, spec.description);
   });
 }
 
 void read_history(const ArtifactReader& r, ContactHistory& h) {
-  contact::Registry::for_each([&](auto piece) {
-    constexpr std::size_t i = decltype(piece)::value;
-    using Piece = contact::Registry::Piece<i>;
-    constexpr int width = Piece::history_width, offset = contact::Registry::history_offset(i);
-    if constexpr (width > 0) {
-      const std::string name = std::string("contacts/") + Piece::history.name;
-      if constexpr (width == 1) {
-        h.column[offset] = r.read_doubles(name);
-      } else {
-        const Matrix m = r.read_matrix(name);
-        if (m.cols != static_cast<std::size_t>(width))
-          throw ArtifactError("dataset checkpoint " + name + " must be N x " + std::to_string(width) + ", found " +
-                              std::to_string(m.rows) + " x " + std::to_string(m.cols));
-        for (int c = 0; c < width; ++c) {
-          h.column[offset + c].resize(m.rows);
-          for (std::size_t row = 0; row < m.rows; ++row) h.column[offset + c][row] = m(row, c);
-        }
-      }
+  for_each_history_dataset([&](const std::string& name, int offset, int width, const contact::HistorySpec&) {
+    if (width == 1) {
+      h.column[offset] = r.read_doubles(name);
+      return;
+    }
+    const Matrix m = r.read_matrix(name);
+    if (m.cols != static_cast<std::size_t>(width))
+      throw ArtifactError("dataset checkpoint " + name + " must be N x " + std::to_string(width) + ", found " +
+                          std::to_string(m.rows) + " x " + std::to_string(m.cols));
+    for (int c = 0; c < width; ++c) {
+      h.column[offset + c].resize(m.rows);
+      for (std::size_t row = 0; row < m.rows; ++row) h.column[offset + c][row] = m(row, c);
     }
   });
 }

@@ -278,10 +278,9 @@ void ContactEngine::resolve_pair_constants(const ParticleArrays& p) {
     const double Ii = p.inertia[i], Ij = p.inertia[j];
     const contact::PairProperties pair{mi * mj / (mi + mj), ri * rj / (ri + rj), Ii * Ij / (Ii + Ij)};
     if (reduced_radius) pc.reduced_radius[k] = pair.reduced_radius;
-    Registry::for_each([&](auto piece) {
+    Registry::for_each_on(law_, mask_, [&](auto piece) {
       constexpr std::size_t pi = decltype(piece)::value;
       using Piece = Registry::Piece<pi>;
-      if (!active(pi)) return;
       constexpr int co = Registry::constant_offset(pi);
       double c[Piece::constant_count > 0 ? Piece::constant_count : 1];
       std::get<pi>(model).pair_constants(pair, c);
@@ -423,10 +422,9 @@ ContactSummary ContactEngine::summary(const ParticleArrays& p) const {
     }
     const contact::PairGeometry g{ri, rj, overlap, ri * rj / (ri + rj)};
     double spring = 0.0, cohesive = 0.0;
-    Registry::for_each([&](auto piece) {
+    Registry::for_each_on(law_, mask_, [&](auto piece) {
       constexpr std::size_t pi = decltype(piece)::value;
       using Piece = Registry::Piece<pi>;
-      if (!active(pi)) return;
       constexpr int ho = Registry::history_offset(pi);
       double hist[Piece::history_width > 0 ? Piece::history_width : 1];
       for (int m = 0; m < Piece::history_width; ++m) hist[m] = h.column[ho + m][k];

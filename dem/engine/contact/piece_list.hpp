@@ -71,6 +71,13 @@ struct PieceRegistry<PieceList<L...>, PieceList<O...>> {
   static void for_each(F&& f) {
     for_each_impl(f, std::make_index_sequence<count>{});
   }
+  // The same for the pieces on with (law, mask), known at run time (set-up, diagnostics).
+  template <class F>
+  static void for_each_on(std::size_t law, unsigned mask, F&& f) {
+    for_each([&](auto i) {
+      if (active(decltype(i)::value, law, mask)) f(i);
+    });
+  }
   // The same for the pieces on in the instance (Law, Mask), resolved at compile time.
   template <std::size_t Law, unsigned Mask, class F>
   static void for_each_active(F&& f) {
