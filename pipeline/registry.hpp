@@ -36,7 +36,7 @@ KnownSchema find_schema(const std::string& schema_name);
 std::vector<std::string> known_schema_names();
 
 // `tidalfrag fragments SCENE STATE`: the flyby's fragment table of a snapshot, a
-// checkpoint or dem.h5 under the plan's flyby section (dem/flyby_stage.hpp), written
+// checkpoint or dem.h5 under the plan's flyby section (dem/flyby/flyby_stage.hpp), written
 // to `out`; the number of rows. UsageError when the scene has no flyby section or this
 // build no flyby stage.
 std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,

@@ -119,7 +119,7 @@ def fold_half_turn(deg):
 
 
 def potential_term(mu, R0, x):
-    """mu (1/|R0| - 1/|R0 + x|) without cancellation (as in dem/fragments.cpp)."""
+    """mu (1/|R0| - 1/|R0 + x|) without cancellation (as in dem/flyby/fragments.cpp)."""
     r0 = np.linalg.norm(R0)
     qq = x.dot(2.0 * R0 + x) / (r0 * r0)
     s = math.sqrt(1.0 + qq)

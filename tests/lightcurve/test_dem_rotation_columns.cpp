@@ -1,4 +1,4 @@
-// dem.h5's rotation-state columns (dem/fragments.cpp write_fragment_table): principal
+// dem.h5's rotation-state columns (dem/flyby/fragments.cpp write_fragment_table): principal
 // axes as a proper rotation matrix and the angular momentum, consistent with the
 // fragment's spin vector, so the light-curve stage recovers the body-frame state.
 #include <gtest/gtest.h>

@@ -72,7 +72,7 @@ TEST(StabilityOrbit, FragmentEnergyFractionOnA1e12ReferenceMatchesThePaperEstima
   // Paper, Methods "Ejection condition": a far-side fragment at R_p/2 co-rotating at
   // f V_p/d_p gains f_E ~ (1 + 2 f) R_p/((1 - e_0) d_p); at 1 - e_0 = 1e-12 that is
   // ~1e6 and E_0 ~ 0.1 J/kg sits under V_p^2/2 ~ 2e11 J/kg: the differential energy
-  // (dem/fragments.cpp) must not lose it to cancellation.
+  // (dem/flyby/fragments.cpp) must not lose it to cancellation.
   const double one_minus_e = 1e-12, Rp = 100.0, f = 1.0;
   const KeplerOrbit orbit = dem::make_reference_orbit(kMs, 0.0, kDp, 1.0 - one_minus_e);
   dem::OrbitalFrame frame;
