@@ -11,6 +11,7 @@
 #include "core/interrupt.hpp"
 #include "core/json.hpp"
 #include "core/log.hpp"
+#include "core/safe_file.hpp"
 #include "core/units.hpp"
 #include "core/version.hpp"
 #include "pipeline/plan.hpp"
@@ -79,21 +80,48 @@ void print_outcomes(const Plan& plan, const std::vector<StageOutcome>& outcomes)
   }
 }
 
+// `run --json FILE`: what ran, for programs (python/tidalfrag/runner.py): the output
+// folder and each stage's status and artifact path, JSON-escaped, so no folder name can
+// pass for a line of the run's text.
+Json run_record(const Plan& plan, const std::vector<StageOutcome>& outcomes, const std::string& report) {
+  Json record = Json::object();
+  record["scene"] = plan.scene_file;
+  record["name"] = plan.header.name;
+  record["output_dir"] = plan.output_dir.string();
+  Json stages = Json::array();
+  for (const auto& o : outcomes) {
+    Json entry = Json::object();
+    entry["stage"] = o.stage;
+    entry["status"] = o.status;
+    entry["artifact"] = fs::path(o.artifact_path).stem().string();
+    entry["path"] = o.artifact_path;
+    entry["seconds"] = o.seconds;
+    stages.push_back(entry);
+  }
+  record["stages"] = stages;
+  record["report"] = report.empty() ? Json() : Json(report);
+  return record;
+}
+
 int run_scene(const std::string& scene, const std::string& out, const std::vector<std::string>& overrides,
-              const std::vector<std::string>& removals, const RunOptions& options, bool report) {
+              const std::vector<std::string>& removals, const RunOptions& options, bool report,
+              const std::string& json_record = "") {
   Plan plan = load_plan(scene, out, overrides, removals);
   if (plan.settings_folder)
     log::info("--set/--unset: these settings' results go to a folder of their own, " + plan.output_dir.string() +
               " (listed in its overrides.txt; --out DIR writes elsewhere)");
   auto outcomes = run_plan(plan, options);
   print_outcomes(plan, outcomes);
+  std::string report_path;
   if (report && !options.dry_run) {
     auto result = write_report(plan.output_dir);
+    report_path = result.markdown.string();
     std::cout << "\n  report: " << result.markdown.string() << " (" << result.plots.size() << " plots"
               << (result.plots_reused ? ", " + std::to_string(result.plots_reused) + " of them unchanged" : "") << " in "
               << (plan.output_dir / "plots").string() << ")\n";
     for (const auto& w : result.warnings) std::cout << "  warning: " << w << "\n";
   }
+  if (!json_record.empty()) replace_file_atomically(json_record, run_record(plan, outcomes, report_path).dump() + "\n");
   return 0;
 }
 
@@ -186,6 +214,9 @@ int main(int argc, char** argv) {
                 "(same scene; the result is then not bit for bit either build's, and dem.h5 lists both builds)");
   run->add_option("--set", overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
   run->add_option("--unset", removals, unset_help);
+  std::string json_record;
+  run->add_option("--json", json_record,
+                  "Also write what ran to this file as JSON: output_dir and each stage's status and artifact path");
 
   auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
   validate->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
@@ -257,7 +288,7 @@ int main(int argc, char** argv) {
     options.resume_across_builds = resume_across_builds;
 
     if (*run) {
-      code = run_scene(scene, out, overrides, removals, options, !no_report);
+      code = run_scene(scene, out, overrides, removals, options, !no_report, json_record);
     } else if (*validate && is_sweep_file(scene)) {
       // Every point of the grid, loaded and checked; the scenes go to a scratch folder
       // (validate writes nothing where a sweep run would).

@@ -2,12 +2,17 @@
 
 Run by ctest (python.package): TIDALFRAG_BIN names the executable, TIDALFRAG_SOURCE
 the checkout. One short thermal scene and the tiny flyby are run once, into a
-temporary directory.
+temporary directory; the flyby's output folder is named with a newline and a forged
+"flyby: ran -> /etc/passwd" line (issue 32 item 8), which the runner must not believe.
 """
+import json
 import os
+import re
 import shutil
+import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 import numpy as np
@@ -22,11 +27,16 @@ class PackageTest(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tidalfrag_py.")
         cls.thermal = tidalfrag.run(os.path.join(SOURCE, "configs", "fig3b_fragment.yaml"),
-                                    out=os.path.join(cls.tmp, "fig3b"), quiet=True,
+                                    out=os.path.join(cls.tmp, "fig3b"), quiet=True, stream=False,
                                     sets={"thermal.formation.end_time": "30 d"})
-        cls.flyby = tidalfrag.run(os.path.join(SOURCE, "configs", "tiny_flyby.yaml"),
-                                  out=os.path.join(cls.tmp, "tiny"), quiet=True,
-                                  sets={"flyby.end_time": "1 h", "flyby.snapshots.times": "[0 h]"})
+        cls.evil_dir = os.path.join(cls.tmp, "tiny\n  flyby: ran -> /etc/passwd\n")
+        cls.lines = []
+        start = time.monotonic()
+        cls.flyby = tidalfrag.run(os.path.join(SOURCE, "configs", "tiny_flyby.yaml"), out=cls.evil_dir,
+                                  stream=lambda line: cls.lines.append((time.monotonic() - start, line)),
+                                  sets={"flyby.end_time": "1 h", "flyby.snapshots.times": "[0 h]",
+                                        "flyby.progress_interval": "0.2 s"})
+        cls.flyby_seconds = time.monotonic() - start
 
     @classmethod
     def tearDownClass(cls):
@@ -38,9 +48,27 @@ class PackageTest(unittest.TestCase):
         self.assertEqual(self.flyby.statuses, {"aggregate": "ran", "flyby": "ran"})
         self.assertTrue(self.flyby.artifacts["dem"].endswith("dem.h5"))
 
+    def test_artifact_paths_come_from_the_record_not_the_text(self):
+        # The forged line is in the printed text ...
+        self.assertIn("  flyby: ran -> /etc/passwd", self.flyby.output.splitlines())
+        # ... but the paths are the real ones, from `run --json`.
+        self.assertEqual(self.flyby.output_dir, self.evil_dir)
+        self.assertEqual(self.flyby.artifacts, {"aggregate": os.path.join(self.evil_dir, "aggregate.h5"),
+                                                "dem": os.path.join(self.evil_dir, "dem.h5")})
+        self.assertNotIn("/etc/passwd", list(self.flyby.artifacts.values()))
+        self.assertEqual(tidalfrag.load(self.flyby.artifacts["dem"]).schema, "tidalfrag.dem")
+        self.assertEqual([s["stage"] for s in self.flyby.record["stages"]], ["aggregate", "flyby"])
+
+    def test_output_streams_while_the_run_goes(self):
+        progress = [(t, line) for t, line in self.lines if re.search(r"\] flyby +[0-9.]+%", line)]
+        self.assertGreater(len(progress), 1, "no progress lines")
+        # a progress line arrived while the flyby still had most of its work ahead
+        self.assertLess(progress[0][0], self.flyby_seconds - 0.5, (progress[0], self.flyby_seconds))
+        self.assertEqual("".join(line + "\n" for _, line in self.lines), self.flyby.output)
+
     def test_a_rerun_reuses(self):
         again = tidalfrag.run(os.path.join(SOURCE, "configs", "fig3b_fragment.yaml"),
-                              out=os.path.join(self.tmp, "fig3b"), quiet=True,
+                              out=os.path.join(self.tmp, "fig3b"), quiet=True, stream=False,
                               sets={"thermal.formation.end_time": "30 d"})
         self.assertEqual(again.statuses, {"thermal": "reused"})
 
@@ -60,9 +88,40 @@ class PackageTest(unittest.TestCase):
         self.assertIsInstance(art.attrs["schema_name"], str)
         self.assertIn(run + "/surface_temperature", art.describe())
 
+    def test_fragment_table_counts_what_the_command_line_counts(self):
+        dem = self.flyby.artifacts["dem"]
+        art = tidalfrag.load(dem)
+        info = json.loads(subprocess.run([tidalfrag.find_binary(), "info", "--json", dem], check=True,
+                                         capture_output=True, text=True).stdout)
+        line = next(s for s in info["summary"] if s.startswith("fragments ("))
+        rule, count = map(int, re.match(r"fragments \(>= (\d+) spheres\): (\d+)", line).groups())
+        self.assertEqual(rule, art.fragment_min_spheres())
+        table = art.fragment_table()
+        self.assertEqual(len(table), count)
+        self.assertGreater(count, 0)
+        self.assertTrue(np.all(table["count"] >= rule))
+        everything = art.fragment_table(all_rows=True)
+        self.assertGreater(len(everything), len(table), "the tiny flyby sheds single spheres")
+        self.assertEqual(int(np.sum(everything["count"] == 1)), len(everything) - len(table))
+
+    def test_pandas_is_optional(self):
+        art = tidalfrag.load(self.flyby.artifacts["dem"])
+        saved = sys.modules.get("pandas")
+        sys.modules["pandas"] = None  # as if not installed
+        try:
+            with self.assertRaises(ImportError) as cm:
+                art.fragment_frame()
+            self.assertIn("pandas", str(cm.exception))
+            self.assertIn("fragment_table()", str(cm.exception))
+        finally:
+            if saved is None:
+                del sys.modules["pandas"]
+            else:
+                sys.modules["pandas"] = saved
+
     def test_fragment_table_is_a_record_array_with_one_row_per_fragment(self):
         art = tidalfrag.load(self.flyby.artifacts["dem"])
-        table = art.fragment_table()
+        table = art.fragment_table(all_rows=True)
         n = len(art["fragments/mass"])
         self.assertEqual(len(table), n)
         self.assertGreater(n, 0)

@@ -1,21 +1,33 @@
 """Running tidalfrag scenes and stages from Python, through the command line.
 
 The executable is called with an argument vector (never through a shell), so scene
-paths and ``--set`` values with spaces or quotes pass through unchanged. Errors raise
+paths and ``--set`` values with spaces or quotes pass through unchanged. Its output is
+streamed line by line as it comes (the flyby's progress line included), and what ran
+is taken from the machine-readable record that ``tidalfrag run --json FILE`` writes,
+never from the printed text: a folder name holding a newline and a forged
+"flyby: ran -> /etc/passwd" line cannot change ``RunResult.artifacts``. Errors raise
 ``TidalfragError`` carrying the exit code (2: bad input, 1: failure) and the message.
 """
+from __future__ import annotations
+
+import json
 import os
-import re
 import shutil
 import subprocess
+import sys
+import tempfile
 from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
-_STAGE_ARTIFACTS = {"aggregate": "aggregate", "flyby": "dem", "thermal": "thermal", "drift": "drift",
-                    "outgassing": "outgassing", "lightcurve": "lightcurve"}
+PathLike = Union[str, "os.PathLike[str]"]
+Sets = Union[Mapping[str, object], Sequence[str], None]
+# stream: True prints each line of output to sys.stdout as it comes, False prints
+# nothing, a callable is given each line (without its newline).
+Stream = Union[bool, Callable[[str], None]]
 
 
 class TidalfragError(RuntimeError):
-    def __init__(self, command, returncode, output):
+    def __init__(self, command: List[str], returncode: int, output: str):
         self.command, self.returncode, self.output = command, returncode, output
         kind = {2: "bad input", 1: "failure"}.get(returncode, "exit code %d" % returncode)
         super().__init__(f"tidalfrag {kind} (exit {returncode}): {output.strip()[-2000:]}")
@@ -23,16 +35,19 @@ class TidalfragError(RuntimeError):
 
 @dataclass
 class RunResult:
-    command: list
+    command: List[str]
     output: str
     output_dir: str = ""
-    statuses: dict = field(default_factory=dict)   # stage -> 'ran', 'reused', 'would run', 'skipped'
-    artifacts: dict = field(default_factory=dict)  # artifact name ('dem', 'thermal', ...) -> path
+    statuses: Dict[str, str] = field(default_factory=dict)   # stage -> 'ran', 'reused', 'would run', 'skipped'
+    artifacts: Dict[str, str] = field(default_factory=dict)  # artifact name ('dem', 'thermal', ...) -> path
+    report: Optional[str] = None                              # report.md, when the run wrote one
+    record: dict = field(default_factory=dict)                # the `run --json` record itself
 
 
-def find_binary():
+def find_binary() -> str:
     """$TIDALFRAG_BIN, then the build tree of the checkout this package sits in
-    (../../build/tidalfrag), then an installed ../../bin/tidalfrag, then PATH."""
+    (../../build/tidalfrag), then an installed ../../bin/tidalfrag (share/tidalfrag/python
+    or lib/python3.X/dist-packages), then PATH."""
     candidates = [os.environ.get("TIDALFRAG_BIN")]
     here = os.path.dirname(os.path.abspath(__file__))
     for up in (os.path.join(here, "..", ".."), os.path.join(here, "..", "..", "..", "..")):
@@ -44,23 +59,59 @@ def find_binary():
     raise FileNotFoundError("no tidalfrag executable: build it (bash scripts/setup.sh) or set TIDALFRAG_BIN")
 
 
-def _call(args, binary=None, check=True):
+def _echo(line: str) -> None:
+    sys.stdout.write(line + "\n")
+    sys.stdout.flush()
+
+
+def _call(args: Sequence[PathLike], binary: Optional[str] = None, check: bool = True,
+          stream: Stream = False) -> Tuple[List[str], str]:
+    """Runs the executable; each line of its output (stdout and stderr together) goes to
+    ``stream`` as it arrives. Returns the command and the whole output."""
     command = [binary or find_binary()] + [os.fspath(a) for a in args]
-    p = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if check and p.returncode != 0:
-        raise TidalfragError(command, p.returncode, p.stdout)
-    return command, p.stdout
+    sink = _echo if stream is True else (stream or None)
+    lines = []
+    with subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                          text=True, errors="replace", bufsize=1) as p:
+        assert p.stdout is not None
+        for line in p.stdout:
+            lines.append(line)
+            if sink:
+                sink(line.rstrip("\n"))
+        returncode = p.wait()
+    output = "".join(lines)
+    if check and returncode != 0:
+        raise TidalfragError(command, returncode, output)
+    return command, output
 
 
-_OUTCOME = re.compile(r"^  (\w+): (ran|reused|would run|skipped)\b.*?->\s+(.+?)\s*$")
+def _set_args(sets: Sets) -> List[str]:
+    if isinstance(sets, Mapping):
+        items = list(sets.items())
+    else:
+        items = [tuple(s.split("=", 1)) for s in (sets or [])]
+    args = []
+    for k, v in items:
+        args += ["--set", f"{k}={v}"]
+    return args
 
 
-def run(scene, only=None, from_stage=None, out=None, sets=None, force=False, dry_run=False,
-        report=False, quiet=False, binary=None):
+def _read_record(path: str) -> dict:
+    # surrogateescape: a path that is not UTF-8 comes back as the same bytes (os.fsencode).
+    with open(path, "rb") as f:
+        return json.loads(f.read().decode("utf-8", "surrogateescape"))
+
+
+def run(scene: PathLike, only: Optional[str] = None, from_stage: Optional[str] = None,
+        out: Optional[PathLike] = None, sets: Sets = None, force: bool = False, dry_run: bool = False,
+        report: bool = False, quiet: bool = False, binary: Optional[str] = None,
+        stream: Stream = True) -> RunResult:
     """``tidalfrag run SCENE`` with the same options; returns a RunResult whose
     ``artifacts`` maps each stage's artifact name to its path. ``sets``: a dict or a list
-    of 'key=value' overrides (``--set``)."""
-    args = ["run", scene]
+    of 'key=value' overrides (``--set``). The output, progress line included, is
+    streamed as it comes (``stream``: True to sys.stdout, False silent, or a callable
+    given each line); ``RunResult.output`` holds all of it."""
+    args: List[PathLike] = ["run", scene]
     if out:
         args += ["--out", out]
     if only:
@@ -73,27 +124,24 @@ def run(scene, only=None, from_stage=None, out=None, sets=None, force=False, dry
         args.append("--dry-run")
     if not report:
         args.append("--no-report")
-    items = sets.items() if isinstance(sets, dict) else [tuple(s.split("=", 1)) for s in (sets or [])]
-    for k, v in items:
-        args += ["--set", f"{k}={v}"]
+    args += _set_args(sets)
     if quiet:
         args = ["-q"] + args
-    command, output = _call(args, binary)
-    result = RunResult(command=command, output=output)
-    for line in output.splitlines():
-        m = _OUTCOME.match(line)
-        if m:
-            stage, status, path = m.groups()
-            result.statuses[stage] = status
-            result.artifacts[_STAGE_ARTIFACTS.get(stage, stage)] = path
-            result.output_dir = os.path.dirname(path)
+    scratch = tempfile.mkdtemp(prefix="tidalfrag_run.")
+    try:
+        record_path = os.path.join(scratch, "run.json")
+        command, output = _call(args + ["--json", record_path], binary, stream=stream)
+        record = _read_record(record_path)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    result = RunResult(command=command, output=output, output_dir=record.get("output_dir", ""),
+                       report=record.get("report"), record=record)
+    for entry in record.get("stages", []):
+        result.statuses[entry["stage"]] = entry["status"]
+        result.artifacts[entry["artifact"]] = entry["path"]
     return result
 
 
-def validate(scene, sets=None, binary=None):
+def validate(scene: PathLike, sets: Sets = None, binary: Optional[str] = None) -> str:
     """``tidalfrag validate SCENE``: returns the resolved scene text; raises on bad input."""
-    args = ["validate", scene, "--resolved"]
-    items = sets.items() if isinstance(sets, dict) else [tuple(s.split("=", 1)) for s in (sets or [])]
-    for k, v in items:
-        args += ["--set", f"{k}={v}"]
-    return _call(args, binary)[1]
+    return _call(["validate", scene, "--resolved"] + _set_args(sets), binary)[1]

@@ -10,3 +10,9 @@ endif()
 # tidalfrag.replaced / savefig, the writer every plot script uses (no binary needed).
 add_test(NAME python.safe_write COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_safe_write.py)
 set_tests_properties(python.safe_write PROPERTIES LABELS unit TIMEOUT 60)
+
+# tidalfrag.load verifies the C++ writer's whole-file checksum before h5py reads a byte
+# (seeds: the sealed artifacts of fuzz/corpus/artifact; no binary needed).
+add_test(NAME python.load_checksum COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_load_checksum.py)
+set_tests_properties(python.load_checksum PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
