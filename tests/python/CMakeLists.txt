@@ -16,3 +16,9 @@ set_tests_properties(python.safe_write PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME python.load_checksum COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_load_checksum.py)
 set_tests_properties(python.load_checksum PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
+
+# The Python fuzz target for tidalfrag.load (fuzz/fuzz_load.py): a 5 s smoke run, and
+# the driver's own test that a crash or a hang is seen.
+add_test(NAME python.fuzz_load COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_fuzz_load.py)
+set_tests_properties(python.fuzz_load PROPERTIES LABELS unit TIMEOUT 180
+  ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
