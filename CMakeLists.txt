@@ -55,6 +55,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
+include(bindings/Detect.cmake)  # the optional Python module (before the libraries: -fPIC)
 include(cmake/FindSundialsCvode.cmake)
 # TIDALFRAG_USE_MPI: the MPI sweep driver is built (AUTO: whenever MPI is installed,
 # which scripts/setup.sh does, so CI runs the mpirun test).
@@ -110,6 +111,9 @@ if(TIDALFRAG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(fuzz)
+# Python: the package's install (python/) and the optional pybind11 module (bindings/).
+add_subdirectory(python)
+add_subdirectory(bindings)
 
 # cmake --install build --prefix PREFIX: the executable in PREFIX/bin; the Python
 # package, plot scripts and scenes in PREFIX/share/tidalfrag; the docs in

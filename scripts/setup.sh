@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config git
           libeigen3-dev libsundials-dev libgsl-dev libhdf5-dev hdf5-tools libyaml-cpp-dev
-          libgtest-dev libcli11-dev openmpi-bin libopenmpi-dev python3 python3-h5py python3-matplotlib python3-numpy)
+          libgtest-dev libcli11-dev openmpi-bin libopenmpi-dev python3 python3-h5py python3-matplotlib python3-numpy
+          python3-dev pybind11-dev python3-pip python3-setuptools python3-wheel)  # the Python package and its bindings
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

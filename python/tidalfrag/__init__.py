@@ -8,15 +8,19 @@
     frags = tidalfrag.load("out/tiny_flyby/dem.h5").fragment_table()   # numpy record array
 
 Only the Debian python3, python3-h5py and python3-numpy are needed (pandas is used
-by ``Artifact.fragment_frame`` when it is installed). Artifact layouts:
-docs/artifacts.md.
+by ``Artifact.fragment_frame`` when it is installed). ``tidalfrag.engine`` drives the
+DEM engine and the thermal column in-process when the compiled bindings are built.
+Artifact layouts: docs/artifacts.md; the manual: docs/python.md.
 """
-from .artifact import Artifact, ArtifactFormatError, Group, load
+from ._version import __version__
+from .artifact import Artifact, ArtifactChecksumError, ArtifactFormatError, Group, load
 from .runner import RunResult, TidalfragError, find_binary, run, validate
 from .safe_write import replaced, savefig
 
 __all__ = [
+    "__version__",
     "Artifact",
+    "ArtifactChecksumError",
     "ArtifactFormatError",
     "Group",
     "RunResult",

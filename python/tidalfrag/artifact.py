@@ -19,9 +19,12 @@ import os
 import re
 import struct
 import warnings
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
 
-import h5py
+try:
+    import h5py
+except ImportError:  # pragma: no cover
+    raise ImportError("tidalfrag needs h5py to read artifacts (Debian: apt-get install python3-h5py)") from None
 import numpy as np
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -148,6 +151,30 @@ def _dataset(ds: h5py.Dataset) -> Any:
     if isinstance(data, np.ndarray) and data.dtype.kind in "SO":
         return np.array([_text(v) for v in data.ravel()], dtype=object).reshape(data.shape)
     return data
+
+
+def record_table(columns: Iterable[Tuple[str, Any]]) -> np.recarray:
+    """Named arrays of one length as a numpy record array: 1-D arrays as they are, N x 3
+    as NAME_x, NAME_y, NAME_z, other N x k as NAME_0 .. NAME_k-1."""
+    names, arrays = [], []
+    for base, data in columns:
+        d = np.asarray(data)
+        if d.ndim == 1:
+            names.append(base)
+            arrays.append(d)
+        elif d.ndim == 2:
+            suffixes = "xyz" if d.shape[1] == 3 else [str(i) for i in range(d.shape[1])]
+            names += [f"{base}_{s}" for s in suffixes]
+            arrays += [d[:, i] for i in range(d.shape[1])]
+    return np.rec.fromarrays(arrays, names=names)
+
+
+def fragment_rows(table: np.recarray, min_spheres: int, all_rows: bool = False) -> np.recarray:
+    """The rows the command line counts as fragments (``count >= min_spheres``,
+    core/fragment_rule.hpp), or every row with ``all_rows``."""
+    if all_rows or "count" not in table.dtype.names:
+        return table
+    return table[table["count"] >= min_spheres]
 
 
 class Artifact:
@@ -288,19 +315,8 @@ class Artifact:
         rows = {np.shape(self._data[n])[0] for n in names if np.ndim(self._data[n]) >= 1}
         if len(rows) != 1:
             raise ArtifactFormatError(f"{self.path}: datasets under '{group}' differ in length: {sorted(rows)}")
-        columns = []
-        for n in names:
-            d = np.asarray(self._data[n])
-            base = n.split("/")[-1]
-            if d.ndim == 1:
-                columns.append((base, d))
-            elif d.ndim == 2:
-                suffixes = "xyz" if d.shape[1] == 3 else [str(i) for i in range(d.shape[1])]
-                columns += [(f"{base}_{s}", d[:, i]) for i, s in enumerate(suffixes)]
-        table = np.rec.fromarrays([c for _, c in columns], names=[n for n, _ in columns])
-        if all_rows or "count" not in table.dtype.names:
-            return table
-        return table[table["count"] >= self.fragment_min_spheres()]
+        table = record_table((n.split("/")[-1], self._data[n]) for n in names)
+        return fragment_rows(table, self.fragment_min_spheres(), all_rows)
 
     def fragment_frame(self, group: str = "fragments", all_rows: bool = False) -> Any:
         """The fragment table as a pandas DataFrame (pandas is optional: without it,

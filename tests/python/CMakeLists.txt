@@ -22,3 +22,32 @@ set_tests_properties(python.load_checksum PROPERTIES LABELS unit TIMEOUT 120
 add_test(NAME python.fuzz_load COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_fuzz_load.py)
 set_tests_properties(python.fuzz_load PROPERTIES LABELS unit TIMEOUT 180
   ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
+
+# pip install of a copy of python/ into a target folder, cmake --install into a prefix,
+# and __version__ against the project VERSION.
+set(_tidalfrag_python_env "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR};TIDALFRAG_BUILD_DIR=${CMAKE_BINARY_DIR};TIDALFRAG_PROJECT_VERSION=${PROJECT_VERSION}")
+if(TARGET tidalfrag)
+  list(APPEND _tidalfrag_python_env "TIDALFRAG_BIN=$<TARGET_FILE:tidalfrag>")
+endif()
+if(TIDALFRAG_BUILD_PYTHON_MODULE)
+  list(APPEND _tidalfrag_python_env "TIDALFRAG_HAVE_CORE=1")
+endif()
+add_test(NAME python.install COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_install.py)
+set_tests_properties(python.install PROPERTIES LABELS physics TIMEOUT 300 ENVIRONMENT "${_tidalfrag_python_env}")
+
+# The compiled bindings (bindings/, tidalfrag.engine) against the command line.
+if(TIDALFRAG_BUILD_PYTHON_MODULE AND TARGET tidalfrag)
+  add_test(NAME python.bindings COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/test_bindings.py)
+  set_tests_properties(python.bindings PROPERTIES LABELS physics TIMEOUT 300
+    ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR};TIDALFRAG_BIN=$<TARGET_FILE:tidalfrag>;TIDALFRAG_CORE=${CMAKE_BINARY_DIR}/bindings")
+endif()
+
+# The tutorial (examples/tutorial.py) end to end, with shortened runs.
+if(TARGET tidalfrag)
+  add_test(NAME python.tutorial COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/tutorial.py)
+  set(_tutorial_env "TIDALFRAG_BIN=$<TARGET_FILE:tidalfrag>;TIDALFRAG_TUTORIAL_QUICK=1;TIDALFRAG_TUTORIAL_OUT=${CMAKE_CURRENT_BINARY_DIR}/tutorial")
+  if(TIDALFRAG_BUILD_PYTHON_MODULE)
+    list(APPEND _tutorial_env "TIDALFRAG_CORE=${CMAKE_BINARY_DIR}/bindings")
+  endif()
+  set_tests_properties(python.tutorial PROPERTIES LABELS physics TIMEOUT 300 ENVIRONMENT "${_tutorial_env}")
+endif()
