@@ -32,6 +32,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 MARKER = b"tidalfrag-checksum v1 "
+# Thousands of small files are written and read: memory, where there is a tmpfs.
+SCRATCH = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
 
 
 def same_content(a, b) -> bool:
@@ -165,7 +167,7 @@ def worker(args) -> int:
 
 
 def drive(args) -> int:
-    scratch = tempfile.mkdtemp(prefix="tidalfrag_fuzz_load.")
+    scratch = tempfile.mkdtemp(prefix="tidalfrag_fuzz_load.", dir=SCRATCH)
     findings = 0
     executed = 0
     deadline = time.monotonic() + args.seconds

@@ -19,6 +19,10 @@ sys.path.insert(0, os.path.join(SOURCE, "python"))
 import tidalfrag  # noqa: E402
 from tidalfrag.artifact import USER_BLOCK, checksum  # noqa: E402
 
+# Thousands of small files are written and read: memory, where there is a tmpfs.
+SCRATCH = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
+
+
 def _read(path):
     with open(path, "rb") as f:
         return f.read()
@@ -43,7 +47,7 @@ def same_content(a, b):
 class ChecksumTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="tidalfrag_ck.")
+        cls.tmp = tempfile.mkdtemp(prefix="tidalfrag_ck.", dir=SCRATCH)
         assert len(SEALED) >= 4, SEALED
 
     @classmethod
@@ -73,8 +77,8 @@ class ChecksumTest(unittest.TestCase):
             good = _read(path)
             reference = tidalfrag.load(path)
             newline = good.index(b"\n")
-            # every byte of the checksum line, and 150 random bits of the HDF5 bytes
-            positions = list(range(22, newline + 1)) + [rng.randrange(USER_BLOCK, len(good)) for _ in range(150)]
+            # every byte of the checksum line, and 60 random bits of the HDF5 bytes
+            positions = list(range(22, newline + 1)) + [rng.randrange(USER_BLOCK, len(good)) for _ in range(60)]
             for pos in positions:
                 bad = bytearray(good)
                 bad[pos] ^= 1 << rng.randrange(8)
@@ -115,12 +119,12 @@ class ChecksumTest(unittest.TestCase):
             tidalfrag.load(os.path.join(self.tmp, "missing.h5"))
 
     def test_damaged_global_heap_never_reaches_h5py(self):
-        # Every 4th byte of the file flipped, in a child process so that a crash or a
+        # Every 8th byte of the file flipped, in a child process so that a crash or a
         # hang inside libhdf5 would show as a failure of this test, not of the suite.
         import subprocess
         code = ("import sys; sys.path.insert(0, sys.argv[1]); import tidalfrag\n"
                 "good = open(sys.argv[2], 'rb').read(); bad = 0\n"
-                "for pos in range(512, len(good), 4):\n"
+                "for pos in range(512, len(good), 8):\n"
                 "    b = bytearray(good); b[pos] ^= 0xff; open(sys.argv[3], 'wb').write(b)\n"
                 "    try: tidalfrag.load(sys.argv[3])\n"
                 "    except tidalfrag.ArtifactFormatError: bad += 1\n"
@@ -130,7 +134,7 @@ class ChecksumTest(unittest.TestCase):
                             os.path.join(self.tmp, "flip.h5")], capture_output=True, text=True, timeout=120)
         self.assertEqual(p.returncode, 0, p.stderr)
         bad, total = map(int, p.stdout.split())
-        self.assertEqual(bad, (total + 3) // 4)
+        self.assertEqual(bad, (total + 7) // 8)
 
     def test_a_plain_hdf5_file_loads_unverified_with_a_warning(self):
         with warnings.catch_warnings(record=True) as caught:

@@ -16,20 +16,25 @@ C++ cleanup recognises; when ``TIDALFRAG_TEMPORARY_RECORD`` names the run's reco
 temporary is listed there before it is created, so a killed script's leftover can be
 proven to be this program's and removed by the next run.
 """
+from __future__ import annotations
+
 import contextlib
 import os
 import secrets
+from typing import IO, Any, Iterator, Tuple, Union
+
+PathLike = Union[str, "os.PathLike[str]"]
 
 TEMPORARY_MARK = ".tmp~tidalfrag-"
 RECORD_ENV = "TIDALFRAG_TEMPORARY_RECORD"
 
 
-def temporary_name(path):
+def temporary_name(path: PathLike) -> str:
     """A fresh temporary's name beside ``path`` (same folder, so the rename is atomic)."""
     return f"{os.fspath(path)}{TEMPORARY_MARK}{os.getpid()}-{secrets.token_hex(8)}"
 
 
-def _record(temporary):
+def _record(temporary: str) -> None:
     """Appends ``temporary`` (relative to the record's folder) to the run's record, when
     there is one and the temporary lies below its folder. The record is never followed
     through a link: a planted one makes the append fail, and the file is simply not
@@ -50,7 +55,7 @@ def _record(temporary):
         os.close(fd)
 
 
-def _create_temporary(path):
+def _create_temporary(path: PathLike) -> Tuple[str, int]:
     for _ in range(16):
         name = temporary_name(path)
         _record(name)
@@ -63,7 +68,7 @@ def _create_temporary(path):
 
 
 @contextlib.contextmanager
-def replaced(path, mode="w", encoding="utf-8", **open_kwargs):
+def replaced(path: PathLike, mode: str = "w", encoding: str = "utf-8", **open_kwargs: Any) -> Iterator[IO[Any]]:
     """Opens a fresh temporary for writing; on a clean exit it is synced and renamed
     over ``path``; on an exception it is removed and ``path`` is left as it was."""
     if "w" not in mode or any(c in mode for c in "ax+r"):
@@ -82,7 +87,7 @@ def replaced(path, mode="w", encoding="utf-8", **open_kwargs):
         raise
 
 
-def savefig(fig, path, **kwargs):
+def savefig(fig: Any, path: PathLike, **kwargs: Any) -> None:
     """``fig.savefig(path, **kwargs)`` through ``replaced``; the format is taken from
     the target's extension (the temporary's name has none)."""
     path = os.fspath(path)
