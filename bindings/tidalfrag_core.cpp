@@ -20,8 +20,8 @@
 
 // The public headers bound here (one block, so that moved headers are one edit).
 #include "core/version.hpp"
-#include "dem/aggregate_io.hpp"
-#include "dem/flyby_config.hpp"
+#include "dem/aggregate/aggregate_io.hpp"
+#include "dem/flyby/flyby_config.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/registry.hpp"
 #include "thermal/flux_history.hpp"
