@@ -246,7 +246,7 @@ class Flyby {
     return d;
   }
 
-  py::dict diagnostics() const {
+  py::dict diagnostics() {  // not const: the potential rebuilds the gravity tree (Simulation::diagnostics)
     const dem::Diagnostics g = sim_->diagnostics();
     py::dict d;
     d["time"] = g.time;
