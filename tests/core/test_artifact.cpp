@@ -11,6 +11,7 @@
 #include "core/artifact.hpp"
 #include "core/config.hpp"
 #include "core/fragment_rule.hpp"
+#include "core/schema.hpp"
 #include "core/subprocess.hpp"
 #include "dem/schema/dem_artifact.hpp"
 
@@ -213,4 +214,57 @@ TEST(Artifact, PlainHdf5FromH5pyIsReadUnverified) {
   } catch (const ArtifactError& e) {
     EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
   }
+}
+
+// A column table (core/schema.hpp): one dataset per column, its values gathered over the
+// rows in row order, each with its spec's unit and description; bools as 0/1 integers,
+// vector accessors as an n_rows x width matrix, inside a group when one is given.
+TEST(Artifact, ColumnTableWritesOneDatasetPerColumn) {
+  struct Row {
+    double mass;
+    long long index;
+    bool escaping;
+    std::string name;
+    std::vector<double> spin;
+  };
+  static const DatasetSpec mass{"bodies/mass", "kg", "mass"};
+  static const DatasetSpec index{"bodies/index", "1", "row"};
+  static const DatasetSpec escaping{"bodies/escaping", "1", "1: escapes"};
+  static const DatasetSpec name{"bodies/name", "1", "name"};
+  static const DatasetSpec spin{"bodies/spin", "rad/s", "n x 2"};
+  const std::vector<Column<Row>> columns = {{mass, &Row::mass},
+                                            {index, [](const Row& r) { return r.index; }},
+                                            {escaping, &Row::escaping},
+                                            {name, &Row::name},
+                                            {spin, &Row::spin}};
+  const std::vector<Row> rows = {{1.5, 7, true, "a", {1.0, 2.0}}, {2.5, -1, false, "b", {3.0, 4.0}}};
+  const fs::path path = scratch("columns.h5");
+  {
+    ArtifactWriter w(path, prov());
+    write_rows(w, rows, columns);
+    write_rows(w, rows, {{mass, &Row::mass}}, "run_000");
+    w.commit();
+  }
+  ArtifactReader r(path);
+  EXPECT_EQ(r.read_doubles("bodies/mass"), (std::vector<double>{1.5, 2.5}));
+  EXPECT_EQ(r.units("bodies/mass"), "kg");
+  EXPECT_EQ(r.read_ints("bodies/index"), (std::vector<std::int64_t>{7, -1}));
+  EXPECT_EQ(r.read_ints("bodies/escaping"), (std::vector<std::int64_t>{1, 0}));
+  EXPECT_EQ(r.read_strings("bodies/name"), (std::vector<std::string>{"a", "b"}));
+  const Matrix m = r.read_matrix("bodies/spin");
+  EXPECT_EQ(m.rows, 2u);
+  EXPECT_EQ(m.cols, 2u);
+  EXPECT_EQ(m.data, (std::vector<double>{1.0, 2.0, 3.0, 4.0}));
+  EXPECT_EQ(r.read_doubles("run_000/bodies/mass"), (std::vector<double>{1.5, 2.5}));
+}
+
+TEST(Artifact, ColumnTableRefusesRaggedMatrixRows) {
+  struct Row {
+    std::vector<double> v;
+  };
+  static const DatasetSpec v{"v", "1", "ragged"};
+  const std::vector<Row> ragged = {Row{{1.0, 2.0}}, Row{{3.0}}};
+  const std::vector<Column<Row>> columns = {{v, &Row::v}};
+  ArtifactWriter w(scratch("ragged.h5"), prov());
+  EXPECT_THROW(write_rows(w, ragged, columns), std::logic_error);
 }
