@@ -21,7 +21,6 @@ namespace tidalfrag::dynamics {
 namespace {
 
 namespace c = tidalfrag::constants;
-using Ints = std::vector<std::int64_t>;
 
 struct OutgassingSettings {
   OutgassingInputs nominal;  // body, physics and span; depths filled at run time
@@ -131,56 +130,128 @@ class OutgassingStage final : public Stage {
   OutgassingSettings settings_;
 };
 
-void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
-  const auto& s = settings_;
-  GslErrorsAsStatus gsl_guard;
+// One body's row of outgassing.h5: the isotherm estimate and, with thermal effect
+// ice_retreat, the thermal model's own production.
+struct BodyVerdict {
+  FragmentRow body;
+  double dry_depth = 0.0;             // m, the depth left dry at formation it was checked with
+  OutgassingResult result;            // the isotherm estimate (check_outgassing)
+  std::optional<ModelVerdict> model;  // the thermal model's production, when thermal.h5 has it
+  std::string verdict;                // the model's summary first, when there is one
+};
 
-  std::optional<ThermalDepths> thermal;
-  if (const auto it = context.inputs.find("thermal"); it != context.inputs.end())
-    thermal = read_thermal_depths(it->second, s.species);
+// Where the depths and the illumination of the check come from: "scene", "thermal",
+// "default" or "none" (outgassing.h5's *_source root attributes).
+struct DepthSources {
+  std::string dry = "scene";
+  std::string reached = "scene";
+  std::string span_start = "none";
+  std::string illumination = "default";  // the paper's permanently sub-solar column
+};
 
-  std::vector<FragmentRow> bodies;
+// bodies/, one row per body (write_body_columns writes fragment_index, a, b, c, density).
+const std::vector<Column<BodyVerdict>>& body_verdict_columns() {
+  namespace o = outgassing_artifact;
+  using B = BodyVerdict;
+  static const std::vector<Column<B>> columns = {
+      {o::span_required_rate, [](const B& b) { return b.result.required_rate; }},
+      {o::span_maximum_rate, [](const B& b) { return b.result.maximum_rate; }},
+      {o::mass, [](const B& b) { return b.result.mass; }},
+      {o::projected_area, [](const B& b) { return b.result.projected_area; }},
+      {o::orientation_averaged_area, [](const B& b) { return b.result.averaged_area; }},
+      {o::surface_area, [](const B& b) { return b.result.surface_area; }},
+      {o::required_rate_1AU, [](const B& b) { return b.result.required_rate_1AU; }},
+      {o::maximum_rate_1AU_projected, [](const B& b) { return b.result.maximum_rate_1AU_projected; }},
+      {o::maximum_rate_1AU_averaged, [](const B& b) { return b.result.maximum_rate_1AU_averaged; }},
+      {o::rate_margin_1AU, [](const B& b) { return b.result.rate_margin_1AU; }},
+      {o::minimum_rate_margin_span, [](const B& b) { return b.result.minimum_rate_margin_span; }},
+      {o::required_mass_span, [](const B& b) { return b.result.required_mass_span; }},
+      {o::required_mass_fraction, [](const B& b) { return b.result.required_mass_fraction; }},
+      {o::dry_depth, [](const B& b) { return b.dry_depth; }},
+      {o::inventory, [](const B& b) { return b.result.inventory; }},
+      {o::inventory_margin, [](const B& b) { return b.result.inventory_margin; }},
+      {o::inventory_layer_top, [](const B& b) { return b.result.inventory_top; }},
+      {o::inventory_layer_bottom, [](const B& b) { return b.result.inventory_bottom; }},
+      {o::inventory_area, [](const B& b) { return b.result.inventory_area_m2; }},
+      {o::matched_area, [](const B& b) { return b.result.matched_area; }},
+      {o::inventory_since_formation_surface, [](const B& b) { return b.result.since_formation_surface.mass; }},
+      {o::inventory_margin_since_formation_surface,
+       [](const B& b) { return b.result.since_formation_surface.margin; }},
+      {o::inventory_deciding_choice, [](const B& b) { return b.result.deciding_choice; }},
+      {o::break_even_ice_fraction, [](const B& b) { return b.result.break_even_ice_fraction; }},
+      {o::rate_sufficient, [](const B& b) { return b.result.rate_sufficient; }},
+      {o::inventory_sufficient, [](const B& b) { return b.result.inventory_sufficient; }},
+      {o::verdict, [](const B& b) { return b.verdict; }},
+  };
+  return columns;
+}
+
+// The thermal model's production (thermal effect ice_retreat): rows that have a model.
+const std::vector<Column<BodyVerdict>>& model_columns() {
+  namespace o = outgassing_artifact;
+  using B = BodyVerdict;
+  static const std::vector<Column<B>> columns = {
+      {o::span_model_rate, [](const B& b) { return b.model->rate; }},
+      {o::model_minimum_rate_margin, [](const B& b) { return b.model->minimum_rate_margin; }},
+      {o::model_mass_span, [](const B& b) { return b.model->mass_span; }},
+      {o::model_mass_margin, [](const B& b) { return b.model->mass_margin; }},
+      {o::model_ice_left, [](const B& b) { return b.model->ice_left; }},
+      {o::model_sufficient, [](const B& b) { return b.model->sufficient; }},
+  };
+  return columns;
+}
+
+// thermal.h5's depths of `species`, when the scene's run has a thermal artifact.
+std::optional<ThermalDepths> thermal_input(const StageContext& context, const std::string& species) {
+  const auto it = context.inputs.find("thermal");
+  if (it == context.inputs.end()) return std::nullopt;
+  return read_thermal_depths(it->second, species);
+}
+
+// The scene's body, or the selected dem fragments (outgassing.body.source).
+std::vector<FragmentRow> bodies_to_check(const OutgassingSettings& s, const StageContext& context) {
   if (s.body_from_dem) {
     const auto it = context.inputs.find("dem");
     if (it == context.inputs.end())
       context.scene_error("outgassing.body.source",
                           "is 'dem' but no dem artifact is available; run the flyby stage first, give "
                           "inputs.dem, or set outgassing.body.source: scene");
-    bodies = read_fragments(it->second, s.fragments);
-  } else {
-    FragmentRow r;
-    r.a = s.nominal.a;
-    r.b = s.nominal.b;
-    r.c = s.nominal.c;
-    r.density = s.nominal.density;
-    bodies.push_back(r);
+    return read_fragments(it->second, s.fragments);
   }
+  FragmentRow r;
+  r.a = s.nominal.a;
+  r.b = s.nominal.b;
+  r.c = s.nominal.c;
+  r.density = s.nominal.density;
+  return {r};
+}
 
+// The inputs every body shares: the scene's, with the span, the depths reached and the
+// column's illumination taken from thermal.h5 where the scene does not give them.
+OutgassingInputs shared_inputs(const OutgassingSettings& s, const std::optional<ThermalDepths>& thermal,
+                               const StageContext& context, DepthSources& sources) {
   OutgassingInputs base = s.nominal;
   if (thermal && thermal->observation_span && !s.span_given) {
     base.span.start = thermal->observation_span->first;
     base.span.end = thermal->observation_span->second;
   }
-  std::string reached_source = "scene";
   if (s.reached_depth) {
     base.reached_depth = *s.reached_depth;
   } else if (thermal && thermal->observation_depth) {
     base.reached_depth = *thermal->observation_depth;
-    reached_source = "thermal";
+    sources.reached = "thermal";
   } else {
     context.scene_error("outgassing.inventory",
                         "no depth reached during the observation span; give "
                         "outgassing.inventory.reached_depth or run the thermal stage with a passage run "
                         "(thermal.h5 passage/run_000/observation_front_depth)");
   }
-
-  std::string start_source = "none";
   if (s.span_start_depth) {
     base.span_start_depth = *s.span_start_depth;
-    start_source = "scene";
+    sources.span_start = "scene";
   } else if (thermal && thermal->observation_start_depth) {
     base.span_start_depth = *thermal->observation_start_depth;
-    start_source = "thermal";
+    sources.span_start = "thermal";
   } else if (base.inventory_layer == InventoryLayer::in_span) {
     context.scene_error("outgassing.inventory.layer",
                         "'in_span' needs the front depth at the start of the observation span; give "
@@ -188,167 +259,96 @@ void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
                         "(thermal.h5 passage/run_000/observation_start_front_depth), or set "
                         "outgassing.inventory.layer: since_formation");
   }
-  std::string illumination_source = "default";  // the paper's permanently sub-solar column
   if (s.mean_illumination) {
     base.mean_illumination = *s.mean_illumination;
-    illumination_source = "scene";
+    sources.illumination = "scene";
   } else if (thermal && thermal->mean_illumination) {
     base.mean_illumination = *thermal->mean_illumination;
-    illumination_source = "thermal";
+    sources.illumination = "thermal";
   }
-  const std::size_t nb = bodies.size(), nt = static_cast<std::size_t>(base.span.samples);
-  Ints rate_ok, inv_ok;
-  std::vector<double> mass, area_p, area_avg, area_s, q_req, q_max_p, q_max_avg,
-      margin_1AU, margin_span, needed, dry, inventory, inv_margin, break_even, mass_frac, inv_top,
-      inv_bottom, inv_area, matched_area, old_inventory, old_margin;
-  std::vector<std::string> verdicts, deciding;
-  // The thermal model's own production (thermal effect ice_retreat), when thermal.h5 has it.
-  const ModelProduction* production = thermal && thermal->production ? &*thermal->production : nullptr;
-  std::vector<double> model_margin, model_mass, model_mass_margin, model_ice_left;
-  Ints model_ok;
-  Matrix model_rate{std::vector<double>(production ? nb * nt : 0), production ? nb : 0, nt};
-  Matrix req{std::vector<double>(nb * nt), nb, nt}, qmax{std::vector<double>(nb * nt), nb, nt};
-  std::vector<double> span_time, span_distance;
-  std::string dry_source = "scene";
+  return base;
+}
 
-  for (std::size_t i = 0; i < nb; ++i) {
-    const auto& f = bodies[i];
-    OutgassingInputs in = base;
-    in.a = f.a;
-    in.b = f.b;
-    in.c = f.c;
-    in.density = f.density;
-    if (s.dry_depth) {
-      in.dry_depth = *s.dry_depth;
-    } else if (thermal && thermal->dry_depth_for(f.index)) {
-      in.dry_depth = *thermal->dry_depth_for(f.index);
-      dry_source = "thermal";
-    } else {
-      context.scene_error("outgassing.inventory",
-                          "no depth left dry at formation; give outgassing.inventory.dry_depth or run the "
-                          "thermal stage (thermal.h5 formation/run_*/deepest_front_depth)");
-    }
-    OutgassingResult r;
-    try {
-      r = check_outgassing(in);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string(f.index < 0 ? "outgassing.body" :
-                               "dem fragment " + std::to_string(f.index)) + ": " + e.what());
-    }
-    mass.push_back(r.mass);
-    area_p.push_back(r.projected_area);
-    area_avg.push_back(r.averaged_area);
-    area_s.push_back(r.surface_area);
-    q_req.push_back(r.required_rate_1AU);
-    q_max_p.push_back(r.maximum_rate_1AU_projected);
-    q_max_avg.push_back(r.maximum_rate_1AU_averaged);
-    margin_1AU.push_back(r.rate_margin_1AU);
-    margin_span.push_back(r.minimum_rate_margin_span);
-    needed.push_back(r.required_mass_span);
-    dry.push_back(in.dry_depth);
-    inventory.push_back(r.inventory);
-    inv_margin.push_back(r.inventory_margin);
-    inv_top.push_back(r.inventory_top);
-    inv_bottom.push_back(r.inventory_bottom);
-    inv_area.push_back(r.inventory_area_m2);
-    matched_area.push_back(r.matched_area);
-    old_inventory.push_back(r.since_formation_surface.mass);
-    old_margin.push_back(r.since_formation_surface.margin);
-    deciding.push_back(r.deciding_choice);
-    break_even.push_back(r.break_even_ice_fraction);
-    mass_frac.push_back(r.required_mass_fraction);
-    rate_ok.push_back(r.rate_sufficient ? 1 : 0);
-    inv_ok.push_back(r.inventory_sufficient ? 1 : 0);
-    if (production) {
-      const ModelVerdict m = compare_model_production(*production, r.matched_area, r.time, r.required_rate,
-                                                      r.required_mass_span);
-      model_margin.push_back(m.minimum_rate_margin);
-      model_mass.push_back(m.mass_span);
-      model_mass_margin.push_back(m.mass_margin);
-      model_ice_left.push_back(m.ice_left);
-      model_ok.push_back(m.sufficient ? 1 : 0);
-      std::copy(m.rate.begin(), m.rate.end(), model_rate.data.begin() + static_cast<long>(i * nt));
-      r.verdict = m.summary + "; isotherm estimate: " + r.verdict;
-    }
-    verdicts.push_back(r.verdict);
-    for (std::size_t k = 0; k < nt; ++k) {
-      req.data[i * nt + k] = r.required_rate[k];
-      qmax.data[i * nt + k] = r.maximum_rate[k];
-    }
-    if (i == 0) {
-      span_time = r.time;
-      span_distance = r.distance;
-      log::info("outgassing: " + r.verdict);
-    }
+// The depth left dry at formation for `body`: the scene's, else its thermal.h5 run's.
+double dry_depth_of(const FragmentRow& body, const OutgassingSettings& s, const std::optional<ThermalDepths>& thermal,
+                    const StageContext& context, DepthSources& sources) {
+  if (s.dry_depth) return *s.dry_depth;
+  if (thermal && thermal->dry_depth_for(body.index)) {
+    sources.dry = "thermal";
+    return *thermal->dry_depth_for(body.index);
   }
+  context.scene_error("outgassing.inventory",
+                      "no depth left dry at formation; give outgassing.inventory.dry_depth or run the "
+                      "thermal stage (thermal.h5 formation/run_*/deepest_front_depth)");
+}
 
+// One body checked: the isotherm estimate, then the model's production when there is one.
+BodyVerdict check_body(const FragmentRow& body, double dry_depth, OutgassingInputs in,
+                       const ModelProduction* production) {
+  in.a = body.a;
+  in.b = body.b;
+  in.c = body.c;
+  in.density = body.density;
+  in.dry_depth = dry_depth;
+  BodyVerdict v{body, dry_depth, {}, std::nullopt, ""};
+  try {
+    v.result = check_outgassing(in);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string(body.index < 0 ? "outgassing.body" :
+                             "dem fragment " + std::to_string(body.index)) + ": " + e.what());
+  }
+  const OutgassingResult& r = v.result;
+  v.verdict = r.verdict;
+  if (production) {
+    v.model = compare_model_production(*production, r.matched_area, r.time, r.required_rate, r.required_mass_span);
+    v.verdict = v.model->summary + "; isotherm estimate: " + r.verdict;
+  }
+  return v;
+}
+
+// The root attributes and scalars: the choices, where each depth came from, and the values used.
+void write_check_settings(ArtifactWriter& out, const OutgassingSettings& s, const OutgassingInputs& base,
+                          const DepthSources& sources, bool model_decides) {
+  namespace o = outgassing_artifact;
   out.set_attribute("/", "species", s.species);
   out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
-  out.set_attribute("/", "dry_depth_source", dry_source);
-  out.set_attribute("/", "reached_depth_source", reached_source);
+  out.set_attribute("/", "dry_depth_source", sources.dry);
+  out.set_attribute("/", "reached_depth_source", sources.reached);
   out.set_attribute("/", "rate_area", choice_name(base.rate_area));
   out.set_attribute("/", "inventory_area", choice_name(base.inventory_area));
   out.set_attribute("/", "inventory_layer", choice_name(base.inventory_layer));
-  out.set_attribute("/", "span_start_depth_source", start_source);
-  out.set_attribute("/", "mean_illumination_source", illumination_source);
-  out.write_scalar("span_start_depth", base.span_start_depth, "m",
-                   "depth at T_sub by the start of the observation span (NaN: unknown)");
-  out.write_scalar("mean_illumination", base.mean_illumination, "1",
-                   "time-mean mu of the thermal column the depths come from");
-  out.write_scalar("ice_mass_fraction", base.ice_mass_fraction, "1",
-      "mass fraction of H2O ice below the dry layer");
-  out.write_scalar("reached_depth", base.reached_depth, "m",
-                   "depth at T_sub by the end of the observation span");
-  out.write_scalar("observed_mass_loss", s.observed_mass_loss, "kg",
-                   "the paper's estimate of H2O lost over the span (reference)");
-  out.write("span/time", span_time, "s", "since perihelion");
-  out.write("span/distance", span_distance, "m", "heliocentric distance");
-  out.write_matrix("span/required_rate", req, "kg/s", "Q_req(t), n_bodies x n_time");
-  out.write_matrix("span/maximum_rate", qmax, "kg/s", "Q_max(t) with the rate area");
-  write_body_columns(out, bodies);
-  out.write("bodies/mass", mass, "kg", "4/3 pi a b c rho");
-  out.write("bodies/projected_area", area_p, "m^2", "pi a b");
-  out.write("bodies/orientation_averaged_area", area_avg, "m^2", "surface area / 4");
-  out.write("bodies/surface_area", area_s, "m^2", "exact ellipsoid surface");
-  out.write("bodies/required_rate_1AU", q_req, "kg/s", "Q_req = m a_ng / (eta v_th)");
-  out.write("bodies/maximum_rate_1AU_projected", q_max_p, "kg/s", "Q_max with A_eff = pi a b");
-  out.write("bodies/maximum_rate_1AU_averaged", q_max_avg, "kg/s", "Q_max with A_eff = S/4");
-  out.write("bodies/rate_margin_1AU", margin_1AU, "1", "Q_max/Q_req at 1 AU, rate area");
-  out.write("bodies/minimum_rate_margin_span", margin_span, "1", "min Q_max/Q_req over the span");
-  out.write("bodies/required_mass_span", needed, "kg", "integral of Q_req over the span");
-  out.write("bodies/required_mass_fraction", mass_frac, "1", "required_mass_span / mass");
-  out.write("bodies/dry_depth", dry, "m", "depth left dry at formation");
-  out.write("bodies/inventory", inventory, "kg",
-            "ice in the chosen layer (inventory_layer) over the chosen area (inventory_area)");
-  out.write("bodies/inventory_margin", inv_margin, "1", "inventory / required_mass_span");
-  out.write("bodies/inventory_layer_top", inv_top, "m",
-            "top of the layer counted: max(dry_depth, span_start_depth) in_span, dry_depth since_formation");
-  out.write("bodies/inventory_layer_bottom", inv_bottom, "m", "bottom of the layer counted: reached_depth");
-  out.write("bodies/inventory_area", inv_area, "m^2", "area the layer is counted over");
-  out.write("bodies/matched_area", matched_area, "m^2",
-            "rate cross-section / mean_illumination, at most the surface");
-  out.write("bodies/inventory_since_formation_surface", old_inventory, "kg",
-            "the paper's count: ice between dry_depth and reached_depth over the whole surface");
-  out.write("bodies/inventory_margin_since_formation_surface", old_margin, "1",
-            "the paper's count / required_mass_span");
-  out.write_strings("bodies/inventory_deciding_choice", deciding,
-                    "which choice flips the inventory verdict: layer, area, layer and area, both together, none");
-  out.write("bodies/break_even_ice_fraction", break_even, "1", "ice fraction for margin 1");
-  out.write("bodies/rate_sufficient", rate_ok, "1", "1: Q_max >= Q_req over the whole span");
-  out.write("bodies/inventory_sufficient", inv_ok, "1", "1: inventory >= required_mass_span");
-  out.set_attribute("/", "verdict_source", std::string(production ? "ice_retreat" : "isotherm"));
-  if (production) {
-    out.write_matrix("span/model_rate", model_rate, "kg/s",
-                     "Q(t) = J(t) x matched_area from the thermal model's receding ice table, n_bodies x n_time");
-    out.write("bodies/model_minimum_rate_margin", model_margin, "1", "min Q/Q_req over the span (ice_retreat)");
-    out.write("bodies/model_mass_span", model_mass, "kg", "integral of the model's Q over the span");
-    out.write("bodies/model_mass_margin", model_mass_margin, "1", "model_mass_span / required_mass_span");
-    out.write("bodies/model_ice_left", model_ice_left, "kg",
-              "ice below the model's table at the span's start, over matched_area");
-    out.write("bodies/model_sufficient", model_ok, "1",
-              "1: the model's Q >= Q_req over the whole span and enough ice is left");
+  out.set_attribute("/", "span_start_depth_source", sources.span_start);
+  out.set_attribute("/", "mean_illumination_source", sources.illumination);
+  out.set_attribute("/", "verdict_source", std::string(model_decides ? "ice_retreat" : "isotherm"));
+  write_scalar(out, o::span_start_depth, base.span_start_depth);
+  write_scalar(out, o::mean_illumination, base.mean_illumination);
+  write_scalar(out, o::ice_mass_fraction, base.ice_mass_fraction);
+  write_scalar(out, o::reached_depth, base.reached_depth);
+  write_scalar(out, o::observed_mass_loss, s.observed_mass_loss);
+}
+
+void OutgassingStage::run(const StageContext& context, ArtifactWriter& out) {
+  const auto& s = settings_;
+  GslErrorsAsStatus gsl_guard;
+  const std::optional<ThermalDepths> thermal = thermal_input(context, s.species);
+  const std::vector<FragmentRow> bodies = bodies_to_check(s, context);
+  DepthSources sources;
+  const OutgassingInputs base = shared_inputs(s, thermal, context, sources);
+  // The thermal model's own production (thermal effect ice_retreat), when thermal.h5 has it.
+  const ModelProduction* production = thermal && thermal->production ? &*thermal->production : nullptr;
+
+  std::vector<BodyVerdict> rows;
+  for (const FragmentRow& body : bodies) {
+    rows.push_back(check_body(body, dry_depth_of(body, s, thermal, context, sources), base, production));
+    if (rows.size() == 1) log::info("outgassing: " + rows.front().verdict);
   }
-  write(out, outgassing_artifact::verdict, verdicts);
+
+  write_check_settings(out, s, base, sources, production != nullptr);
+  write(out, outgassing_artifact::span_time, rows.front().result.time);
+  write(out, outgassing_artifact::span_distance, rows.front().result.distance);
+  write_body_columns(out, bodies);
+  write_rows(out, rows, body_verdict_columns());
+  if (production) write_rows(out, rows, model_columns());
 }
 
 }  // namespace
