@@ -11,102 +11,96 @@ namespace tidalfrag::thermal {
 namespace t = thermal_artifact;
 
 namespace {
+
+// One-element statistics of CVODE, as the one-element integer datasets solver/.
+std::vector<std::int64_t> one(long long value) { return {static_cast<std::int64_t>(value)}; }
+
 // Effect ice_retreat: z_i(t), T(z_i), J(t), ice lost and left, per species.
 void write_ice_tables(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
   const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
   const std::size_t n = r.time.size(), K = d.ice->species.size();
-  std::vector<std::string> names;
-  std::vector<double> density;
-  for (const auto& sp : d.ice->species) names.push_back(sp.name), density.push_back(sp.ice_density);
+  static const std::vector<Column<IceSpecies>> species_columns = {
+      {t::ice_species_names, &IceSpecies::name},
+      {t::ice_density, &IceSpecies::ice_density},
+  };
+  write_rows(out, d.ice->species, species_columns, d.group);
   std::vector<double> remaining(r.table_depth.size());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = 0; k < K; ++k)
-      remaining[i * K + k] = density[k] * std::max(0.0, d.grid->depth() - r.table_depth[i * K + k]);
-  out.write_strings(in_run(t::ice_species_names), names, t::ice_species_names.description);
-  out.write(in_run(t::ice_density), density, t::ice_density.units, t::ice_density.description);
-  out.write(in_run(t::ice_initial_table_depth), d.initial_table_depths, t::ice_initial_table_depth.units,
-            t::ice_initial_table_depth.description);
+      remaining[i * K + k] = d.ice->species[k].ice_density * std::max(0.0, d.grid->depth() - r.table_depth[i * K + k]);
+  write_at(out, in_run(t::ice_initial_table_depth), t::ice_initial_table_depth, d.initial_table_depths);
   for (const auto& [spec, values] : {std::pair<const DatasetSpec*, const std::vector<double>*>{&t::ice_table_depth, &r.table_depth},
                                      {&t::ice_table_temperature, &r.table_temperature},
                                      {&t::ice_flux, &r.table_flux},
                                      {&t::ice_lost, &r.ice_lost},
                                      {&t::ice_remaining, &remaining}})
-    out.write_matrix(in_run(*spec), Matrix{*values, n, K}, spec->units, spec->description);
+    write_at(out, in_run(*spec), *spec, Matrix{*values, n, K});
 }
+
+// The root-located times at which T at a probe depth crosses a species temperature.
+void write_crossings(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
+  static const std::vector<Column<Crossing>> columns = {
+      {t::crossing_time, &Crossing::time},
+      {t::crossing_depth_index, &Crossing::probe},
+      {t::crossing_species_index, &Crossing::species},
+      {t::crossing_direction, &Crossing::direction},
+  };
+  write_rows(out, r.crossings, columns, d.group);
+}
+
+void write_solver_statistics(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
+  const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
+  const auto& st = r.statistics;
+  write_at(out, in_run(t::solver_steps), t::solver_steps, one(st.steps));
+  write_at(out, in_run(t::solver_rhs_evaluations), t::solver_rhs_evaluations, one(st.rhs_evaluations));
+  write_at(out, in_run(t::solver_jacobian_evaluations), t::solver_jacobian_evaluations, one(st.jacobian_evaluations));
+  write_at(out, in_run(t::solver_root_evaluations), t::solver_root_evaluations, one(st.root_evaluations));
+  write_at(out, in_run(t::solver_error_test_failures), t::solver_error_test_failures, one(st.error_test_failures));
+  write_scalar_at(out, in_run(t::solver_wall_time), t::solver_wall_time, st.wall_time);
+  write_at(out, in_run(t::solver_cells), t::solver_cells, one(static_cast<long long>(d.grid->size())));
+}
+
 }  // namespace
 
 void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
-  const std::string g = d.group + "/";
-  out.write(g + "time", r.time, "s", "output times since periastron");
+  const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
+  write_at(out, in_run(t::time), t::time, r.time);
   out.set_attribute(d.group, t::kFragmentIndexAttribute, static_cast<std::int64_t>(d.fragment_index), "1");
   out.set_attribute(d.group, "start_time", d.start_time, "s");
   out.set_attribute(d.group, "end_time", d.end_time, "s");
   out.set_attribute(d.group, "initial_temperature", d.initial_temperature, "K");
-  std::vector<std::string> names;
-  std::vector<double> temps;
-  for (const auto& s : d.species) names.push_back(s.name), temps.push_back(s.temperature);
-  out.write_strings(t::in_run(d.group, t::species_names), names, t::species_names.description);
-  out.write(g + "species_temperature", temps, "K", "sublimation (melting) temperature");
-  out.write(t::in_run(d.group, t::deepest_front_depth), r.deepest_front_depth, t::deepest_front_depth.units,
-            t::deepest_front_depth.description);
-  out.write_scalar(t::in_run(d.group, t::peak_surface_temperature), r.peak_surface_temperature,
-                   t::peak_surface_temperature.units, t::peak_surface_temperature.description);
-  out.write_scalar(g + "peak_surface_time", r.peak_surface_time, "s", "since periastron");
-  out.write(g + "surface_temperature", r.surface_temperature, "K", "T at z = 0");
-  out.write(g + "depths", d.depths, "m", "depths of the temperature columns");
-  out.write_matrix(g + "temperature", Matrix{r.probe_temperature, r.time.size(), d.depths.size()}, "K",
-                   "T(t, depth): n_time x n_depth");
-  out.write_matrix(g + "front_depth", Matrix{r.front_depth, r.time.size(), d.species.size()}, "m",
-                   "deepest z with T >= species temperature: n_time x n_species");
+  static const std::vector<Column<Species>> species_columns = {
+      {t::species_names, &Species::name},
+      {t::species_temperature, &Species::temperature},
+  };
+  write_rows(out, d.species, species_columns, d.group);
+  write_at(out, in_run(t::deepest_front_depth), t::deepest_front_depth, r.deepest_front_depth);
+  write_scalar_at(out, in_run(t::peak_surface_temperature), t::peak_surface_temperature, r.peak_surface_temperature);
+  write_scalar_at(out, in_run(t::peak_surface_time), t::peak_surface_time, r.peak_surface_time);
+  write_at(out, in_run(t::surface_temperature), t::surface_temperature, r.surface_temperature);
+  write_at(out, in_run(t::depths), t::depths, d.depths);
+  write_at(out, in_run(t::temperature), t::temperature, Matrix{r.probe_temperature, r.time.size(), d.depths.size()});
+  write_at(out, in_run(t::front_depth), t::front_depth, Matrix{r.front_depth, r.time.size(), d.species.size()});
   if (d.passage) {
-    const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
-    out.write(in_run(t::observation_span), std::vector<double>{d.observation_span.first, d.observation_span.second},
-              t::observation_span.units, t::observation_span.description);
-    out.write(in_run(t::observation_front_depth), r.observation_front_depth, t::observation_front_depth.units,
-              t::observation_front_depth.description);
-    out.write(in_run(t::observation_start_front_depth), r.observation_start_front_depth,
-              t::observation_start_front_depth.units, t::observation_start_front_depth.description);
+    write_at(out, in_run(t::observation_span), t::observation_span,
+             std::vector<double>{d.observation_span.first, d.observation_span.second});
+    write_at(out, in_run(t::observation_front_depth), t::observation_front_depth, r.observation_front_depth);
+    write_at(out, in_run(t::observation_start_front_depth), t::observation_start_front_depth,
+             r.observation_start_front_depth);
   }
-  out.write(g + "grid/centre", d.grid->centre, "m", "cell centres");
-  out.write(g + "grid/width", d.grid->width, "m", "cell widths");
-  out.write(g + "max_temperature", r.max_cell_temperature, "K", "highest T ever per cell");
-  out.write(g + "final_temperature", r.final_profile, "K", "T per cell at end_time");
-  out.write(g + "profiles/time", r.profile_time, "s", "times of the full profiles");
-  out.write_matrix(g + "profiles/temperature",
-                   Matrix{r.profile_temperature, r.profile_time.size(), d.grid->size()}, "K",
-                   "T per cell: n_profile x n_cell");
-  std::vector<double> ct;
-  std::vector<std::int64_t> cp, cs, cd;
-  for (const auto& c : r.crossings) {
-    ct.push_back(c.time);
-    cp.push_back(c.probe);
-    cs.push_back(c.species);
-    cd.push_back(c.direction);
-  }
-  out.write(g + "crossings/time", ct, "s", "root-located times T(depth) = species temperature");
-  out.write(g + "crossings/depth_index", cp, "1", "index into depths");
-  out.write(g + "crossings/species_index", cs, "1", "index into species_names");
-  out.write(g + "crossings/direction", cd, "1", "+1 warming through, -1 cooling through");
-  out.write_scalar(g + "energy/net_surface_energy", r.net_surface_energy, "J/m^2",
-                   "time integral of absorbed - emitted - latent flux");
-  out.write_scalar(g + "energy/stored_heat_change", r.stored_heat_change, "J/m^2",
-                   "change in column heat content; equals net_surface_energy - latent_energy");
-  out.write_scalar(g + "energy/latent_energy", r.latent_energy, "J/m^2",
-                   "heat taken by the receding ice tables, sum of L M (0 without ice_retreat)");
+  write_at(out, in_run(t::grid_centre), t::grid_centre, d.grid->centre);
+  write_at(out, in_run(t::grid_width), t::grid_width, d.grid->width);
+  write_at(out, in_run(t::max_temperature), t::max_temperature, r.max_cell_temperature);
+  write_at(out, in_run(t::final_temperature), t::final_temperature, r.final_profile);
+  write_at(out, in_run(t::profile_time), t::profile_time, r.profile_time);
+  write_at(out, in_run(t::profile_temperature), t::profile_temperature,
+           Matrix{r.profile_temperature, r.profile_time.size(), d.grid->size()});
+  write_crossings(out, d, r);
+  write_scalar_at(out, in_run(t::net_surface_energy), t::net_surface_energy, r.net_surface_energy);
+  write_scalar_at(out, in_run(t::stored_heat_change), t::stored_heat_change, r.stored_heat_change);
+  write_scalar_at(out, in_run(t::latent_energy), t::latent_energy, r.latent_energy);
   if (d.ice) write_ice_tables(out, d, r);
-  const auto& st = r.statistics;
-  out.write(g + "solver/steps", std::vector<std::int64_t>{st.steps}, "1", "CVODE steps");
-  out.write(g + "solver/rhs_evaluations", std::vector<std::int64_t>{st.rhs_evaluations}, "1",
-      "CVODE right-hand-side evaluations");
-  out.write(g + "solver/jacobian_evaluations", std::vector<std::int64_t>{st.jacobian_evaluations}, "1",
-      "CVODE Jacobian evaluations");
-  out.write(g + "solver/root_evaluations", std::vector<std::int64_t>{st.root_evaluations}, "1",
-      "CVODE root-function evaluations (front crossings)");
-  out.write(g + "solver/error_test_failures", std::vector<std::int64_t>{st.error_test_failures}, "1",
-      "CVODE local error test failures");
-  out.write_scalar(g + "solver/wall_time", st.wall_time, "s", "time inside CVODE");
-  out.write(g + "solver/cells", std::vector<std::int64_t>{static_cast<std::int64_t>(d.grid->size())}, "1",
-      "cells of the depth grid");
+  write_solver_statistics(out, d, r);
 }
 
 std::string summarize_thermal_artifact(const ArtifactReader& in) {
