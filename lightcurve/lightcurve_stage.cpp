@@ -220,6 +220,94 @@ class LightcurveStage final : public Stage {
   LightcurveSettings settings_;
 };
 
+// One body's row of lightcurve.h5: the body and what its draws gave.
+struct BodyLightcurve {
+  BodyModel body;
+  BodyResult result;
+  std::string mode;  // the rotation mode's name
+};
+
+BodyLightcurve compare(const BodyModel& body, const ObservingGeometry& g, const ComparisonSettings& settings,
+                       std::size_t body_number) {
+  try {
+    BodyResult r = compare_body(body, g, settings, body_number);
+    const std::string mode = to_string(r.mode);
+    return {body, std::move(r), mode};
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("lightcurve: body " + body.name + ": " + e.what());
+  }
+}
+
+void log_comparison(const BodyLightcurve& row, double amplitude_threshold) {
+  const BodyModel& body = row.body;
+  const BodyResult& r = row.result;
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "lightcurve: " << body.name << " (c/a " << body.c / body.a << ", " << row.mode
+      << "): P(amp >= " << amplitude_threshold << " mag) = " << r.fraction_amplitude
+      << ", P(match) = " << r.fraction_match << ", median amplitude " << r.amplitude_p50 << " mag";
+  log::info(msg.str());
+}
+
+// bodies/, draws/ and curves/, one row per body.
+const std::vector<Column<BodyLightcurve>>& body_columns() {
+  namespace l = lightcurve_artifact;
+  using B = BodyLightcurve;
+  static const std::vector<Column<B>> columns = {
+      {l::name, [](const B& b) { return b.body.name; }},
+      {l::source, [](const B& b) { return b.body.source; }},
+      {l::fragment_index, [](const B& b) { return b.body.fragment_index; }},
+      {l::a, [](const B& b) { return b.body.a; }},
+      {l::b, [](const B& b) { return b.body.b; }},
+      {l::c, [](const B& b) { return b.body.c; }},
+      {l::rotation_mode, &B::mode},
+      {l::rotation_index, [](const B& b) { return b.result.rotation_index; }},
+      {l::rotation_period, [](const B& b) { return b.result.rotation_period; }},
+      {l::precession_period, [](const B& b) { return b.result.precession_period; }},
+      {l::fraction_amplitude, [](const B& b) { return b.result.fraction_amplitude; }},
+      {l::fraction_period, [](const B& b) { return b.result.fraction_period; }},
+      {l::fraction_match, [](const B& b) { return b.result.fraction_match; }},
+      {l::amplitude_p16, [](const B& b) { return b.result.amplitude_p16; }},
+      {l::amplitude_p50, [](const B& b) { return b.result.amplitude_p50; }},
+      {l::amplitude_p84, [](const B& b) { return b.result.amplitude_p84; }},
+      {l::amplitude_max, [](const B& b) { return b.result.amplitude_max; }},
+      {l::draw_amplitude, [](const B& b) { return b.result.amplitude; }},
+      {l::draw_dominant_period, [](const B& b) { return b.result.dominant_period; }},
+      {l::curve_example, [](const B& b) { return b.result.example_curve; }},
+      {l::curve_deepest, [](const B& b) { return b.result.deepest_curve; }},
+  };
+  return columns;
+}
+
+// The root attributes and scalars: effects, geometry, scattering law and the comparison's band.
+void write_comparison_settings(ArtifactWriter& out, const LightcurveSettings& s) {
+  namespace l = lightcurve_artifact;
+  std::string effects;
+  for (const auto& e : s.effects) effects += (effects.empty() ? "" : ",") + e;
+  out.set_attribute("/", "effects", effects);
+  out.set_attribute("/", "geometry_kind", s.geometry_kind);
+  out.set_attribute("/", "scattering_law",
+                    std::string(s.comparison.scattering.law == ScatteringLaw::geometric ? "geometric" : "mixed"));
+  write_scalar(out, l::lambert_weight, s.comparison.scattering.lambert_weight);
+  write_scalar(out, l::amplitude_threshold, s.comparison.amplitude_threshold);
+  write_scalar(out, l::period_min, s.comparison.period_min);
+  write_scalar(out, l::period_max, s.comparison.period_max);
+}
+
+std::vector<double> components(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// geometry/, one row per sample.
+void write_geometry(ArtifactWriter& out, const ObservingGeometry& g) {
+  namespace l = lightcurve_artifact;
+  write(out, l::geometry_time, g.time);
+  write(out, l::geometry_julian_date, g.julian_date);
+  write(out, l::geometry_heliocentric_distance, g.heliocentric_distance);
+  write(out, l::geometry_geocentric_distance, g.geocentric_distance);
+  write(out, l::geometry_phase_angle, g.phase_angle);
+  write_rows(out, g.sun, {{l::geometry_sun_direction, components}});
+  write_rows(out, g.observer, {{l::geometry_observer_direction, components}});
+}
+
 void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   LightcurveSettings s = settings_;
   s.comparison.threads = std::max(1, context.threads);
@@ -244,102 +332,14 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
           ? fixed_geometry(s.phase_angle, s.duration, s.samples)
           : orbit_geometry(s.orbit, s.start_jd, s.duration, s.samples, moving);
 
-  const std::size_t nb = bodies.size(), nd = s.comparison.draws, nt = g.size();
-  Matrix amp{std::vector<double>(nb * nd), nb, nd}, per{std::vector<double>(nb * nd), nb, nd};
-  Matrix example{std::vector<double>(nb * nt), nb, nt}, deepest{std::vector<double>(nb * nt), nb, nt};
-  std::vector<std::string> names, sources, modes;
-  std::vector<std::int64_t> index;
-  std::vector<double> a, b, cc, lambda, p_psi, p_phi, f_amp, f_per, f_match, p16, p50, p84, pmax;
-  for (std::size_t i = 0; i < nb; ++i) {
-    const auto& body = bodies[i];
-    BodyResult r;
-    try {
-      r = compare_body(body, g, s.comparison, i);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("lightcurve: body " + body.name + ": " + e.what());
-    }
-    names.push_back(body.name);
-    sources.push_back(body.source);
-    modes.push_back(to_string(r.mode));
-    index.push_back(body.fragment_index);
-    a.push_back(body.a);
-    b.push_back(body.b);
-    cc.push_back(body.c);
-    lambda.push_back(r.rotation_index);
-    p_psi.push_back(r.rotation_period);
-    p_phi.push_back(r.precession_period);
-    f_amp.push_back(r.fraction_amplitude);
-    f_per.push_back(r.fraction_period);
-    f_match.push_back(r.fraction_match);
-    p16.push_back(r.amplitude_p16);
-    p50.push_back(r.amplitude_p50);
-    p84.push_back(r.amplitude_p84);
-    pmax.push_back(r.amplitude_max);
-    std::copy(r.amplitude.begin(), r.amplitude.end(), amp.data.begin() + i * nd);
-    std::copy(r.dominant_period.begin(), r.dominant_period.end(), per.data.begin() + i * nd);
-    std::copy(r.example_curve.begin(), r.example_curve.end(), example.data.begin() + i * nt);
-    std::copy(r.deepest_curve.begin(), r.deepest_curve.end(), deepest.data.begin() + i * nt);
-    std::ostringstream msg;
-    msg.precision(3);
-    msg << "lightcurve: " << body.name << " (c/a " << body.c / body.a << ", " << modes.back()
-        << "): P(amp >= " << s.comparison.amplitude_threshold << " mag) = " << r.fraction_amplitude
-        << ", P(match) = " << r.fraction_match << ", median amplitude " << r.amplitude_p50 << " mag";
-    log::info(msg.str());
+  std::vector<BodyLightcurve> rows;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    rows.push_back(compare(bodies[i], g, s.comparison, i));
+    log_comparison(rows.back(), s.comparison.amplitude_threshold);
   }
-
-  std::string effects;
-  for (const auto& e : s.effects) effects += (effects.empty() ? "" : ",") + e;
-  out.set_attribute("/", "effects", effects);
-  out.set_attribute("/", "geometry_kind", s.geometry_kind);
-  out.set_attribute("/", "scattering_law",
-                    std::string(s.comparison.scattering.law == ScatteringLaw::geometric ? "geometric" : "mixed"));
-  out.write_scalar("lambert_weight", s.comparison.scattering.lambert_weight, "1",
-                   "w in S = (1 - w) mu0 mu / (mu0 + mu) + w mu0 mu");
-  out.write_scalar("amplitude_threshold", s.comparison.amplitude_threshold, "mag",
-                   "peak-to-peak amplitude a draw must reach");
-  out.write_scalar("period_min", s.comparison.period_min, "s", "dominant-period band, low end");
-  out.write_scalar("period_max", s.comparison.period_max, "s", "dominant-period band, high end");
-  out.write("geometry/time", g.time, "s", "since the span start");
-  out.write("geometry/julian_date", g.julian_date, "d", "Julian date (0 for a fixed geometry)");
-  out.write("geometry/heliocentric_distance", g.heliocentric_distance, "m", "body-Sun distance");
-  out.write("geometry/geocentric_distance", g.geocentric_distance, "m", "body-Earth distance");
-  out.write("geometry/phase_angle", g.phase_angle, "rad", "Sun-body-observer angle");
-  std::vector<double> sx, sy, sz, ox, oy, oz;
-  for (std::size_t i = 0; i < nt; ++i) {
-    sx.push_back(g.sun[i].x());
-    sy.push_back(g.sun[i].y());
-    sz.push_back(g.sun[i].z());
-    ox.push_back(g.observer[i].x());
-    oy.push_back(g.observer[i].y());
-    oz.push_back(g.observer[i].z());
-  }
-  out.write_matrix("geometry/sun_direction", stack_columns(sx, sy, sz), "1",
-                   "unit vector body -> Sun, ecliptic J2000 (n_time x 3)");
-  out.write_matrix("geometry/observer_direction", stack_columns(ox, oy, oz), "1",
-                   "unit vector body -> Earth, ecliptic J2000 (n_time x 3)");
-  write(out, lightcurve_artifact::name, names);
-  out.write_strings("bodies/source", sources, "dem or ideal");
-  out.write("bodies/fragment_index", index, "1", "row in dem.h5 fragments/, -1 for ideal bodies");
-  out.write("bodies/a", a, "m", "semi-axes along the principal axes (ideal bodies: a = 1)");
-  out.write("bodies/b", b, "m", "intermediate semi-axis");
-  out.write("bodies/c", cc, "m", "shortest semi-axis");
-  out.write_strings("bodies/rotation_mode", modes, "principal, short_axis, long_axis or isotropic");
-  out.write("bodies/rotation_index", lambda, "1", "Scheeres lambda of the rotation used");
-  out.write("bodies/rotation_period", p_psi, "s", "P_psi = 4 K(k) / lambda_rate");
-  out.write("bodies/precession_period", p_phi, "s", "P_phi = 2 pi / <dphi/dt>");
-  write(out, lightcurve_artifact::fraction_amplitude, f_amp);
-  out.write("bodies/fraction_period", f_per, "1", "draws with dominant period in the band");
-  write(out, lightcurve_artifact::fraction_match, f_match);
-  out.write("bodies/amplitude_p16", p16, "mag", "16th percentile of the amplitude over the draws");
-  write(out, lightcurve_artifact::amplitude_p50, p50);
-  out.write("bodies/amplitude_p84", p84, "mag", "84th percentile of the amplitude over the draws");
-  out.write("bodies/amplitude_max", pmax, "mag", "largest amplitude over the draws");
-  out.write_matrix("draws/amplitude", amp, "mag", "peak-to-peak amplitude, n_bodies x n_draws");
-  out.write_matrix("draws/dominant_period", per, "s",
-                   "2 / f of the highest periodogram peak, n_bodies x n_draws");
-  out.write_matrix("curves/example", example, "mag", "reduced magnitude of draw 0, n_bodies x n_time");
-  out.write_matrix("curves/deepest", deepest, "mag",
-                   "reduced magnitude of the draw of largest amplitude, n_bodies x n_time");
+  write_comparison_settings(out, s);
+  write_geometry(out, g);
+  write_rows(out, rows, body_columns());
 }
 
 }  // namespace
