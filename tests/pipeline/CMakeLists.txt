@@ -1,5 +1,6 @@
 tidalfrag_test(NAME test_pipeline
   SOURCES test_cache.cpp test_sweep.cpp test_security.cpp test_summary.cpp test_descriptors.cpp
+          test_artifact_reference.cpp
           test_thread_policy.cpp
   LIBS tidalfrag_pipeline
   LABELS unit)
