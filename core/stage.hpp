@@ -54,6 +54,14 @@ struct ArtifactContract {
   std::string (*summary)(const ArtifactReader&) = nullptr;
 };
 
+// The plot script `tidalfrag report` runs on a stage's artifact: a file of the plot
+// scripts' folder (scripts/) and its arguments, in which "{artifact}" stands for the
+// artifact's path and "{plots}" for the folder the PNGs go to. No script: no plot.
+struct PlotScript {
+  std::string script;  // "plot_thermal.py"
+  std::vector<std::string> arguments = {"{artifact}", "{plots}"};
+};
+
 // What a stage is, in one constant beside its run() (docs/architecture.md, "Stage
 // contract"): everything the pipeline needs to plan, cache, verify and summarise it.
 struct StageDescriptor {
@@ -73,6 +81,10 @@ struct StageDescriptor {
   // of the key a checkpoint is resumed by.
   std::vector<std::string> result_neutral_keys;
   ArtifactContract output;           // <artifact>.h5
+  PlotScript plot;                   // what `tidalfrag report` draws of <artifact>.h5
+  // A scene that builds this stage's artifact on its own, named when another scene's
+  // `inputs.<artifact>` does not exist yet ("configs/aggregate_paper.yaml"); may be empty.
+  std::string example_scene;
   // Files the stage writes beside its artifact that `tidalfrag info` and `verify` read
   // too (the flyby's snapshots, checkpoint and `tidalfrag fragments` tables).
   std::vector<ArtifactContract> side_outputs;

@@ -32,6 +32,7 @@ const StageDescriptor& drift_descriptor() {
     s.sections = {"drift"};
     s.effects = drift_effect_names();
     s.output = {&drift_artifact::schema(), &drift_summary};
+    s.plot = {"plot_dynamics.py"};  // scripts/plot_dynamics.py ARTIFACT PLOTS_DIR
     return s;
   }();
   return descriptor;

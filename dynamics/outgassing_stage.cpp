@@ -112,6 +112,7 @@ const StageDescriptor& outgassing_descriptor() {
     s.optional_inputs = {"thermal", "dem"};
     s.sections = {"outgassing"};
     s.output = {&outgassing_artifact::schema(), &outgassing_summary};
+    s.plot = {"plot_dynamics.py"};  // scripts/plot_dynamics.py ARTIFACT PLOTS_DIR
     return s;
   }();
   return descriptor;

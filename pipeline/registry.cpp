@@ -45,6 +45,17 @@ const std::vector<std::unique_ptr<Stage>>& build_stages() {
 }
 }  // namespace
 
+const StageDescriptor* descriptor_of_artifact(const std::string& artifact) {
+  for (const auto& stage : build_stages())
+    if (stage->artifact() == artifact) return &stage->descriptor();
+  return nullptr;
+}
+
+std::string example_run_hint(const std::string& artifact) {
+  const StageDescriptor* d = descriptor_of_artifact(artifact);
+  return d && !d->example_scene.empty() ? " (e.g. tidalfrag run " + d->example_scene + ")" : "";
+}
+
 KnownSchema find_schema(const std::string& schema_name) {
   for (const auto& stage : build_stages()) {
     const StageDescriptor& d = stage->descriptor();

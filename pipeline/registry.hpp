@@ -24,6 +24,13 @@ std::vector<std::unique_ptr<Stage>> make_available_stages();
 // The stage that writes artifact `artifact` ("dem" -> "flyby"), empty if none.
 std::string producer_of(const std::string& artifact);
 
+// The descriptor of this build's stage that writes artifact `artifact`; null if none.
+const StageDescriptor* descriptor_of_artifact(const std::string& artifact);
+
+// " (e.g. tidalfrag run SCENE)" with the scene that builds `artifact` on its own, when its
+// stage names one (StageDescriptor::example_scene); else empty.
+std::string example_run_hint(const std::string& artifact);
+
 // A file's contract by its schema name, from the descriptors of this build's stages
 // (their artifacts and the files they write beside them), and the stage that writes
 // it; null when no stage of this build writes that schema.

@@ -29,13 +29,15 @@ namespace tidalfrag::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
-// Plot script for each artifact kind; each takes the artifact and a folder for PNGs
-// (plot_dem.py names the folder with -o because it also takes several files).
-const std::map<std::string, std::string>& plot_scripts() {
-  static const std::map<std::string, std::string> scripts = {
-      {"dem", "plot_dem.py"}, {"thermal", "plot_thermal.py"}, {"drift", "plot_dynamics.py"},
-      {"outgassing", "plot_dynamics.py"}, {"lightcurve", "plot_lightcurve.py"}};
-  return scripts;
+// The plot script's command line for `artifact_path` (StageDescriptor::plot): python3, the
+// script, its arguments with "{artifact}" and "{plots}" filled in. No shell: every path is
+// one argument, whatever characters it holds.
+std::vector<std::string> plot_command(const fs::path& script_path, const PlotScript& plot, const fs::path& artifact_path,
+                                      const fs::path& plots_dir) {
+  std::vector<std::string> argv = {"/usr/bin/python3", script_path.string()};
+  for (const std::string& a : plot.arguments)
+    argv.push_back(a == "{artifact}" ? artifact_path.string() : a == "{plots}" ? plots_dir.string() : a);
+  return argv;
 }
 
 // plots/.<artifact>.drawn: first line the artifact's identity (its hash and the bytes'
@@ -144,9 +146,9 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
     std::string summary = physics_summary(path);
     if (!summary.empty()) md << "```\n" << summary << "```\n\n";
     artifacts_json[artifact] = artifact_json(path, false, false);  // the scene: scene.resolved.yaml
-    auto script = plot_scripts().find(artifact);
-    if (make_plots && script != plot_scripts().end()) {
-      const fs::path script_path = scripts_dir / script->second;
+    const StageDescriptor* stage = descriptor_of_artifact(artifact);  // pipeline/registry.hpp
+    if (make_plots && stage && !stage->plot.script.empty()) {
+      const fs::path script_path = scripts_dir / stage->plot.script;
       if (!fs::exists(script_path)) {
         result.warnings.push_back("no plots for " + artifact + ".h5: " + script_path.string() + " is missing");
         continue;
@@ -169,14 +171,10 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
         }
       }
       auto before = pngs_in(plots_dir);
-      // No shell: every path is one argument, whatever characters it holds.
-      std::vector<std::string> argv = {"/usr/bin/python3", script_path.string(), path.string()};
-      if (artifact == "dem") argv.push_back("-o");
-      argv.push_back(plots_dir.string());
       const fs::path log_path = plots_dir / (artifact + ".log");
-      const ProgramResult run = run_program(argv, log_path);
+      const ProgramResult run = run_program(plot_command(script_path, stage->plot, path, plots_dir), log_path);
       if (!run.started || run.exit_code != 0) {
-        result.warnings.push_back(script->second + " failed for " + path.string() +
+        result.warnings.push_back(stage->plot.script + " failed for " + path.string() +
                                   (run.started ? " (exit " + std::to_string(run.exit_code) + "; see " +
                                                      log_path.string() + ")"
                                                : ": " + run.error));

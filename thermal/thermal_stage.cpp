@@ -73,6 +73,7 @@ const StageDescriptor& thermal_descriptor() {
     s.sections = {"thermal"};
     s.effects = known_thermal_effects();
     s.output = {&thermal_artifact::schema(), &thermal_summary};
+    s.plot = {"plot_thermal.py"};  // scripts/plot_thermal.py ARTIFACT PLOTS_DIR
     return s;
   }();
   return descriptor;
