@@ -205,7 +205,10 @@ void verify_artifact(const std::filesystem::path& path) {
   }
 }
 
-std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
+namespace {
+
+// --only and --from name stages of this scene, and not both.
+void check_requested_stages(Plan& plan, const RunOptions& options) {
   for (const std::string* requested : {&options.only, &options.from}) {
     if (requested->empty()) continue;
     PlannedStage* s = plan.find(*requested);
@@ -218,13 +221,15 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   }
   if (!options.only.empty() && !options.from.empty())
     throw UsageError("--only and --from cannot be combined");
+}
 
-  // The hash each selected stage's artifact should carry given what is on disk now,
-  // in dependency order: for the staleness check of an input whose producer does not
-  // run now (--only, --from). An artifact whose own inputs are stale is stale too.
+// The hash each selected stage's artifact should carry given what is on disk now, in
+// dependency order: for the staleness check of an input whose producer does not run now
+// (--only, --from). An artifact whose own inputs are stale is stale too.
+std::map<std::string, std::string> expected_identities(const Plan& plan) {
   std::map<std::string, std::string> expected_identity;  // artifact -> identity if current, else a mark
   std::map<std::string, std::string> expected;           // artifact -> the hash it should carry
-  for (auto& s : plan.stages) {
+  for (const auto& s : plan.stages) {
     if (!s.selected) continue;
     std::map<std::string, std::string> inputs;
     for (const auto& in : s.inputs)
@@ -235,8 +240,126 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     expected_identity[artifact] =
         stored_hash(path) == expected[artifact] ? input_identity(path) : "stale:" + expected[artifact];
   }
+  return expected;
+}
 
-  bool started_from = options.from.empty();
+// What one run of a plan has done so far.
+struct RunState {
+  std::map<std::string, std::string> expected;  // artifact -> the hash it should carry (expected_identities)
+  std::set<std::string> rewritten;  // artifacts this run writes (or, dry, would write)
+  std::set<std::string> current;    // artifacts this run wrote or found up to date
+  bool started_from = true;         // --from: its stage has been reached
+  int threads = 0;                  // chosen when the first stage runs: run_threads() samples the load
+  bool scene_written = false;
+};
+
+// A stage's inputs: present and, when their producer is in this scene, up to date.
+struct StageInputs {
+  StageContext context;
+  std::map<std::string, std::string> ids;  // artifact -> input_identity, for the cache key
+  bool rewritten = false;                  // an input was (or, dry, would be) rewritten by this run
+};
+
+StageInputs stage_inputs(const Plan& plan, const PlannedStage& s, const RunOptions& options, const RunState& state,
+                         bool in_scope) {
+  const std::string name = s.stage->name();
+  StageInputs r;
+  r.context.scene = &plan.header;
+  r.context.output_dir = plan.output_dir;
+  r.context.resume_across_builds = options.resume_across_builds;
+  for (const auto& in : s.inputs) {
+    auto in_path = plan.artifact_path(in);
+    // A dry run does not write what an earlier stage of this plan would: that input
+    // is not missing, and the stage would run (its input would be new).
+    if (options.dry_run && state.rewritten.count(in)) {
+      r.rewritten = true;
+      r.ids[in] = "would-be:" + state.expected.at(in);
+      r.context.inputs[in] = in_path;
+      continue;
+    }
+    if (in_scope && !std::filesystem::exists(in_path) && plan.external_inputs.count(in))
+      throw UsageError("stage '" + name + "' needs " + in_path.string() + " (scene key inputs." + in +
+                       "), which does not exist; build it first with a scene that runs stage '" +
+                       producer_of(in) + "' into " + in_path.parent_path().string() + example_run_hint(in));
+    if (in_scope && !std::filesystem::exists(in_path))
+      throw UsageError("stage '" + name + "' needs " + in_path.string() + " (written by stage '" +
+                       producer_of(in) + "'), which does not exist; run the scene without --only first" +
+                       (plan.settings_folder ? std::string(" (with the same --set/--unset: their results go to "
+                                                           "this folder of their own)")
+                                             : std::string()));
+    if (in_scope && state.expected.count(in) && !state.current.count(in) &&
+        stored_hash(in_path) != state.expected.at(in))
+      throw UsageError("stage '" + name + "' needs " + in_path.string() + ", which is stale (the scene or the code " +
+                       "changed since it was written); rerun with --from " + producer_of(in));
+    // Its physical content, before the stage trusts it (a NaN radius, a negative mass).
+    if (in_scope && !options.dry_run) check_artifact_content(in_path);
+    if (state.rewritten.count(in)) r.rewritten = true;
+    r.ids[in] = input_identity(in_path);
+    r.context.inputs[in] = in_path;
+  }
+  return r;
+}
+
+// Whether --only / --from put the stage in this run's scope, and whether they force it.
+bool in_scope(const std::string& name, const RunOptions& options, RunState& state) {
+  if (!options.only.empty()) return name == options.only;
+  if (!options.from.empty()) {
+    if (name == options.from) state.started_from = true;
+    return state.started_from;
+  }
+  return true;
+}
+
+// "skipped" (out of scope), "reused" (its artifact carries this key), "would run" (dry),
+// or empty: it runs.
+std::string decide(const PlannedStage& s, const Plan& plan, const RunOptions& options, bool scope, bool forced,
+                   const StageInputs& inputs, const std::string& key) {
+  if (!scope) return "skipped";
+  if (!forced && !inputs.rewritten && stored_hash(plan.artifact_path(s.stage->artifact())) == key) return "reused";
+  if (options.dry_run) return "would run";
+  return "";
+}
+
+// Runs the stage into its artifact and commits it; the seconds it took.
+double execute(PlannedStage& s, Plan& plan, StageInputs& inputs, const std::string& key, RunState& state) {
+  const std::string name = s.stage->name();
+  const auto path = plan.artifact_path(s.stage->artifact());
+  if (state.threads == 0) state.threads = run_threads(plan.header.threads);
+  inputs.context.threads = state.threads;
+  // Refuse before starting what cannot fit or would run for years.
+  enforce_budgets(plan, name, s.stage->estimate(inputs.context), state.threads);
+  log::info("stage " + name + ": running on " + std::to_string(state.threads) + " thread(s) -> " + path.string());
+  set_interrupted_stage(name);
+  Provenance provenance;
+  provenance.schema_name = s.stage->schema_name();
+  provenance.schema_version = s.stage->schema_version();
+  provenance.resolved_scene_yaml = plan.resolved_scene_yaml;
+  provenance.config_hash = s.config_hash;
+  provenance.input_hashes = inputs.ids;
+  provenance.artifact_hash = key;
+  auto start = std::chrono::steady_clock::now();
+  {
+    ArtifactWriter writer(path, provenance);
+    writer.set_attribute("/", "stage_config", s.config_yaml);
+    s.stage->run(inputs.context, writer);
+    writer.commit();
+  }
+  set_interrupted_stage("");
+  if (!state.scene_written) {
+    write_resolved_scene(plan);  // describes the artifact just committed
+    state.scene_written = true;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
+  check_requested_stages(plan, options);
+  RunState state;
+  state.expected = expected_identities(plan);
+  state.started_from = options.from.empty();
+
   std::vector<StageOutcome> outcomes;
   create_output_directory(plan.output_dir);
   // Held until the last artifact is committed: two runs into one directory would
@@ -248,120 +371,35 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
     record.emplace(plan.output_dir);
     report_removed_leftovers(*record, plan.output_dir);
   }
-  int threads = 0;  // chosen when the first stage runs: run_threads() samples the load
-  std::set<std::string> rewritten;  // artifacts this run writes (or, dry, would write)
-  std::set<std::string> current;    // artifacts this run wrote or found up to date
-  bool scene_written = false;
 
   for (auto& s : plan.stages) {
     if (!s.selected) continue;
     const std::string name = s.stage->name();
     const std::string artifact = s.stage->artifact();
-    const auto path = plan.artifact_path(artifact);
-    StageOutcome outcome{name, path.string(), "", 0.0, expected[artifact]};
-
-    bool in_scope = true;
-    if (!options.only.empty()) in_scope = name == options.only;
-    if (!options.from.empty()) {
-      if (name == options.from) started_from = true;
-      in_scope = started_from;
-    }
-    bool forced = options.force || (!options.only.empty() && in_scope) ||
-                  (!options.from.empty() && in_scope);
-
-    // Inputs: present and, when their producer is in this scene, up to date.
-    StageContext context;
-    context.scene = &plan.header;
-    context.output_dir = plan.output_dir;
-    context.resume_across_builds = options.resume_across_builds;
-    std::map<std::string, std::string> input_ids;
-    bool input_rewritten = false;
-    for (const auto& in : s.inputs) {
-      auto in_path = plan.artifact_path(in);
-      // A dry run does not write what an earlier stage of this plan would: that input
-      // is not missing, and the stage would run (its input would be new).
-      if (options.dry_run && rewritten.count(in)) {
-        input_rewritten = true;
-        input_ids[in] = "would-be:" + expected[in];
-        context.inputs[in] = in_path;
-        continue;
-      }
-      if (in_scope && !std::filesystem::exists(in_path) && plan.external_inputs.count(in))
-        throw UsageError("stage '" + name + "' needs " + in_path.string() + " (scene key inputs." + in +
-                         "), which does not exist; build it first with a scene that runs stage '" +
-                         producer_of(in) + "' into " + in_path.parent_path().string() +
-                         (in == "aggregate" ? " (e.g. tidalfrag run configs/aggregate_paper.yaml)" : ""));
-      if (in_scope && !std::filesystem::exists(in_path))
-        throw UsageError("stage '" + name + "' needs " + in_path.string() + " (written by stage '" +
-                         producer_of(in) + "'), which does not exist; run the scene without --only first" +
-                         (plan.settings_folder ? std::string(" (with the same --set/--unset: their results go to "
-                                                             "this folder of their own)")
-                                               : std::string()));
-      if (in_scope && expected.count(in) && !current.count(in) && stored_hash(in_path) != expected[in])
-        throw UsageError("stage '" + name + "' needs " + in_path.string() + ", which is stale (the scene or the code " +
-                         "changed since it was written); rerun with --from " + producer_of(in));
-      // Its physical content, before the stage trusts it (a NaN radius, a negative mass).
-      if (in_scope && !options.dry_run) check_artifact_content(in_path);
-      if (rewritten.count(in)) input_rewritten = true;
-      input_ids[in] = input_identity(in_path);
-      context.inputs[in] = in_path;
-    }
-    const std::string key = artifact_hash(s, input_ids);
+    StageOutcome outcome{name, plan.artifact_path(artifact).string(), "", 0.0, state.expected[artifact]};
+    const bool scope = in_scope(name, options, state);
+    const bool forced = options.force || (scope && (!options.only.empty() || !options.from.empty()));
+    StageInputs inputs = stage_inputs(plan, s, options, state, scope);
+    const std::string key = artifact_hash(s, inputs.ids);
     outcome.hash = key;
-
-    if (!in_scope) {
-      outcome.status = "skipped";
-      outcomes.push_back(outcome);
-      continue;
+    outcome.status = decide(s, plan, options, scope, forced, inputs, key);
+    if (outcome.status == "reused") {
+      state.current.insert(artifact);
+      log::info("stage " + name + ": up to date, reusing " + outcome.artifact_path);
+    } else if (outcome.status == "would run") {
+      state.rewritten.insert(artifact);
+    } else if (outcome.status.empty()) {
+      outcome.seconds = execute(s, plan, inputs, key, state);
+      outcome.status = "ran";
+      state.rewritten.insert(artifact);
+      state.current.insert(artifact);
+      log::info("stage " + name + ": done in " + format_duration(outcome.seconds));
     }
-    if (!forced && !input_rewritten && stored_hash(path) == key) {
-      outcome.status = "reused";
-      current.insert(artifact);
-      log::info("stage " + name + ": up to date, reusing " + path.string());
-      outcomes.push_back(outcome);
-      continue;
-    }
-    if (options.dry_run) {
-      outcome.status = "would run";
-      rewritten.insert(artifact);
-      outcomes.push_back(outcome);
-      continue;
-    }
-
-    if (threads == 0) threads = run_threads(plan.header.threads);
-    context.threads = threads;
-    // Refuse before starting what cannot fit or would run for years.
-    enforce_budgets(plan, name, s.stage->estimate(context), threads);
-    log::info("stage " + name + ": running on " + std::to_string(threads) + " thread(s) -> " + path.string());
-    set_interrupted_stage(name);
-    Provenance provenance;
-    provenance.schema_name = s.stage->schema_name();
-    provenance.schema_version = s.stage->schema_version();
-    provenance.resolved_scene_yaml = plan.resolved_scene_yaml;
-    provenance.config_hash = s.config_hash;
-    provenance.input_hashes = input_ids;
-    provenance.artifact_hash = key;
-    auto start = std::chrono::steady_clock::now();
-    {
-      ArtifactWriter writer(path, provenance);
-      writer.set_attribute("/", "stage_config", s.config_yaml);
-      s.stage->run(context, writer);
-      writer.commit();
-    }
-    set_interrupted_stage("");
-    if (!scene_written) {
-      write_resolved_scene(plan);  // describes the artifact just committed
-      scene_written = true;
-    }
-    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    outcome.status = "ran";
-    rewritten.insert(artifact);
-    current.insert(artifact);
-    log::info("stage " + name + ": done in " + format_duration(outcome.seconds));
     outcomes.push_back(outcome);
   }
   // Every selected stage is now current with this scene: its copy says so.
-  if (!options.dry_run && options.only.empty() && options.from.empty() && !scene_written) write_resolved_scene(plan);
+  if (!options.dry_run && options.only.empty() && options.from.empty() && !state.scene_written)
+    write_resolved_scene(plan);
   return outcomes;
 }
 
