@@ -137,7 +137,268 @@ void report_missing_inputs(const Plan& plan) {
     if (!fs::exists(path))
       log::warn(plan.scene_file + ": inputs." + artifact + " = " + path.string() + " does not exist yet; build it " +
                 "with a scene that runs stage '" + producer_of(artifact) + "' into " +
-                path.parent_path().string() + (artifact == "aggregate" ? " (e.g. configs/aggregate_paper.yaml)" : ""));
+                path.parent_path().string() + example_run_hint(artifact));
+}
+
+// Everything the command line sets, for every subcommand.
+struct CommandLine {
+  bool quiet = false, verbose = false;
+  std::string scene, out, only, from, artifact, sweep_file, report_dir, part;
+  bool force = false, dry_run = false, no_report = false, no_plots = false, resume_across_builds = false;
+  std::vector<std::string> overrides, removals;
+  bool print_resolved = false, info_json = false, print_table = false, stages_as_json = false, redraw = false;
+  std::string state_file, fragments_out;
+};
+
+// The subcommands, to tell which one was given.
+struct Subcommands {
+  CLI::App *run = nullptr, *validate = nullptr, *info = nullptr, *fragments = nullptr, *stages = nullptr,
+           *version = nullptr, *report = nullptr, *sweep = nullptr;
+};
+
+const char* const kUnsetHelp =
+    "Remove a scene key or section before the --set values apply, e.g. --unset flyby.convergence "
+    "with --set \"flyby.end_time=12 h\" (repeatable)";
+
+CLI::App* add_run(CLI::App& app, CommandLine& c) {
+  auto* run = app.add_subcommand("run", "Run the stages a scene names (reusing up-to-date artifacts)");
+  run->add_option("scene", c.scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", c.out, "Output directory (default: the scene's output_dir)");
+  run->add_option("--only", c.only, "Rerun just this stage from the artifacts on disk");
+  run->add_option("--from", c.from, "Rerun this stage and every stage after it");
+  run->add_flag("--force", c.force, "Ignore the cache and recompute every stage in scope");
+  run->add_flag("--dry-run", c.dry_run, "Say what would run, run nothing");
+  run->add_flag("--no-report", c.no_report, "Skip the Markdown report and plots at the end");
+  run->add_flag("--resume-across-builds", c.resume_across_builds,
+                "Let an interrupted flyby continue from a checkpoint that another build of tidalfrag wrote "
+                "(same scene; the result is then not bit for bit either build's, and dem.h5 lists both builds)");
+  run->add_option("--set", c.overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
+  run->add_option("--unset", c.removals, kUnsetHelp);
+  return run;
+}
+
+CLI::App* add_validate(CLI::App& app, CommandLine& c) {
+  auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
+  validate->add_option("scene", c.scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  validate->add_flag("--resolved", c.print_resolved, "Print the resolved scene (SI, defaults filled in)");
+  validate->add_option("--set", c.overrides, "Override a scene value (repeatable)");
+  validate->add_option("--unset", c.removals, kUnsetHelp);
+  return validate;
+}
+
+CLI::App* add_info(CLI::App& app, CommandLine& c) {
+  auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
+  info->add_option("artifact", c.artifact, "Artifact file")->required()->check(CLI::ExistingFile);
+  info->add_flag("--json", c.info_json,
+                 "Print JSON: attributes (numbers with their units), the summary lines and every dataset");
+  return info;
+}
+
+CLI::App* add_fragments(CLI::App& app, CommandLine& c) {
+  auto* fragments = app.add_subcommand(
+      "fragments", "The fragment table of a flyby snapshot, checkpoint or dem.h5, under a scene's flyby settings");
+  fragments->add_option("scene", c.scene, "Scene file (YAML) whose flyby section the run used")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fragments->add_option("state", c.state_file,
+                        "dem_snapshots/snapshot_NNNN.h5, flyby_checkpoint/simulation.h5 or dem.h5")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fragments->add_option("-o,--out", c.fragments_out,
+                        "Output file (default: <state name>_fragments.h5 beside the state; for a checkpoint, in its "
+                        "output folder)");
+  fragments->add_flag("--print", c.print_table, "Print the fragment table, one row a fragment");
+  fragments->add_option("--set", c.overrides, "Override a scene value (repeatable)");
+  fragments->add_option("--unset", c.removals, kUnsetHelp);
+  return fragments;
+}
+
+CLI::App* add_stages(CLI::App& app, CommandLine& c) {
+  auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
+  stages->add_flag("--json", c.stages_as_json, "Print JSON: a list of the stages (name, artifact, reads, effects, ...)");
+  return stages;
+}
+
+CLI::App* add_report(CLI::App& app, CommandLine& c) {
+  auto* report = app.add_subcommand("report", "Write OUTDIR/report.md and the plots of every stage that ran");
+  report->add_option("outdir", c.report_dir, "A scene's output directory")->required()->check(CLI::ExistingDirectory);
+  report->add_flag("--no-plots", c.no_plots, "Markdown only");
+  report->add_flag("--force", c.redraw, "Redraw every plot, also those of unchanged artifacts");
+  return report;
+}
+
+CLI::App* add_sweep(CLI::App& app, CommandLine& c) {
+  auto* sweep = app.add_subcommand("sweep", "Expand a parameter grid into scenes and run them (MPI: across ranks)");
+  sweep->add_option("sweep", c.sweep_file, "Sweep file (YAML: base, output_dir, grid)")->required()->check(CLI::ExistingFile);
+  sweep->add_flag("--force", c.force, "Ignore the cache");
+  sweep->add_flag("--dry-run", c.dry_run, "Write the scenes and say what would run");
+  sweep->add_option("--part", c.part,
+                    "Run only part K of N (scenes K, K+N, K+2N, ...; 0 <= K < N), e.g. a job-array task: "
+                    "--part $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+  return sweep;
+}
+
+RunOptions run_options(const CommandLine& c) {
+  RunOptions options;
+  options.only = c.only;
+  options.from = c.from;
+  options.force = c.force;
+  options.dry_run = c.dry_run;
+  options.resume_across_builds = c.resume_across_builds;
+  return options;
+}
+
+// `validate SWEEP`: every point of the grid, loaded and checked; the scenes go to a
+// scratch folder (validate writes nothing where a sweep run would).
+int validate_sweep(const CommandLine& c) {
+  if (!c.overrides.empty() || !c.removals.empty())
+    throw UsageError("--set and --unset apply to a scene, not to a sweep file");
+  char scratch[] = "/tmp/tidalfrag_validate.XXXXXX";
+  if (!::mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch folder in /tmp");
+  struct Remove {
+    std::filesystem::path dir;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } remove{scratch};
+  const std::vector<SweepPoint> points = expand_sweep(c.scene, scratch);
+  for (const auto& point : points) load_sweep_point(point);
+  std::cout << c.scene << ": ok — sweep of " << points.size() << " scenes, each loads and validates\n";
+  return 0;
+}
+
+int validate_scene(const CommandLine& c) {
+  Plan plan = load_plan(c.scene, "", c.overrides, c.removals);
+  report_missing_inputs(plan);
+  // Stages whose inputs already exist (inputs: {...}) are checked against them now.
+  const int checked = check_stages_on_existing_inputs(plan);
+  if (checked > 0) log::info(std::to_string(checked) + " stage(s) checked against their existing input artifacts");
+  std::cout << c.scene << ": ok — scene '" << plan.header.name << "', stages:";
+  for (const auto& s : plan.header.stages) std::cout << " " << s;
+  std::cout << "; artifacts in " << plan.output_dir.string() << "\n";
+  if (c.print_resolved) std::cout << plan.resolved_scene_yaml << "\n";
+  return 0;
+}
+
+int info(const CommandLine& c) {
+  verify_artifact(c.artifact);  // wrong schema or version: exit 2 with what was found
+  if (c.info_json) std::cout << artifact_json(c.artifact, true).dump() << "\n";
+  else std::cout << describe_artifact(c.artifact);
+  return 0;
+}
+
+int fragments(const CommandLine& c) {
+  const Plan plan = load_plan(c.scene, "", c.overrides, c.removals);
+  const fs::path target = c.fragments_out.empty() ? default_fragments_file(c.state_file) : fs::path(c.fragments_out);
+  const std::size_t rows = fragments_of_flyby_state(plan, c.state_file, target);
+  std::cout << target.string() << ": " << rows << " rows\n" << physics_summary(target);
+  if (c.print_table) std::cout << fragment_table_text(target);
+  return 0;
+}
+
+int list_stages(const CommandLine& c) {
+  if (c.stages_as_json) {
+    std::cout << stages_json().dump() << "\n";
+    return 0;
+  }
+  for (const auto& s : make_available_stages()) {
+    std::cout << s->name() << "  -> " << s->artifact() << ".h5\n    " << s->description() << "\n";
+    auto ins = s->inputs();
+    auto opt = s->optional_inputs();
+    if (!ins.empty() || !opt.empty()) {
+      std::cout << "    reads:";
+      for (const auto& i : ins) std::cout << " " << i << ".h5";
+      for (const auto& i : opt) std::cout << " [" << i << ".h5]";
+      std::cout << "\n";
+    }
+    auto eff = s->effects();
+    if (!eff.empty()) {
+      std::cout << "    effects:";
+      for (const auto& e : eff) std::cout << " " << e;
+      std::cout << "\n";
+    }
+  }
+  return 0;
+}
+
+int report(const CommandLine& c) {
+  auto result = write_report(c.report_dir, !c.no_plots, c.redraw);
+  std::cout << "wrote " << result.markdown.string() << " with " << result.plots.size() << " plots"
+            << (result.plots_reused ? " (" + std::to_string(result.plots_reused) + " unchanged, not redrawn)" : "")
+            << "\n";
+  for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
+  return 0;
+}
+
+// This part's scenes (K, K+N, ...), spread round-robin over the MPI ranks; exit 1 if any failed.
+int sweep(const CommandLine& c, bool mpi) {
+  const auto [part_index, part_count] =
+      c.part.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_part(c.part);
+  std::vector<SweepPoint> points = expand_sweep(c.sweep_file);
+  std::vector<std::size_t> mine;
+  for (std::size_t i = part_index; i < points.size(); i += part_count) mine.push_back(i);
+  if (rank == 0)
+    std::cout << c.sweep_file << ": " << points.size() << " scenes"
+              << (c.part.empty() ? "" : ", part " + c.part + ": " + std::to_string(mine.size()) + " of them") << ", "
+              << world << " rank(s)\n";
+  const RunOptions options = run_options(c);
+  int failures = 0;
+  for (std::size_t j = 0; j < mine.size(); ++j) {
+    const std::size_t i = mine[j];
+    if (static_cast<int>(j % static_cast<std::size_t>(world)) != rank) continue;
+    try {
+      Plan plan = load_sweep_point(points[i]);
+      auto outcomes = run_plan(plan, options);
+      print_outcomes(plan, outcomes);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << points[i].scene_file << ": " << e.what() << "\n";
+      ++failures;
+    }
+  }
+#if TIDALFRAG_WITH_MPI
+  if (mpi) {
+    int total = 0;
+    MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    failures = total;
+  }
+#else
+  (void)mpi;
+#endif
+  return failures ? 1 : 0;
+}
+
+int dispatch(const Subcommands& sub, const CommandLine& c, const std::string& version_text, bool mpi) {
+  if (*sub.run) return run_scene(c.scene, c.out, c.overrides, c.removals, run_options(c), !c.no_report);
+  if (*sub.validate) return is_sweep_file(c.scene) ? validate_sweep(c) : validate_scene(c);
+  if (*sub.info) return info(c);
+  if (*sub.fragments) return fragments(c);
+  if (*sub.version) {
+    std::cout << version_text << "\nwaiting threads: " << wait_policy_description() << "\n";
+    return 0;
+  }
+  if (*sub.stages) return list_stages(c);
+  if (*sub.report) return report(c);
+  if (*sub.sweep) return sweep(c, mpi);
+  return 0;
+}
+
+// Runs `command` and turns what it throws into the exit code: 2 for bad input (the
+// scene, units, artifacts, the command line), 1 for anything else.
+template <class Command>
+int exit_code_of(const Command& command) {
+  try {
+    return command();
+  } catch (const ConfigError& e) {
+    // A scene error a stage found after loading carries only its key: find its line.
+    std::cerr << "error: " << e.located().report() << "\n";
+  } catch (const InputError& e) {  // units, artifacts, the command line (core/input_error.hpp)
+    std::cerr << "error: " << e.report() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
 }
 
 }  // namespace
@@ -145,8 +406,9 @@ void report_missing_inputs(const Plan& plan) {
 int main(int argc, char** argv) {
   // Before anything starts a thread or MPI: may execute the program once more.
   apply_wait_policy(argv);
+  bool mpi = false;
 #if TIDALFRAG_WITH_MPI
-  const bool mpi = launched_by_mpi();
+  mpi = launched_by_mpi();
   if (mpi) {
     MPI_Init(&argc, &argv);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -162,211 +424,29 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", version_text);
   app.require_subcommand(1);
   app.fallthrough();  // -q and -v also after the subcommand (inherited by each)
-  bool quiet = false, verbose = false;
-  app.add_flag("-q,--quiet", quiet, "Only warnings and errors");
-  app.add_flag("-v,--verbose", verbose, "Debug output");
+  CommandLine c;
+  app.add_flag("-q,--quiet", c.quiet, "Only warnings and errors");
+  app.add_flag("-v,--verbose", c.verbose, "Debug output");
+  Subcommands sub;
+  sub.run = add_run(app, c);
+  sub.validate = add_validate(app, c);
+  sub.info = add_info(app, c);
+  sub.fragments = add_fragments(app, c);
+  sub.stages = add_stages(app, c);
+  sub.version = app.add_subcommand("version", "Print the version, the commit it was built from and how threads wait");
+  sub.report = add_report(app, c);
+  sub.sweep = add_sweep(app, c);
 
-  std::string scene, out, only, from, artifact, sweep_file, report_dir;
-  bool force = false, dry_run = false, no_report = false, no_plots = false, resume_across_builds = false;
-  std::vector<std::string> overrides, removals;
-  const std::string unset_help =
-      "Remove a scene key or section before the --set values apply, e.g. --unset flyby.convergence "
-      "with --set \"flyby.end_time=12 h\" (repeatable)";
-
-  auto* run = app.add_subcommand("run", "Run the stages a scene names (reusing up-to-date artifacts)");
-  run->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out, "Output directory (default: the scene's output_dir)");
-  run->add_option("--only", only, "Rerun just this stage from the artifacts on disk");
-  run->add_option("--from", from, "Rerun this stage and every stage after it");
-  run->add_flag("--force", force, "Ignore the cache and recompute every stage in scope");
-  run->add_flag("--dry-run", dry_run, "Say what would run, run nothing");
-  run->add_flag("--no-report", no_report, "Skip the Markdown report and plots at the end");
-  run->add_flag("--resume-across-builds", resume_across_builds,
-                "Let an interrupted flyby continue from a checkpoint that another build of tidalfrag wrote "
-                "(same scene; the result is then not bit for bit either build's, and dem.h5 lists both builds)");
-  run->add_option("--set", overrides, "Override a scene value, e.g. --set aggregate.count=2000 (repeatable)");
-  run->add_option("--unset", removals, unset_help);
-
-  auto* validate = app.add_subcommand("validate", "Load and check a scene; compute nothing");
-  validate->add_option("scene", scene, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
-  bool print_resolved = false;
-  validate->add_flag("--resolved", print_resolved, "Print the resolved scene (SI, defaults filled in)");
-  validate->add_option("--set", overrides, "Override a scene value (repeatable)");
-  validate->add_option("--unset", removals, unset_help);
-
-  auto* info = app.add_subcommand("info", "Summarise an artifact (.h5)");
-  info->add_option("artifact", artifact, "Artifact file")->required()->check(CLI::ExistingFile);
-  bool info_json = false;
-  info->add_flag("--json", info_json,
-                 "Print JSON: attributes (numbers with their units), the summary lines and every dataset");
-
-  auto* fragments = app.add_subcommand(
-      "fragments", "The fragment table of a flyby snapshot, checkpoint or dem.h5, under a scene's flyby settings");
-  std::string state_file, fragments_out;
-  fragments->add_option("scene", scene, "Scene file (YAML) whose flyby section the run used")
-      ->required()
-      ->check(CLI::ExistingFile);
-  fragments->add_option("state", state_file,
-                        "dem_snapshots/snapshot_NNNN.h5, flyby_checkpoint/simulation.h5 or dem.h5")
-      ->required()
-      ->check(CLI::ExistingFile);
-  fragments->add_option("-o,--out", fragments_out,
-                        "Output file (default: <state name>_fragments.h5 beside the state; for a checkpoint, in its "
-                        "output folder)");
-  bool print_table = false;
-  fragments->add_flag("--print", print_table, "Print the fragment table, one row a fragment");
-  fragments->add_option("--set", overrides, "Override a scene value (repeatable)");
-  fragments->add_option("--unset", removals, unset_help);
-
-  auto* stages = app.add_subcommand("stages", "List the stages, their artifacts and effects");
-  bool stages_as_json = false;
-  stages->add_flag("--json", stages_as_json, "Print JSON: a list of the stages (name, artifact, reads, effects, ...)");
-
-  auto* version = app.add_subcommand("version", "Print the version, the commit it was built from and how threads wait");
-
-  auto* report = app.add_subcommand("report", "Write OUTDIR/report.md and the plots of every stage that ran");
-  report->add_option("outdir", report_dir, "A scene's output directory")->required()->check(CLI::ExistingDirectory);
-  report->add_flag("--no-plots", no_plots, "Markdown only");
-  bool redraw = false;
-  report->add_flag("--force", redraw, "Redraw every plot, also those of unchanged artifacts");
-
-  auto* sweep = app.add_subcommand("sweep", "Expand a parameter grid into scenes and run them (MPI: across ranks)");
-  sweep->add_option("sweep", sweep_file, "Sweep file (YAML: base, output_dir, grid)")->required()->check(CLI::ExistingFile);
-  sweep->add_flag("--force", force, "Ignore the cache");
-  sweep->add_flag("--dry-run", dry_run, "Write the scenes and say what would run");
-  std::string part;
-  sweep->add_option("--part", part,
-                    "Run only part K of N (scenes K, K+N, K+2N, ...; 0 <= K < N), e.g. a job-array task: "
-                    "--part $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
-
-  int code = 0;
-  try {
+  const int code = exit_code_of([&] {
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      code = app.exit(e);
-      if (code != 0) code = 2;
-      throw 0;
+      const int help_or_error = app.exit(e);  // 0 after --help or --version
+      return help_or_error != 0 ? 2 : 0;
     }
-    log::set_level(quiet ? log::Level::warn : verbose ? log::Level::debug : log::Level::info);
-    RunOptions options;
-    options.only = only;
-    options.from = from;
-    options.force = force;
-    options.dry_run = dry_run;
-    options.resume_across_builds = resume_across_builds;
-
-    if (*run) {
-      code = run_scene(scene, out, overrides, removals, options, !no_report);
-    } else if (*validate && is_sweep_file(scene)) {
-      // Every point of the grid, loaded and checked; the scenes go to a scratch folder
-      // (validate writes nothing where a sweep run would).
-      if (!overrides.empty() || !removals.empty())
-        throw UsageError("--set and --unset apply to a scene, not to a sweep file");
-      char scratch[] = "/tmp/tidalfrag_validate.XXXXXX";
-      if (!::mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch folder in /tmp");
-      struct Remove {
-        std::filesystem::path dir;
-        ~Remove() {
-          std::error_code ec;
-          std::filesystem::remove_all(dir, ec);
-        }
-      } remove{scratch};
-      const std::vector<SweepPoint> points = expand_sweep(scene, scratch);
-      for (const auto& point : points) load_sweep_point(point);
-      std::cout << scene << ": ok — sweep of " << points.size() << " scenes, each loads and validates\n";
-    } else if (*validate) {
-      Plan plan = load_plan(scene, "", overrides, removals);
-      report_missing_inputs(plan);
-      // Stages whose inputs already exist (inputs: {...}) are checked against them now.
-      const int checked = check_stages_on_existing_inputs(plan);
-      if (checked > 0) log::info(std::to_string(checked) + " stage(s) checked against their existing input artifacts");
-      std::cout << scene << ": ok — scene '" << plan.header.name << "', stages:";
-      for (const auto& s : plan.header.stages) std::cout << " " << s;
-      std::cout << "; artifacts in " << plan.output_dir.string() << "\n";
-      if (print_resolved) std::cout << plan.resolved_scene_yaml << "\n";
-    } else if (*info) {
-      verify_artifact(artifact);  // wrong schema or version: exit 2 with what was found
-      if (info_json) std::cout << artifact_json(artifact, true).dump() << "\n";
-      else std::cout << describe_artifact(artifact);
-    } else if (*fragments) {
-      const Plan plan = load_plan(scene, "", overrides, removals);
-      const fs::path target = fragments_out.empty() ? default_fragments_file(state_file) : fs::path(fragments_out);
-      const std::size_t rows = fragments_of_flyby_state(plan, state_file, target);
-      std::cout << target.string() << ": " << rows << " rows\n" << physics_summary(target);
-      if (print_table) std::cout << fragment_table_text(target);
-    } else if (*version) {
-      std::cout << version_text << "\nwaiting threads: " << wait_policy_description() << "\n";
-    } else if (*stages && stages_as_json) {
-      std::cout << stages_json().dump() << "\n";
-    } else if (*stages) {
-      for (const auto& s : make_available_stages()) {
-        std::cout << s->name() << "  -> " << s->artifact() << ".h5\n    " << s->description() << "\n";
-        auto ins = s->inputs();
-        auto opt = s->optional_inputs();
-        if (!ins.empty() || !opt.empty()) {
-          std::cout << "    reads:";
-          for (const auto& i : ins) std::cout << " " << i << ".h5";
-          for (const auto& i : opt) std::cout << " [" << i << ".h5]";
-          std::cout << "\n";
-        }
-        auto eff = s->effects();
-        if (!eff.empty()) {
-          std::cout << "    effects:";
-          for (const auto& e : eff) std::cout << " " << e;
-          std::cout << "\n";
-        }
-      }
-    } else if (*report) {
-      auto result = write_report(report_dir, !no_plots, redraw);
-      std::cout << "wrote " << result.markdown.string() << " with " << result.plots.size() << " plots"
-                << (result.plots_reused ? " (" + std::to_string(result.plots_reused) + " unchanged, not redrawn)" : "")
-                << "\n";
-      for (const auto& w : result.warnings) std::cout << "warning: " << w << "\n";
-    } else if (*sweep) {
-      const auto [part_index, part_count] = part.empty() ? std::pair<std::size_t, std::size_t>{0, 1} : parse_part(part);
-      std::vector<SweepPoint> points = expand_sweep(sweep_file);
-      // This part's scenes (K, K+N, ...), then spread round-robin over the MPI ranks.
-      std::vector<std::size_t> mine;
-      for (std::size_t i = part_index; i < points.size(); i += part_count) mine.push_back(i);
-      if (rank == 0)
-        std::cout << sweep_file << ": " << points.size() << " scenes"
-                  << (part.empty() ? "" : ", part " + part + ": " + std::to_string(mine.size()) + " of them") << ", "
-                  << world << " rank(s)\n";
-      int failures = 0;
-      for (std::size_t j = 0; j < mine.size(); ++j) {
-        const std::size_t i = mine[j];
-        if (static_cast<int>(j % static_cast<std::size_t>(world)) != rank) continue;
-        try {
-          Plan plan = load_sweep_point(points[i]);
-          auto outcomes = run_plan(plan, options);
-          print_outcomes(plan, outcomes);
-        } catch (const std::exception& e) {
-          std::cerr << "error: " << points[i].scene_file << ": " << e.what() << "\n";
-          ++failures;
-        }
-      }
-#if TIDALFRAG_WITH_MPI
-      if (mpi) {
-        int total = 0;
-        MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-        failures = total;
-      }
-#endif
-      code = failures ? 1 : 0;
-    }
-  } catch (int) {
-  } catch (const ConfigError& e) {
-    // A scene error a stage found after loading carries only its key: find its line.
-    std::cerr << "error: " << e.located().report() << "\n";
-    code = 2;
-  } catch (const InputError& e) {  // units, artifacts, the command line (core/input_error.hpp)
-    std::cerr << "error: " << e.report() << "\n";
-    code = 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    code = 1;
-  }
+    log::set_level(c.quiet ? log::Level::warn : c.verbose ? log::Level::debug : log::Level::info);
+    return dispatch(sub, c, version_text, mpi);
+  });
 #if TIDALFRAG_WITH_MPI
   if (mpi) MPI_Finalize();
 #endif
