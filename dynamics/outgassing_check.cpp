@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/constants.hpp"
 #include "core/kepler.hpp"
 #include "dynamics/ellipsoid_area.hpp"
 #include "dynamics/gsl_handles.hpp"
@@ -35,14 +36,31 @@ double required_rate_at(double t, void* params) {
 
 }  // namespace
 
-OutgassingResult check_outgassing(const OutgassingInputs& in) {
+namespace {
+
+void check_inputs(const OutgassingInputs& in) {
   if (!(in.density > 0.0)) throw std::invalid_argument("outgassing: density must be > 0");
   if (!(in.span.end > in.span.start))
     throw std::invalid_argument("outgassing: the observation span must end after it starts");
   if (in.span.samples < 2) throw std::invalid_argument("outgassing: need >= 2 span samples");
   if (!(in.dry_depth >= 0.0 && in.reached_depth >= 0.0))
     throw std::invalid_argument("outgassing: front depths must be >= 0");
-  OutgassingResult r;
+}
+
+// The area an estimate uses (AreaChoice), from the body's areas in `r`.
+double area_of(AreaChoice choice, const OutgassingResult& r) {
+  switch (choice) {
+    case AreaChoice::projected: return r.projected_area;
+    case AreaChoice::orientation_averaged: return r.averaged_area;
+    case AreaChoice::surface: return r.surface_area;
+    case AreaChoice::matched: return r.matched_area;
+  }
+  return r.projected_area;
+}
+
+// Mass, areas and the rates at 1 AU: Q_req = m a_ng / (eta v_th) against the
+// sublimation-limited Q_max of each area (docs/model.md section 10).
+void body_and_rates_at_1AU(const OutgassingInputs& in, OutgassingResult& r) {
   r.mass = ellipsoid_mass(in.a, in.b, in.c, in.density);
   r.surface_area = ellipsoid_surface_area(in.a, in.b, in.c);  // checks a >= b >= c > 0
   r.averaged_area = 0.25 * r.surface_area;
@@ -51,26 +69,18 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
     throw std::invalid_argument("outgassing: the column's mean illumination must lie in [0, 1]");
   if (in.rate_area == AreaChoice::matched)
     throw std::invalid_argument("outgassing: the rate area cannot be 'matched' (inventory only)");
-  auto area = [&](AreaChoice ch) {
-    switch (ch) {
-      case AreaChoice::projected: return r.projected_area;
-      case AreaChoice::orientation_averaged: return r.averaged_area;
-      case AreaChoice::surface: return r.surface_area;
-      case AreaChoice::matched: return r.matched_area;
-    }
-    return r.projected_area;
-  };
-
-  const double AU = 1.495978707e11;
+  const double AU = constants::AU;
   r.required_rate_1AU = required_production_rate(r.mass, AU, in.thrust);
   r.maximum_rate_1AU_projected = maximum_production_rate(AU, r.projected_area, in.sublimation);
   r.maximum_rate_1AU_averaged = maximum_production_rate(AU, r.averaged_area, in.sublimation);
-  const double rate_area = area(in.rate_area);
+  const double rate_area = area_of(in.rate_area, r);
   r.matched_area = matched_inventory_area(rate_area, in.mean_illumination, r.surface_area);
   r.rate_margin_1AU = maximum_production_rate(AU, rate_area, in.sublimation) / r.required_rate_1AU;
+}
 
-  const KeplerOrbit orbit(in.span.gravitational_parameter, in.span.perihelion_distance,
-                          in.span.eccentricity);
+// Q_req(t) and Q_max(t) at the span's samples along the Kepler orbit, and the smallest margin.
+void rates_along_span(const OutgassingInputs& in, const KeplerOrbit& orbit, OutgassingResult& r) {
+  const double rate_area = area_of(in.rate_area, r);
   r.minimum_rate_margin_span = std::numeric_limits<double>::infinity();
   for (int i = 0; i < in.span.samples; ++i) {
     const double t = in.span.start + (in.span.end - in.span.start) * i / (in.span.samples - 1);
@@ -83,23 +93,28 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
     r.maximum_rate.push_back(q_max);
     r.minimum_rate_margin_span = std::min(r.minimum_rate_margin_span, q_max / q_req);
   }
+}
 
-  // Water mass needed: the integral of Q_req(r(t)) over the span (paper: ~1.2e6 kg).
-  GslIntegrationWorkspace ws(
-      gsl_integration_workspace_alloc(1000));
+// Water mass needed: the integral of Q_req(r(t)) over the span (paper: ~1.2e6 kg).
+void required_mass_over_span(const OutgassingInputs& in, const KeplerOrbit& orbit, OutgassingResult& r) {
+  GslIntegrationWorkspace ws(gsl_integration_workspace_alloc(1000));
   RateIntegrand integrand{&orbit, r.mass, &in.thrust};
   gsl_function f{required_rate_at, &integrand};
   double error = 0.0;
-  const int status = gsl_integration_qag(&f, in.span.start, in.span.end, 0.0, 1e-10, 1000,
-                                         GSL_INTEG_GAUSS61, ws.get(), &r.required_mass_span, &error);
+  const int status = gsl_integration_qag(&f, in.span.start, in.span.end, 0.0, 1e-10, 1000, GSL_INTEG_GAUSS61,
+                                         ws.get(), &r.required_mass_span, &error);
   if (status != 0)
     throw std::runtime_error("outgassing: quadrature of Q_req over the span failed (status " +
                              std::to_string(status) + ")");
   r.required_mass_fraction = r.required_mass_span / r.mass;
+}
 
-  // Ice inventories (paper, Methods "Vaporising H2O ice": ice below the formation dry
-  // depth that the passage heats to T_sub). in_span drops the ice above the isotherm of
-  // the span's start: a lower bound, since reaching T_sub is not sublimating (header).
+// Ice inventories (paper, Methods "Vaporising H2O ice": ice below the formation dry
+// depth that the passage heats to T_sub). in_span drops the ice above the isotherm of
+// the span's start: a lower bound, since reaching T_sub is not sublimating (header).
+// The chosen layer and area, each neighbour with one choice changed, the paper's count,
+// and which choice flips the verdict.
+void inventories(const OutgassingInputs& in, OutgassingResult& r) {
   const bool start_known = std::isfinite(in.span_start_depth);
   if (start_known && !(in.span_start_depth >= 0.0))
     throw std::invalid_argument("outgassing: the span-start front depth must be >= 0");
@@ -114,7 +129,7 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
     e.area = ch;
     e.top = layer == InventoryLayer::in_span ? std::max(in.dry_depth, in.span_start_depth) : in.dry_depth;
     e.bottom = in.reached_depth;
-    e.area_m2 = area(ch);
+    e.area_m2 = area_of(ch, r);
     e.mass = ice_inventory(e.top, e.bottom, e.area_m2, in.density, in.ice_mass_fraction);
     e.margin = e.mass / r.required_mass_span;
     e.sufficient = e.margin >= 1.0;
@@ -148,13 +163,20 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
                       : flip_area             ? "area"
                       : r.since_formation_surface.sufficient != chosen.sufficient ? "both together"
                                                                                    : "none";
-  auto describe = [](const InventoryEstimate& e) {
-    std::ostringstream d;
-    d.precision(3);
-    d << choice_name(e.layer) << " layer " << e.top << "-" << e.bottom << " m over the " << choice_name(e.area)
-      << " area " << e.area_m2 << " m^2";
-    return d.str();
-  };
+}
+
+std::string describe(const InventoryEstimate& e) {
+  std::ostringstream d;
+  d.precision(3);
+  d << choice_name(e.layer) << " layer " << e.top << "-" << e.bottom << " m over the " << choice_name(e.area)
+    << " area " << e.area_m2 << " m^2";
+  return d.str();
+}
+
+// One line with the deciding numbers: rates, the chosen inventory, the paper's count and
+// the choice that flips the verdict.
+std::string verdict_text(const OutgassingInputs& in, const OutgassingResult& r) {
+  const InventoryEstimate& chosen = r.inventory_choices.front();
   std::ostringstream v;
   v.precision(3);
   v << (r.rate_sufficient && r.inventory_sufficient ? "sufficient" : "insufficient")
@@ -183,7 +205,20 @@ OutgassingResult check_outgassing(const OutgassingInputs& in) {
     }
     v << ")";
   }
-  r.verdict = v.str();
+  return v.str();
+}
+
+}  // namespace
+
+OutgassingResult check_outgassing(const OutgassingInputs& in) {
+  check_inputs(in);
+  OutgassingResult r;
+  body_and_rates_at_1AU(in, r);
+  const KeplerOrbit orbit(in.span.gravitational_parameter, in.span.perihelion_distance, in.span.eccentricity);
+  rates_along_span(in, orbit, r);
+  required_mass_over_span(in, orbit, r);
+  inventories(in, r);
+  r.verdict = verdict_text(in, r);
   return r;
 }
 

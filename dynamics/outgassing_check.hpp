@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "dynamics/outgassing_physics.hpp"
 #include "core/choice.hpp"
 
@@ -48,10 +49,10 @@ struct InventoryEstimate {
 
 struct ObservationSpan {
   double gravitational_parameter = 1.32712440018e20;  // G M_sun, m^3/s^2
-  double perihelion_distance = 0.2559116 * 1.495978707e11;  // m
+  double perihelion_distance = 0.2559116 * constants::AU;  // m
   double eccentricity = 1.201134;
-  double start = 39.5 * 86400.0;  // s since perihelion (2017-10-19)
-  double end = 114.5 * 86400.0;   // s (2018-01-02)
+  double start = 39.5 * constants::day;  // s since perihelion (2017-10-19)
+  double end = 114.5 * constants::day;   // s (2018-01-02)
   int samples = 151;
 };
 
