@@ -12,6 +12,7 @@
 #include "core/scene.hpp"
 #include "core/stage.hpp"
 #include "tests/support/stage_artifact.hpp"
+#include "tests/support/stage_names.hpp"
 
 namespace dyntest {
 
@@ -23,8 +24,9 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }
 
 inline tidalfrag::SceneHeader configure_scene(tidalfrag::Stage& stage, tidalfrag::ConfigNode& root) {
-  auto header = tidalfrag::read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
-  for (const char* other : {"aggregate", "flyby", "thermal", "drift", "outgassing"})
+  const auto& stages = tidalfrag::stage_testing::program_stage_names();
+  auto header = tidalfrag::read_scene_header(root, stages);
+  for (const std::string& other : stages)
     if (root.has(other) && stage.name() != other) root.mark_used(other);
   stage.configure(root, header);
   root.check_all_used();

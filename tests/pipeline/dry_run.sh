@@ -11,7 +11,10 @@ trap 'rm -rf "$dir"' EXIT
 out=$("$tf" run "$src/configs/quickstart.yaml" --out "$dir/fresh" --dry-run 2>&1); rc=$?
 echo "$out"
 [ $rc -eq 0 ] || { echo "FAIL: run --dry-run on a fresh directory exited $rc"; exit 1; }
-for stage in aggregate flyby thermal drift outgassing lightcurve; do
+# Every stage the program lists (quickstart names them all).
+stages=$("$tf" stages --json | /usr/bin/python3 -c 'import json, sys; print(" ".join(s["name"] for s in json.load(sys.stdin)))')
+[ -n "$stages" ] || { echo "FAIL: tidalfrag stages --json listed no stage"; exit 1; }
+for stage in $stages; do
   grep -q "^  $stage: would run" <<< "$out" || { echo "FAIL: no 'would run' for $stage"; exit 1; }
 done
 ls "$dir/fresh"/*.h5 > /dev/null 2>&1 && { echo "FAIL: a dry run wrote an artifact"; exit 1; }

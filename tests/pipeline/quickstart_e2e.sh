@@ -11,20 +11,22 @@ trap 'rm -rf "$out"' EXIT
 small=(--out "$out" --set aggregate.count=150 --set aggregate.time_limit=10 --set "flyby.end_time=2 h")
 fail() { echo "FAIL: $*"; exit 1; }
 
+# The artifacts of every stage, as the program lists them (quickstart runs them all).
+artifacts=$("$tf" stages --json | /usr/bin/python3 -c 'import json, sys; print(" ".join(s["artifact"][:-3] for s in json.load(sys.stdin)))')
 "$tf" -q run "$src/configs/quickstart.yaml" "${small[@]}" > "$out/run1.txt"
 cat "$out/run1.txt"
-for a in aggregate dem thermal drift outgassing lightcurve; do
+for a in $artifacts; do
   [ -f "$out/$a.h5" ] || fail "$a.h5 was not written"
 done
 [ -f "$out/report.md" ] || fail "report.md was not written"
 [ -f "$out/summary.json" ] || fail "summary.json was not written"
 
-/usr/bin/python3 - "$out" "$src/docs/artifacts.md" <<'PY'
+/usr/bin/python3 - "$out" "$src/docs/artifacts.md" $artifacts <<'PY'
 import json, re, sys, h5py
-out, doc_path = sys.argv[1], sys.argv[2]
+out, doc_path, artifacts = sys.argv[1], sys.argv[2], sys.argv[3:]
 documented = set(re.findall(r"`([A-Za-z0-9_/|]+)`", open(doc_path).read()))
 problems = []
-for name in ["aggregate", "dem", "thermal", "drift", "outgassing", "lightcurve"]:
+for name in artifacts:
     with h5py.File(f"{out}/{name}.h5", "r") as f:
         assert f.attrs["schema_name"] == f"tidalfrag.{name}", (name, f.attrs["schema_name"])
         assert f.attrs["artifact_hash"], name

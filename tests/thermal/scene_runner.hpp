@@ -9,16 +9,18 @@
 #include "core/scene.hpp"
 #include "core/stage.hpp"
 #include "tests/support/stage_artifact.hpp"
+#include "tests/support/stage_names.hpp"
 #include "thermal/thermal_stage.hpp"
 
 namespace tidalfrag::thermal::test_support {
 
 inline std::filesystem::path run_thermal_scene(ConfigNode root, const std::string& tag) {
-  auto header = read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
+  const auto& stages = stage_testing::program_stage_names();
+  auto header = read_scene_header(root, stages);
   auto stage = make_thermal_stage();
   stage->configure(root, header);
-  for (const char* other : {"aggregate", "flyby", "drift", "outgassing"})
-    if (root.has(other)) root.mark_used(other);
+  for (const std::string& other : stages)
+    if (other != "thermal" && root.has(other)) root.mark_used(other);
   root.check_all_used();
   const auto dir = std::filesystem::path(TIDALFRAG_BINARY_DIR) / "test-out" / "thermal" / tag;
   std::filesystem::create_directories(dir);
