@@ -10,10 +10,6 @@ import shutil
 import subprocess
 from dataclasses import dataclass, field
 
-_STAGE_ARTIFACTS = {"aggregate": "aggregate", "flyby": "dem", "thermal": "thermal", "drift": "drift",
-                    "outgassing": "outgassing", "lightcurve": "lightcurve"}
-
-
 class TidalfragError(RuntimeError):
     def __init__(self, command, returncode, output):
         self.command, self.returncode, self.output = command, returncode, output
@@ -85,7 +81,8 @@ def run(scene, only=None, from_stage=None, out=None, sets=None, force=False, dry
         if m:
             stage, status, path = m.groups()
             result.statuses[stage] = status
-            result.artifacts[_STAGE_ARTIFACTS.get(stage, stage)] = path
+            # the artifact's name is its file's: the program says which stage writes what
+            result.artifacts[os.path.splitext(os.path.basename(path))[0]] = path
             result.output_dir = os.path.dirname(path)
     return result
 
