@@ -1,6 +1,9 @@
 #!/bin/bash
 # Installs the Debian packages tidalfrag needs (only those missing) and builds it
 # into build/. Safe to run again: it skips what is present and rebuilds incrementally.
+# The build treats compiler warnings (-Wall -Wextra) as errors, as CI does (GCC 12 of
+# Debian 12 builds it warning-free); TIDALFRAG_WERROR=OFF builds without for another
+# compiler whose new warnings should not stop the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,6 +23,6 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTIDALFRAG_WERROR="${TIDALFRAG_WERROR:-ON}" > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j"$jobs" >> build.log 2>&1 || { tail -50 build.log; exit 1; }
 echo "setup: built build/tidalfrag (log: build.log)"

@@ -3,9 +3,10 @@
 # scripts/setup.sh, which installs the packages and builds build/.
 #   1. the default suite on build/: every test not labelled slow;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer, in
-#      build-asan/ (-O1 -g), where any sanitizer report fails the run. That build also
-#      treats every compiler warning (-Wall -Wextra) as an error (TIDALFRAG_WERROR), so
-#      CI fails on a new warning; build/ stays without -Werror for users' compilers.
+#      build-asan/ (-O1 -g), where any sanitizer report fails the run.
+# Both builds treat every compiler warning (-Wall -Wextra) as an error
+# (TIDALFRAG_WERROR: build/ from scripts/setup.sh, build-asan/ here), so CI fails on a
+# new warning at -O3 and at -O1 alike.
 # Exits non-zero if either part fails; both parts always run.
 # TIDALFRAG_TEST_SKIP_ASAN=1 skips part 2 (quick local runs only).
 set -uo pipefail
