@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/constants.hpp"
+#include "core/gsl_handles.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/log.hpp"
 #include "core/number_format.hpp"
@@ -25,7 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct IdealCase {
   std::string name;
-  double b_over_a = 1.0, c_over_a = 1.0, rotation_index = 1.0, spin_period = 8 * 3600.0;
+  double b_over_a = 1.0, c_over_a = 1.0, rotation_index = 1.0, spin_period = 8 * constants::hour;
 };
 
 struct FragmentChoice {
@@ -97,22 +98,22 @@ LightcurveSettings read_settings(ConfigNode l) {
   ConfigNode m = l.child("match");
   cmp.amplitude_threshold = m.quantity("amplitude", dim::dimensionless, 2.5, Range::positive());
   const auto band = m.quantity_list("period_range", dim::time,
-                                    std::vector<double>{7.0 * 3600.0, 9.0 * 3600.0}, Range::positive());
+                                    std::vector<double>{7.0 * constants::hour, 9.0 * constants::hour}, Range::positive());
   if (band.size() != 2 || !(band[1] > band[0]))
     m.fail("period_range", "needs two periods [low, high] with high > low");
   cmp.period_min = band[0];
   cmp.period_max = band[1];
 
   ConfigNode p = l.child("periodogram");
-  const double pmin = p.quantity("min_period", dim::time, 2.0 * 3600.0, Range::positive());
-  const double pmax = p.quantity("max_period", dim::time, 96.0 * 3600.0, Range::positive());
+  const double pmin = p.quantity("min_period", dim::time, 2.0 * constants::hour, Range::positive());
+  const double pmax = p.quantity("max_period", dim::time, 96.0 * constants::hour, Range::positive());
   if (!(pmax > pmin)) p.fail("max_period", "must exceed min_period");
   cmp.grid.count = static_cast<std::size_t>(p.integer("frequencies", 800, 2, 1000000));
   cmp.grid.min_frequency = 2.0 / pmax;  // dominant (double-peaked) period P = 2 / f
   cmp.grid.max_frequency = 2.0 / pmin;
   const double dt = s.duration / static_cast<double>(s.samples - 1);
   if (cmp.grid.max_frequency >= 0.5 / dt)
-    p.fail("min_period", "is below the sampling limit 4 dt = " + readable_number(4 * dt / 3600.0) +
+    p.fail("min_period", "is below the sampling limit 4 dt = " + readable_number(4 * dt / constants::hour) +
                              " h (raise geometry.samples or min_period)");
 
   ConfigNode f = l.child("fragments");
@@ -128,7 +129,7 @@ LightcurveSettings read_settings(ConfigNode l) {
     if (!(ic.c_over_a > 0)) k.fail("c_over_a", "must be > 0; allowed: 0 < c/a <= b/a <= 1");
     if (ic.c_over_a > ic.b_over_a) k.fail("c_over_a", "exceeds b_over_a; allowed: 0 < c/a <= b/a <= 1");
     ic.rotation_index = k.quantity("rotation_index", dim::dimensionless, 1.0, Range::closed(-1.0, 1.0));
-    ic.spin_period = k.quantity("spin_period", dim::time, 8.0 * 3600.0, Range::positive());
+    ic.spin_period = k.quantity("spin_period", dim::time, 8.0 * constants::hour, Range::positive());
     s.ideal.push_back(ic);
   }
   if (!s.fragments.enabled && s.ideal.empty())
@@ -312,6 +313,7 @@ void write_geometry(ArtifactWriter& out, const ObservingGeometry& g) {
 void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   LightcurveSettings s = settings_;
   s.comparison.threads = std::max(1, context.threads);
+  GslErrorsAsStatus gsl_guard;  // the elliptic functions return NaN on error instead of aborting
   const bool moving = std::find(s.effects.begin(), s.effects.end(), "moving_geometry") != s.effects.end();
 
   std::vector<BodyModel> bodies;
