@@ -36,13 +36,6 @@ std::string unit_suffix(const Dimension& d) {
   return d == dim::dimensionless ? std::string() : " " + d.si_unit();
 }
 
-std::string format_number(double v) {
-  std::ostringstream out;
-  out.precision(12);
-  out << v;
-  return out.str();
-}
-
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -244,9 +237,9 @@ bool Range::contains(double v) const {
 std::string Range::to_string() const {
   bool no_lo = lo <= -1e307, no_hi = hi >= 1e307;
   if (no_lo && no_hi) return "any value";
-  if (no_hi) return std::string(lo_inclusive ? ">= " : "> ") + format_number(lo);
-  if (no_lo) return std::string(hi_inclusive ? "<= " : "< ") + format_number(hi);
-  return std::string(lo_inclusive ? "[" : "(") + format_number(lo) + ", " + format_number(hi) +
+  if (no_hi) return std::string(lo_inclusive ? ">= " : "> ") + readable_number(lo, 12);
+  if (no_lo) return std::string(hi_inclusive ? "<= " : "< ") + readable_number(hi, 12);
+  return std::string(lo_inclusive ? "[" : "(") + readable_number(lo, 12) + ", " + readable_number(hi, 12) +
          (hi_inclusive ? "]" : ")");
 }
 
@@ -504,7 +497,7 @@ double ConfigNode::quantity(const std::string& key, const Dimension& dimension,
     }
   }
   if (!range.contains(value))
-    fail(key, "value " + format_number(value) + unit_suffix(dimension) + " is out of range; allowed: " +
+    fail(key, "value " + readable_number(value, 12) + unit_suffix(dimension) + " is out of range; allowed: " +
                   range.to_string() + unit_suffix(dimension) +
                   (dimension == dim::angle ? " (write angles with a unit, e.g. '35 deg')" : ""));
   // Shortest round-trip text, so scene.resolved.yaml shows 0.95, not 0.94999999999999996.
@@ -541,7 +534,7 @@ std::vector<double> ConfigNode::quantity_list(const std::string& key, const Dime
   }
   for (std::size_t i = 0; i < values.size(); ++i)
     if (!range.contains(values[i]))
-      fail(key, "element " + std::to_string(i) + " = " + format_number(values[i]) + unit_suffix(dimension) +
+      fail(key, "element " + std::to_string(i) + " = " + readable_number(values[i], 12) + unit_suffix(dimension) +
                     " is out of range; allowed: " + range.to_string() + unit_suffix(dimension));
   YAML::Node out(YAML::NodeType::Sequence);
   for (double x : values) out.push_back(shortest_number(x));

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "dynamics/drift_integrator.hpp"
 #include "dynamics/drift_physics.hpp"
@@ -43,7 +44,7 @@ struct DriftSettings {
   bool initial_speed_from_dem = true;  // v_infinity of each fragment
   double semi_major_axis = 100.0, intermediate_axis = 10.0, semi_minor_axis = 10.0;
   double density = 1000.0;
-  double spin_period = 8.0 * 3600.0;
+  double spin_period = 8.0 * constants::hour;
 
   HistoryKind history = HistoryKind::averaged;
   double cycle_time = 0.0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "lightcurve/ellipsoid_mesh.hpp"
 #include "lightcurve/geometry.hpp"
 #include "lightcurve/periodogram.hpp"
@@ -47,9 +48,9 @@ struct ComparisonSettings {
   std::size_t draws = 1000;
   std::uint64_t seed = 1;
   double amplitude_threshold = 2.5;       // mag, peak to peak
-  double period_min = 7.0 * 3600.0;       // s, dominant (double-peaked) period band
-  double period_max = 9.0 * 3600.0;
-  PeriodogramGrid grid{1.0 / (48.0 * 3600.0), 1.0 / 3600.0, 800};
+  double period_min = 7.0 * constants::hour;       // s, dominant (double-peaked) period band
+  double period_max = 9.0 * constants::hour;
+  PeriodogramGrid grid{1.0 / (48.0 * constants::hour), 1.0 / constants::hour, 800};
   bool tumbling = true;  // false: principal rotation about the axis of largest moment, same |L|
   int threads = 1;
 };

@@ -12,8 +12,8 @@ namespace tidalfrag::lightcurve {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-constexpr double kDay = 86400.0;
-constexpr double kAU = 1.495978707e11;
+constexpr double kDay = constants::day;
+constexpr double kAU = constants::AU;
 }  // namespace
 
 double julian_date(int year, int month, double day) {

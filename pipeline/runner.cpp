@@ -18,8 +18,10 @@
 #include <set>
 
 #include "core/artifact.hpp"
+#include "core/constants.hpp"
 #include "core/interrupt.hpp"
 #include "core/log.hpp"
+#include "core/number_format.hpp"
 #include "core/safe_file.hpp"
 #include "pipeline/content_checks.hpp"
 #include "pipeline/output_folder.hpp"
@@ -82,12 +84,6 @@ void report_removed_leftovers(TemporaryRecord& record, const std::filesystem::pa
   if (removed > 0)
     log::info("removed " + std::to_string(removed) + " temporary file(s) left by a killed run in " +
               output_dir.string());
-}
-
-std::string three_digits(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 double memory_budget(const SceneHeader& header) {
@@ -407,10 +403,10 @@ void enforce_budgets(const Plan& plan, const std::string& name, const ResourceEs
   // A NaN compares false with every budget: an estimate that is not a finite number
   // (a derived step or stiffness overflowed) would pass both checks below unseen.
   if (!std::isfinite(need.memory_bytes) || need.memory_bytes < 0)
-    throw UsageError("stage '" + name + "': its memory estimate is " + three_digits(need.memory_bytes) + " (" +
+    throw UsageError("stage '" + name + "': its memory estimate is " + readable_number(need.memory_bytes, 3) + " (" +
                      need.detail + "), not a finite size; check " + need.key);
   if (!std::isfinite(need.cpu_seconds) || need.cpu_seconds < 0)
-    throw UsageError("stage '" + name + "': its work estimate is " + three_digits(need.cpu_seconds) +
+    throw UsageError("stage '" + name + "': its work estimate is " + readable_number(need.cpu_seconds, 3) +
                      " core-seconds (" + need.work_detail + "), not a finite time; check " + need.work_keys);
   const double budget = memory_budget(plan.header);
   if (need.memory_bytes > budget)
@@ -421,15 +417,15 @@ void enforce_budgets(const Plan& plan, const std::string& name, const ResourceEs
   if (need.memory_bytes > 0)
     log::info("stage " + name + ": estimated peak memory " + format_bytes(need.memory_bytes) + " (" + need.detail + ")");
   // A run of years is a setting error, not a job: refuse it with the estimate.
-  const double cpu_hours = need.cpu_seconds / 3600.0;
+  const double cpu_hours = need.cpu_seconds / constants::hour;
   if (cpu_hours > plan.header.cpu_hours_limit)
-    throw UsageError("stage '" + name + "' would take about " + three_digits(cpu_hours) + " core-hours (" +
-                     need.work_detail + "; about " + three_digits(cpu_hours / std::max(1, threads)) + " h on " +
+    throw UsageError("stage '" + name + "' would take about " + readable_number(cpu_hours, 3) + " core-hours (" +
+                     need.work_detail + "; about " + readable_number(cpu_hours / std::max(1, threads), 3) + " h on " +
                      std::to_string(threads) + " thread(s)), above limits.max_cpu_hours = " +
-                     three_digits(plan.header.cpu_hours_limit) + "; change " + need.work_keys +
+                     readable_number(plan.header.cpu_hours_limit, 3) + "; change " + need.work_keys +
                      ", or raise limits.max_cpu_hours if the run is meant to be that long");
   if (need.cpu_seconds > 0)
-    log::info("stage " + name + ": estimated " + three_digits(cpu_hours) + " core-hours (" + need.work_detail + ")");
+    log::info("stage " + name + ": estimated " + readable_number(cpu_hours, 3) + " core-hours (" + need.work_detail + ")");
 }
 
 int check_stages_on_existing_inputs(const Plan& plan) {

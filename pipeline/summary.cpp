@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/artifact.hpp"
+#include "core/constants.hpp"
 #include "core/json.hpp"
 #include "core/number_format.hpp"
 #include "dem/schema/dem_artifact.hpp"
@@ -188,7 +189,7 @@ std::string fragment_table_text(const std::filesystem::path& path) {
     }
     std::snprintf(line, sizeof line, "%zu  %lld  %.4g  %.4g  %.4g  %.4g  %.3f  %.3f  %s  %.4g  %.4g\n", i,
                   static_cast<long long>(t.count[i]), t.mass[i], t.a[i], t.b[i], t.c[i], t.b[i] / t.a[i],
-                  t.c[i] / t.a[i], t.escaping[i] ? "yes" : "no", t.v_infinity[i], t.effective_spin_period[i] / 3600.0);
+                  t.c[i] / t.a[i], t.escaping[i] ? "yes" : "no", t.v_infinity[i], t.effective_spin_period[i] / constants::hour);
     text += line;
   }
   text += "# " + std::to_string(t.rows() - left_out) + " fragments (>= " + std::to_string(t.min_spheres) +

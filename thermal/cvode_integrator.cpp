@@ -15,6 +15,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/constants.hpp"
+
 namespace tidalfrag::thermal {
 
 namespace {
@@ -202,7 +204,7 @@ void CvodeIntegrator::fail(const char* where, int flag) {
     sunrealtype tc = t_;
     if (CVodeGetCurrentTime(h_->cvode, &tc) == CV_SUCCESS) t = tc;
   }
-  m << "thermal solver: " << where << " failed at t = " << t << " s (" << t / 86400.0
+  m << "thermal solver: " << where << " failed at t = " << t << " s (" << t / constants::day
     << " d) with " << return_flag_name(flag) << " (" << flag << ")";
   if (!h_->last_message.empty()) m << "; CVODE says: " << h_->last_message;
   if (h_->cvode && h_->y) {

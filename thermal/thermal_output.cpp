@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/constants.hpp"
 #include "thermal/schema/thermal_artifact.hpp"
 
 namespace tidalfrag::thermal {
@@ -114,13 +115,13 @@ std::string summarize_thermal_artifact(const ArtifactReader& in) {
       const auto deepest = in.read_doubles(g + "deepest_front_depth");
       std::snprintf(buf, sizeof buf, "%s/%s: fragment %g, t = %.6g .. %.6g d, T0 = %g K\n",
                     top.c_str(), run.c_str(), in.attribute_double(top + "/" + run, "fragment_index"),
-                    in.attribute_double(top + "/" + run, "start_time") / 86400.0,
-                    in.attribute_double(top + "/" + run, "end_time") / 86400.0,
+                    in.attribute_double(top + "/" + run, "start_time") / constants::day,
+                    in.attribute_double(top + "/" + run, "end_time") / constants::day,
                     in.attribute_double(top + "/" + run, "initial_temperature"));
       s << buf;
       std::snprintf(buf, sizeof buf, "  peak surface %.1f K at %.4g d\n",
                     in.read_scalar(g + "peak_surface_temperature"),
-                    in.read_scalar(g + "peak_surface_time") / 86400.0);
+                    in.read_scalar(g + "peak_surface_time") / constants::day);
       s << buf;
       std::vector<double> obs;
       if (in.has(g + "observation_front_depth")) obs = in.read_doubles(g + "observation_front_depth");
