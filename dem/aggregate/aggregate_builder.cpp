@@ -12,15 +12,13 @@
 
 #include "core/constants.hpp"
 #include "core/number_format.hpp"
+#include "core/gsl_handles.hpp"
 #include "core/log.hpp"
 
 namespace tidalfrag::dem {
 namespace {
 
-struct RngDeleter {
-  void operator()(gsl_rng* r) const { gsl_rng_free(r); }
-};
-using Rng = std::unique_ptr<gsl_rng, RngDeleter>;
+using Rng = GslRng;  // core/gsl_handles.hpp
 
 Rng make_rng(std::uint64_t seed) {
   Rng r(gsl_rng_alloc(gsl_rng_mt19937));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/gsl_handles.hpp"
 #include "core/log.hpp"
 #include "core/number_format.hpp"
 #include "dem/aggregate/aggregate_builder.hpp"
@@ -32,6 +33,7 @@ const StageDescriptor& aggregate_descriptor() {
     s.header_sections = {"seed"};
     s.effects = engine_effect_names();
     s.output = {&aggregate_artifact::schema(), &aggregate_summary};
+    s.example_scene = "configs/aggregate_paper.yaml";
     return s;
   }();
   return descriptor;
@@ -114,6 +116,7 @@ class AggregateStage : public Stage {
   }
 
   void run(const StageContext& context, ArtifactWriter& out) override {
+    GslErrorsAsStatus gsl_guard;  // GSL errors as status codes, never abort() (the builder draws with gsl_rng)
     SimulationOptions options = options_;
     options.threads = context.threads > 0 ? context.threads : threads_;
     const AggregateResult r = build_aggregate(spec_, material_, options);

@@ -126,6 +126,7 @@ const StageDescriptor& flyby_descriptor() {
     // bit-exact (docs/artifacts.md "Faults"), so neither changes a number in dem.h5.
     s.result_neutral_keys = {"flyby.progress_interval", "flyby.checkpoint"};
     s.output = {&dem_artifact::schema(), &dem_summary};
+    s.plot = {"plot_dem.py", {"{artifact}", "-o", "{plots}"}};
     s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
                       {&dem_artifact::fragments_schema(), &fragments_summary},
                       {&dem_artifact::checkpoint_schema(), nullptr}};
