@@ -260,6 +260,7 @@ TEST(Artifact, DataInOtherFilesIsRefusedNamingTheObject) {
   ASSERT_EQ(py.result.exit_code, 0) << py.result.error << py.output;
   ArtifactReader r(soft, "tidalfrag.test", 1);
   EXPECT_EQ(r.read_doubles("alias"), (std::vector<double>{3.0, 4.0}));
+}
 
 // A column table (core/schema.hpp): one dataset per column, its values gathered over the
 // rows in row order, each with its spec's unit and description; bools as 0/1 integers,
