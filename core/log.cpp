@@ -17,6 +17,7 @@ namespace {
 std::atomic<int> g_level{static_cast<int>(Level::info)};
 std::mutex g_mutex;                 // guards the console, the captures and their files
 std::vector<Capture*> g_captures;  // innermost last
+std::string g_prefix;              // set once, before threads start (set_line_prefix)
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -35,7 +36,7 @@ void emit(Level lvl, const char* tag, const std::string& message) {
   std::lock_guard<std::mutex> lock(g_mutex);
   if (lvl >= Level::info) emit_to_captures(tag, message);
   if (static_cast<int>(lvl) < g_level.load()) return;
-  std::cerr << "[" << tag << "] " << message << std::endl;
+  std::cerr << g_prefix << "[" << tag << "] " << message << std::endl;
 }
 }  // namespace
 
@@ -77,6 +78,11 @@ void debug(const std::string& m) { emit(Level::debug, "debug", m); }
 void info(const std::string& m) { emit(Level::info, "info", m); }
 void warn(const std::string& m) { emit(Level::warn, "warn", m); }
 void error(const std::string& m) { emit(Level::error, "error", m); }
+void set_line_prefix(const std::string& prefix) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_prefix = prefix;
+}
+const std::string& line_prefix() { return g_prefix; }
 void record(const std::string& m) {
   std::lock_guard<std::mutex> lock(g_mutex);
   emit_to_captures("info", m);

@@ -16,6 +16,9 @@ void error(const std::string& message);
 // Only to the captures (run.log), never to the console: a line the console already
 // shows in another form (the progress line rewritten in place on a terminal).
 void record(const std::string& message);
+// Put before every console line from now on, e.g. "[rank 1/4] " under mpirun.
+void set_line_prefix(const std::string& prefix);
+const std::string& line_prefix();
 
 // Sees every line logged while it lives, at info and above whatever the console level
 // (-q included): appends each, with its time, to `fd` when that is >= 0 (a run's

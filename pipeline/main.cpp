@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "core/artifact.hpp"
 #include "core/config.hpp"
@@ -63,20 +64,33 @@ std::pair<std::size_t, std::size_t> parse_part(const std::string& text) {
   return {k, n};
 }
 
+// What a run did, a line a stage, then each artifact's summary.
+void write_outcomes(std::ostream& out, const Plan& plan, const std::vector<StageOutcome>& outcomes);
+
 void print_outcomes(const Plan& plan, const std::vector<StageOutcome>& outcomes) {
-  std::cout << "\n== " << plan.header.name << " (" << plan.scene_file << ") ==\n";
+  std::ostringstream text;
+  write_outcomes(text, plan, outcomes);
+  // One write, every line with the prefix (under mpirun: the rank), so ranks do not interleave.
+  std::istringstream lines(text.str());
+  std::string block;
+  for (std::string line; std::getline(lines, line);) block += (line.empty() ? "" : log::line_prefix()) + line + "\n";
+  std::cout << block << std::flush;
+}
+
+void write_outcomes(std::ostream& out, const Plan& plan, const std::vector<StageOutcome>& outcomes) {
+  out << "\n== " << plan.header.name << " (" << plan.scene_file << ") ==\n";
   for (const auto& o : outcomes) {
-    std::cout << "  " << o.stage << ": " << o.status;
-    if (o.status == "ran") std::cout << " in " << format_duration(o.seconds);
-    std::cout << "  -> " << o.artifact_path << "\n";
+    out << "  " << o.stage << ": " << o.status;
+    if (o.status == "ran") out << " in " << format_duration(o.seconds);
+    out << "  -> " << o.artifact_path << "\n";
   }
   for (const auto& o : outcomes) {
     if (o.status == "skipped" || o.status == "would run" || !fs::exists(o.artifact_path)) continue;
     std::string s = physics_summary(o.artifact_path);
     if (s.empty()) continue;
-    std::cout << "\n  [" << o.stage << "]\n";
+    out << "\n  [" << o.stage << "]\n";
     std::istringstream lines(s);
-    for (std::string line; std::getline(lines, line);) std::cout << "    " << line << "\n";
+    for (std::string line; std::getline(lines, line);) out << "    " << line << "\n";
   }
 }
 
@@ -370,6 +384,7 @@ int sweep(const CommandLine& c, bool mpi) {
   check_sweep_points(points);
   std::vector<std::size_t> mine;
   for (std::size_t i = part_index; i < points.size(); i += part_count) mine.push_back(i);
+  if (world > 1) log::set_line_prefix("[rank " + std::to_string(rank) + "/" + std::to_string(world) + "] ");
   if (rank == 0)
     std::cout << c.sweep_file << ": " << points.size() << " scenes"
               << (c.part.empty() ? "" : ", part " + c.part + ": " + std::to_string(mine.size()) + " of them") << ", "
@@ -384,7 +399,7 @@ int sweep(const CommandLine& c, bool mpi) {
       auto outcomes = run_plan(plan, options);
       print_outcomes(plan, outcomes);
     } catch (const std::exception& e) {
-      std::cerr << "error: " << points[i].scene_file << ": " << e.what() << "\n";
+      std::cerr << log::line_prefix() << "error: " << points[i].scene_file << ": " << e.what() << "\n";
       ++failures;
     }
   }

@@ -14,4 +14,9 @@ cat "$dir/log.txt"
 n=$(ls "$dir"/out/*/thermal.h5 | wc -l)
 [ "$n" -eq 4 ] || { echo "FAIL: expected 4 thermal.h5, found $n"; exit 1; }
 grep -q "2 rank(s)" "$dir/log.txt" || { echo "FAIL: sweep did not see 2 ranks"; exit 1; }
+# Every point's lines name the rank that ran it.
+for r in 0 1; do
+  grep -q "^\[rank $r/2\] == " "$dir/log.txt" || { echo "FAIL: no point's lines name rank $r"; exit 1; }
+done
+grep "^== \|^  [a-z]*: ran" "$dir/log.txt" && { echo "FAIL: lines without their rank"; exit 1; }
 echo "sweep under mpirun -n 2: ok"
