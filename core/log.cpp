@@ -33,10 +33,12 @@ void emit_to_captures(const char* tag, const std::string& message) {
 
 namespace {
 void emit(Level lvl, const char* tag, const std::string& message) {
+  const bool to_console = static_cast<int>(lvl) >= g_level.load();
+  const bool to_captures = lvl >= Level::info;  // run.log takes info and above, whatever the console level
+  if (!to_console && !to_captures) return;
   std::lock_guard<std::mutex> lock(g_mutex);
-  if (lvl >= Level::info) emit_to_captures(tag, message);
-  if (static_cast<int>(lvl) < g_level.load()) return;
-  std::cerr << g_prefix << "[" << tag << "] " << message << std::endl;
+  if (to_captures) emit_to_captures(tag, message);
+  if (to_console) std::cerr << g_prefix << "[" << tag << "] " << message << std::endl;
 }
 }  // namespace
 

@@ -63,6 +63,15 @@ void walk(const ArtifactReader& r, const std::string& group, std::ostringstream&
   }
 }
 
+// The non-empty lines of a text.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
 }  // namespace
 
 // The root attributes beyond provenance (periastron_distance, settled, ...), each with
@@ -93,12 +102,8 @@ void write_root_attributes(const ArtifactReader& r, const std::set<std::string>&
 }
 
 std::vector<std::string> artifact_warnings(const ArtifactReader& r) {
-  std::vector<std::string> lines;
-  if (!r.has_attribute("/", "warnings") || r.attribute_is_numeric("/", "warnings")) return lines;
-  std::istringstream in(r.attribute("/", "warnings"));
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
+  if (!r.has_attribute("/", "warnings") || r.attribute_is_numeric("/", "warnings")) return {};
+  return lines_of(r.attribute("/", "warnings"));
 }
 
 std::string describe_artifact(const std::filesystem::path& path) {
@@ -184,14 +189,6 @@ void datasets_json(const ArtifactReader& r, const std::string& group, Json& list
     }
     list.push_back(d);
   }
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
-  return lines;
 }
 
 }  // namespace

@@ -115,7 +115,8 @@ def body_measures(m, x, u):
 
 def fold_half_turn(deg):
     """An axis has no sign: fold an angle into (-90, 90]."""
-    return (deg + 90.0) % 180.0 - 90.0 if (deg + 90.0) % 180.0 != 0.0 else 90.0
+    folded = (deg + 90.0) % 180.0 - 90.0  # in [-90, 90)
+    return 90.0 if folded == -90.0 else folded
 
 
 def potential_term(mu, R0, x):
