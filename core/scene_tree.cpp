@@ -84,4 +84,10 @@ std::vector<SceneTree::Entry> SceneTree::map_entries(const std::string& key) con
 
 std::string SceneTree::dump() const { return YAML::Dump(impl_->node); }
 
+std::string SceneTree::flow_text() const {
+  YAML::Emitter out;
+  out << YAML::Flow << impl_->node;
+  return out.c_str();
+}
+
 }  // namespace tidalfrag

@@ -39,7 +39,8 @@ class SceneTree {
   // Empty when `key` is absent or not a map.
   std::vector<Entry> map_entries(const std::string& key) const;
 
-  std::string dump() const;  // YAML text
+  std::string dump() const;       // YAML text
+  std::string flow_text() const;  // on one line, in flow style: "[0 m, 1 m]", "{period: 5 h}"
 
  private:
   struct Impl;

@@ -49,9 +49,20 @@ struct ResourceEstimate {
 // One file a stage writes and its contract: the schema (core/schema.hpp; null for a
 // stand-in, which then writes "tidalfrag.<artifact>" version 1) and a few lines of
 // physics for `tidalfrag info`, the run summary and the report (null: none).
+// One headline figure of an artifact: a column of a sweep's combined table
+// (<sweep output_dir>/sweep_table.csv), named "<artifact>.<name>". NaN where the
+// artifact has nothing to say (no fragment of 1e6 kg has a c/a).
+struct Headline {
+  std::string name;         // "escaping_mass_fraction"
+  double value = 0.0;
+  std::string unit;         // "1", "K", "m/s"
+  std::string description;  // one line, for the table's HDF5 copy
+};
+
 struct ArtifactContract {
   const ArtifactSchema* schema = nullptr;
   std::string (*summary)(const ArtifactReader&) = nullptr;
+  std::vector<Headline> (*headlines)(const ArtifactReader&) = nullptr;  // null: no sweep columns
 };
 
 // The plot script `tidalfrag report` runs on a stage's artifact: a file of the plot

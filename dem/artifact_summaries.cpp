@@ -95,6 +95,55 @@ std::string dem_summary(const ArtifactReader& r) {
   return out.str();
 }
 
+std::vector<Headline> aggregate_headlines(const ArtifactReader& r) {
+  std::vector<Headline> out;
+  const auto shape = r.has(aggregate_artifact::radius.name) ? r.shape(aggregate_artifact::radius.name)
+                                                            : std::vector<std::size_t>{};
+  out.push_back({"particles", shape.size() == 1 ? static_cast<double>(shape[0]) : std::nan(""), "1",
+                 "spheres in the pile"});
+  out.push_back({"settled", r.has_attribute("/", "settled") ? r.attribute_double("/", "settled") : std::nan(""), "1",
+                 "1 if the pile came to rest within the time limit"});
+  return out;
+}
+
+std::vector<Headline> dem_headlines(const ArtifactReader& r) {
+  const auto mass = read_if_present(r, d::mass);
+  const auto ca = read_if_present(r, d::c_over_a);
+  const auto esc = read_if_present(r, d::escaping);
+  const auto f_e = read_if_present(r, d::energy_change_fraction);
+  std::vector<char> is_frag(mass.size(), 1);
+  if (r.has(d::count.name)) is_frag = d::fragment_rows(d::read_fragment_table(r, 0u));
+  const double nan = std::nan("");
+  double total = 0, escaping_mass = 0, largest = 0, ca_min = nan, fe_max = nan;
+  std::size_t fragments = 0, big = 0, big_escaping = 0;
+  for (std::size_t i = 0; i < mass.size(); ++i) {
+    total += mass[i];
+    if (i < is_frag.size() && !is_frag[i]) continue;
+    ++fragments;
+    largest = std::max(largest, mass[i]);
+    const bool escapes = i < esc.size() && esc[i] > 0.5;
+    if (escapes) escaping_mass += mass[i];
+    if (i < f_e.size() && std::isfinite(f_e[i]) && !(fe_max >= f_e[i])) fe_max = f_e[i];
+    if (mass[i] < 1e6) continue;
+    ++big;
+    if (escapes) ++big_escaping;
+    if (i < ca.size() && !(ca_min <= ca[i])) ca_min = ca[i];
+  }
+  const auto fraction = [&](double m) { return total > 0 ? m / total : nan; };
+  std::vector<Headline> out = {
+      {"fragments", static_cast<double>(fragments), "1", "fragments by the fragment rule (flyby.fragments.min_spheres)"},
+      {"fragments_1e6kg", static_cast<double>(big), "1", "fragments of at least 1e6 kg"},
+      {"escaping_1e6kg", static_cast<double>(big_escaping), "1", "fragments of at least 1e6 kg that escape the star"},
+      {"escaping_mass_fraction", fraction(escaping_mass), "1", "mass of the escaping fragments over the whole mass"},
+      {"largest_mass_fraction", fraction(largest), "1", "the largest fragment's mass over the whole mass"},
+      {"min_c_over_a", ca_min, "1", "the smallest c/a of the fragments of at least 1e6 kg"},
+      {"max_energy_change_fraction", fe_max, "1", "the largest f_E = (E' - E_0)/|E_0| of the fragments"},
+  };
+  if (r.has_attribute("/", "end_time"))
+    out.push_back({"end_time", r.attribute_double("/", "end_time"), "s", "when the flyby ended, since periastron"});
+  return out;
+}
+
 std::string fragments_summary(const ArtifactReader& r) {
   return "fragments of " + r.attribute("/", "source") + " at t = " +
          printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g") + " h since periastron\n" + dem_summary(r);

@@ -3,7 +3,10 @@
 // run summary and the report (the `summary` of their stage descriptors, core/stage.hpp).
 #include <string>
 
+#include <vector>
+
 #include "core/artifact.hpp"
+#include "core/stage.hpp"
 
 namespace tidalfrag::dem {
 
@@ -12,5 +15,11 @@ std::string aggregate_summary(const ArtifactReader& aggregate);
 std::string dem_summary(const ArtifactReader& dem);
 std::string fragments_summary(const ArtifactReader& fragments);  // `tidalfrag fragments` tables
 std::string snapshot_summary(const ArtifactReader& snapshot);
+
+// The sweep table's columns (core/stage.hpp Headline): the pile's size and whether it
+// settled; the flyby's fragment counts, escaping and largest mass fractions, the most
+// elongated fragment's c/a and the largest f_E, all over fragments by the fragment rule.
+std::vector<Headline> aggregate_headlines(const ArtifactReader& aggregate);
+std::vector<Headline> dem_headlines(const ArtifactReader& dem);
 
 }  // namespace tidalfrag::dem

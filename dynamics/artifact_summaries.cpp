@@ -1,6 +1,7 @@
 #include "dynamics/artifact_summaries.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -11,6 +12,17 @@
 namespace tidalfrag::dynamics {
 
 namespace {
+// The smallest and largest finite value of a per-body column (NaN, NaN when none).
+std::pair<double, double> extremes(const std::vector<double>& v) {
+  double lo = std::nan(""), hi = std::nan("");
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    if (!(lo <= x)) lo = x;
+    if (!(hi >= x)) hi = x;
+  }
+  return {lo, hi};
+}
+
 // Range "lo .. hi" of a per-body column, scaled.
 std::string range_of(const std::vector<double>& v, double scale, const char* unit) {
   if (v.empty()) return "";
@@ -79,6 +91,35 @@ std::string outgassing_summary(const ArtifactReader& r) {
         << "\n";
   }
   return out.str();
+}
+
+std::vector<Headline> drift_headlines(const ArtifactReader& r) {
+  namespace d = drift_artifact;
+  const auto speed = extremes(read_if_present(r, d::final_speed));
+  const auto harris = extremes(read_if_present(r, d::harris_damping_time));
+  return {{"bodies", static_cast<double>(read_if_present(r, d::final_speed).size()), "1", "bodies drifted"},
+          {"min_final_speed", speed.first, "m/s", "the slowest body's speed relative to the LSR at the age"},
+          {"max_final_speed", speed.second, "m/s", "the fastest body's speed relative to the LSR at the age"},
+          {"min_harris_damping_time", harris.first, "s", "the shortest tumbling damping time (Harris)"}};
+}
+
+std::vector<Headline> outgassing_headlines(const ArtifactReader& r) {
+  namespace o = outgassing_artifact;
+  const std::vector<std::string> verdicts =
+      r.has(o::verdict.name) ? r.read_strings(o::verdict.name) : std::vector<std::string>{};
+  const auto sufficient = std::count_if(verdicts.begin(), verdicts.end(),
+                                        [](const std::string& v) { return v.rfind("sufficient", 0) == 0; });
+  std::vector<Headline> out = {
+      {"bodies", static_cast<double>(verdicts.size()), "1", "bodies checked"},
+      {"sufficient_bodies", static_cast<double>(sufficient), "1", "bodies whose verdict is sufficient"},
+      {"min_rate_margin", extremes(read_if_present(r, o::minimum_rate_margin_span)).first, "1",
+       "the smallest min Q_max/Q_req over the observation span"},
+      {"min_inventory_margin", extremes(read_if_present(r, o::inventory_margin)).first, "1",
+       "the smallest inventory / required mass"}};
+  if (r.has(o::model_minimum_rate_margin.name))  // thermal effect ice_retreat
+    out.push_back({"min_model_rate_margin", extremes(read_if_present(r, o::model_minimum_rate_margin)).first, "1",
+                   "the smallest min Q/Q_req of the receding ice table (ice_retreat)"});
+  return out;
 }
 
 }  // namespace tidalfrag::dynamics

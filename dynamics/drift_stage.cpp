@@ -31,7 +31,7 @@ const StageDescriptor& drift_descriptor() {
     s.optional_inputs = {"dem"};
     s.sections = {"drift"};
     s.effects = drift_effect_names();
-    s.output = {&drift_artifact::schema(), &drift_summary};
+    s.output = {&drift_artifact::schema(), &drift_summary, &drift_headlines};
     s.plot = {"plot_dynamics.py"};  // scripts/plot_dynamics.py ARTIFACT PLOTS_DIR
     return s;
   }();

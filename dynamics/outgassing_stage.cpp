@@ -111,7 +111,7 @@ const StageDescriptor& outgassing_descriptor() {
     s.artifact = "outgassing";
     s.optional_inputs = {"thermal", "dem"};
     s.sections = {"outgassing"};
-    s.output = {&outgassing_artifact::schema(), &outgassing_summary};
+    s.output = {&outgassing_artifact::schema(), &outgassing_summary, &outgassing_headlines};
     s.plot = {"plot_dynamics.py"};  // scripts/plot_dynamics.py ARTIFACT PLOTS_DIR
     return s;
   }();

@@ -201,7 +201,7 @@ const StageDescriptor& lightcurve_descriptor() {
     s.sections = {"lightcurve"};
     s.header_sections = {"seed"};
     s.effects = lightcurve_effect_names();
-    s.output = {&lightcurve_artifact::schema(), &lightcurve_summary};
+    s.output = {&lightcurve_artifact::schema(), &lightcurve_summary, &lightcurve_headlines};
     s.plot = {"plot_lightcurve.py"};  // scripts/plot_lightcurve.py ARTIFACT PLOTS_DIR
     return s;
   }();

@@ -1,5 +1,6 @@
 #include "lightcurve/lightcurve_summary.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -33,6 +34,23 @@ std::string lightcurve_summary(const ArtifactReader& r) {
       << ", P(amplitude and period) = " << (match.empty() ? 0.0 : match[best])
       << ", median amplitude " << (p50.empty() ? 0.0 : p50[best]) << " mag\n";
   return out.str();
+}
+
+std::vector<Headline> lightcurve_headlines(const ArtifactReader& r) {
+  namespace l = lightcurve_artifact;
+  const auto largest = [](const std::vector<double>& v) {
+    double hi = std::nan("");
+    for (double x : v)
+      if (std::isfinite(x) && !(hi >= x)) hi = x;
+    return hi;
+  };
+  return {{"bodies", static_cast<double>(read_if_present(r, l::fraction_match).size()), "1", "bodies observed"},
+          {"max_fraction_amplitude", largest(read_if_present(r, l::fraction_amplitude)), "1",
+           "the best P(amplitude like 'Oumuamua's) over the bodies"},
+          {"max_fraction_match", largest(read_if_present(r, l::fraction_match)), "1",
+           "the best P(amplitude and period like 'Oumuamua's) over the bodies"},
+          {"max_median_amplitude", largest(read_if_present(r, l::amplitude_p50)), "mag",
+           "the largest median peak-to-peak amplitude"}};
 }
 
 }  // namespace tidalfrag::lightcurve

@@ -3,10 +3,13 @@ add_library(tidalfrag_pipeline
   registry.cpp
   plan.cpp
   runner.cpp
+  shared_artifact.cpp
   run_log.cpp
   summary.cpp
   report.cpp
   sweep.cpp
+  sweep_table.cpp
+  sweep_report.cpp
   content_checks.cpp
   output_folder.cpp
   thread_policy.cpp

@@ -21,6 +21,7 @@
 #include "pipeline/runner.hpp"
 #include "pipeline/summary.hpp"
 #include "pipeline/sweep.hpp"
+#include "pipeline/sweep_table.hpp"
 #include "pipeline/thread_policy.hpp"
 
 #if TIDALFRAG_WITH_MPI
@@ -389,7 +390,8 @@ int sweep(const CommandLine& c, bool mpi) {
     std::cout << c.sweep_file << ": " << points.size() << " scenes"
               << (c.part.empty() ? "" : ", part " + c.part + ": " + std::to_string(mine.size()) + " of them") << ", "
               << world << " rank(s)\n";
-  const RunOptions options = run_options(c);
+  RunOptions options = run_options(c);
+  for (const auto& point : points) options.shared_folders.push_back(point.output_dir);  // by cache key
   int failures = 0;
   for (std::size_t j = 0; j < mine.size(); ++j) {
     const std::size_t i = mine[j];
@@ -412,6 +414,15 @@ int sweep(const CommandLine& c, bool mpi) {
 #else
   (void)mpi;
 #endif
+  // The combined table of what every point has now (this part's and the others'): one
+  // writer, after every rank is done. A dry run writes only the scenes.
+  if (rank == 0 && !c.dry_run) {
+    const fs::path dir = points.empty() ? fs::path() : points.front().output_dir.parent_path();
+    const fs::path table = write_sweep_table(collect_sweep_table(points), dir);
+    std::cout << log::line_prefix() << "sweep table: " << table.string() << " (and "
+              << (dir / (std::string(kSweepTableName) + ".h5")).string() << "); draw it with: tidalfrag report "
+              << dir.string() << "\n";
+  }
   return failures ? 1 : 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include "pipeline/stage_table.hpp"  // generated from pipeline/CMakeLists.txt
 #include "pipeline/runner.hpp"
+#include "pipeline/sweep_table.hpp"
 
 namespace tidalfrag::pipeline {
 
@@ -63,6 +64,7 @@ KnownSchema find_schema(const std::string& schema_name) {
     for (const ArtifactContract& side : d.side_outputs)
       if (side.schema && schema_name == side.schema->name) return {&side, d.name};
   }
+  if (schema_name == kSweepTableSchema) return {&sweep_table_contract(), "sweep"};  // `tidalfrag sweep`
   return {};
 }
 
@@ -73,6 +75,7 @@ std::vector<std::string> known_schema_names() {
     for (const ArtifactContract& side : stage->descriptor().side_outputs)
       if (side.schema) names.emplace_back(side.schema->name);
   }
+  names.emplace_back(kSweepTableSchema);
   std::sort(names.begin(), names.end());
   return names;
 }

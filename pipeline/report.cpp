@@ -19,6 +19,7 @@
 #include "pipeline/runner.hpp"
 #include "core/subprocess.hpp"
 #include "pipeline/summary.hpp"
+#include "pipeline/sweep_report.hpp"
 
 #ifndef TIDALFRAG_SOURCE_DIR
 #define TIDALFRAG_SOURCE_DIR "."
@@ -102,6 +103,7 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
     throw UsageError("cannot write the report into " + output_dir_arg.string() + ": " + std::strerror(errno) +
                      " (read-only file system or no permission); run `tidalfrag report` on a writable copy, "
                      "or pass --no-report to `run`");
+  if (is_sweep_folder(output_dir)) return write_sweep_report(output_dir, make_plots);  // a sweep's table
   ReportResult result;
   const std::vector<std::string>& artifacts = all_artifact_names();  // pipeline/registry.hpp
   bool any = false;

@@ -27,6 +27,7 @@
 #include "pipeline/output_folder.hpp"
 #include "pipeline/registry.hpp"
 #include "pipeline/run_log.hpp"
+#include "pipeline/shared_artifact.hpp"
 #include "pipeline/thread_policy.hpp"
 
 namespace tidalfrag::pipeline {
@@ -248,6 +249,8 @@ struct RunState {
   bool started_from = true;         // --from: its stage has been reached
   int threads = 0;                  // chosen when the first stage runs: run_threads() samples the load
   bool scene_written = false;
+  // Dry runs: artifacts another sweep point holds already, which a real run would link.
+  std::map<std::string, std::filesystem::path> would_share;
 };
 
 // A stage's inputs: present and, when their producer is in this scene, up to date.
@@ -268,6 +271,11 @@ StageInputs stage_inputs(const Plan& plan, const PlannedStage& s, const RunOptio
     auto in_path = plan.artifact_path(in);
     // A dry run does not write what an earlier stage of this plan would: that input
     // is not missing, and the stage would run (its input would be new).
+    if (options.dry_run && state.would_share.count(in)) {  // what a real run would link: those bytes
+      r.ids[in] = input_identity(state.would_share.at(in));
+      r.context.inputs[in] = in_path;
+      continue;
+    }
     if (options.dry_run && state.rewritten.count(in)) {
       r.rewritten = true;
       r.ids[in] = "would-be:" + state.expected.at(in);
@@ -317,6 +325,19 @@ std::string decide(const PlannedStage& s, const Plan& plan, const RunOptions& op
   return "";
 }
 
+// The artifact `file_name` of another sweep point that carries `key` (the same stage
+// settings and the same input bytes), or empty; never this plan's own folder.
+std::filesystem::path shared_artifact(const RunOptions& options, const Plan& plan, const std::string& file_name,
+                                      const std::string& key) {
+  std::error_code ec;
+  for (const auto& folder : options.shared_folders) {
+    if (std::filesystem::equivalent(folder, plan.output_dir, ec)) continue;
+    const auto candidate = folder / file_name;
+    if (stored_hash(candidate) == key) return candidate;
+  }
+  return {};
+}
+
 // Runs the stage into its artifact and commits it; the seconds it took.
 double execute(PlannedStage& s, Plan& plan, StageInputs& inputs, const std::string& key, RunState& state) {
   const std::string name = s.stage->name();
@@ -354,7 +375,7 @@ double execute(PlannedStage& s, Plan& plan, StageInputs& inputs, const std::stri
 }  // namespace
 
 namespace {
-// Each selected stage in order: skipped, reused, would run, or run.
+// Each selected stage in order: skipped, reused, shared, would run (or share), or run.
 std::vector<StageOutcome> run_stages(Plan& plan, const RunOptions& options, RunState& state) {
   std::vector<StageOutcome> outcomes;
   for (auto& s : plan.stages) {
@@ -368,9 +389,23 @@ std::vector<StageOutcome> run_stages(Plan& plan, const RunOptions& options, RunS
     const std::string key = artifact_hash(s, inputs.ids);
     outcome.hash = key;
     outcome.status = decide(s, plan, options, scope, forced, inputs, key);
-    if (outcome.status == "reused") {
+    if ((outcome.status.empty() || outcome.status == "would run") && !forced) {
+      const auto source = shared_artifact(options, plan, plan.artifact_path(artifact).filename(), key);
+      if (!source.empty()) {
+        if (options.dry_run) {
+          outcome.status = "would share";
+          state.would_share[artifact] = source;
+        } else {
+          link_artifact(source, plan.artifact_path(artifact));
+          outcome.status = "shared";
+          log::info("stage " + name + ": another sweep point made it with the same settings and inputs; linked " +
+                    source.string());
+        }
+      }
+    }
+    if (outcome.status == "reused" || outcome.status == "shared") {
       state.current.insert(artifact);
-      log::info("stage " + name + ": up to date, reusing " + outcome.artifact_path);
+      if (outcome.status == "reused") log::info("stage " + name + ": up to date, reusing " + outcome.artifact_path);
     } else if (outcome.status == "would run") {
       state.rewritten.insert(artifact);
     } else if (outcome.status.empty()) {
@@ -385,6 +420,15 @@ std::vector<StageOutcome> run_stages(Plan& plan, const RunOptions& options, RunS
   return outcomes;
 }
 }  // namespace
+
+std::map<std::string, std::string> artifact_states(const Plan& plan) {
+  std::map<std::string, std::string> states;
+  for (const auto& [artifact, hash] : expected_identities(plan)) {
+    const auto path = plan.artifact_path(artifact);
+    states[artifact] = !std::filesystem::exists(path) ? "missing" : stored_hash(path) == hash ? "current" : "stale";
+  }
+  return states;
+}
 
 std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   check_requested_stages(plan, options);

@@ -2,6 +2,7 @@
 // Runs a plan: stages in dependency order, reusing artifacts whose stored hash
 // matches, writing new ones atomically.
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,12 +24,16 @@ struct RunOptions {
   bool force = false; // ignore the cache
   bool dry_run = false;
   bool resume_across_builds = false;  // see StageContext
+  // A sweep's other points' folders: a stage whose artifact one of them already holds
+  // with this very cache key takes it (linked, pipeline/shared_artifact.hpp) instead of
+  // running, so points that differ only downstream share their upstream stages.
+  std::vector<std::filesystem::path> shared_folders;
 };
 
 struct StageOutcome {
   std::string stage;
   std::string artifact_path;
-  std::string status;  // "ran", "reused", "skipped"
+  std::string status;  // "ran", "reused", "shared" (from another sweep point), "skipped", "would run", "would share"
   double seconds = 0.0;
   std::string hash;
 };
@@ -36,6 +41,11 @@ struct StageOutcome {
 // Takes the output-directory lock (OutputLock) for the whole run; a second run into
 // the same directory throws UsageError at once.
 std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options);
+
+// Each selected stage's artifact (by artifact name) as the cache sees it now, without
+// running anything: "current" (it carries the key this scene and its inputs on disk
+// give), "stale" (another key: the scene, an input or the code changed) or "missing".
+std::map<std::string, std::string> artifact_states(const Plan& plan);
 
 // An exclusive advisory lock, flock(2) on <output_dir>/.tidalfrag.lock, held from
 // construction to destruction; the holder's PID is written into the file. A second

@@ -19,6 +19,9 @@ namespace tidalfrag::pipeline {
 struct SweepPoint {
   std::string name;        // e.g. "fig2a_phi35__preset=phi27"
   std::string scene_file;  // written scene, under <output_dir>/scenes/
+  std::filesystem::path output_dir;  // <sweep output_dir>/<name>: its artifacts
+  // Each grid key (full path) and this point's value as written (YAML text for a list).
+  std::vector<std::pair<std::string, std::string>> axis_values;
   std::string sweep_file, base_file;
   std::map<std::string, std::pair<int, int>> axis_positions;  // grid key -> its line, column in sweep_file
 };

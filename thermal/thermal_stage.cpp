@@ -72,7 +72,7 @@ const StageDescriptor& thermal_descriptor() {
     s.optional_inputs = {"dem"};
     s.sections = {"thermal"};
     s.effects = known_thermal_effects();
-    s.output = {&thermal_artifact::schema(), &thermal_summary};
+    s.output = {&thermal_artifact::schema(), &thermal_summary, &thermal_headlines};
     s.plot = {"plot_thermal.py"};  // scripts/plot_thermal.py ARTIFACT PLOTS_DIR
     return s;
   }();

@@ -1,5 +1,8 @@
 #include "thermal/thermal_summary.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -70,6 +73,39 @@ std::string thermal_summary(const ArtifactReader& r) {
     }
   }
   return out.str();
+}
+
+std::vector<Headline> thermal_headlines(const ArtifactReader& r) {
+  namespace t = thermal_artifact;
+  std::vector<Headline> out;
+  for (const std::string phase : {t::kFormation, t::kPassage}) {
+    if (!r.has(phase)) continue;
+    double peak = std::nan("");
+    std::vector<std::pair<std::string, double>> deepest;  // species, in the first run's order
+    for (const auto& run : r.list(phase)) {
+      const std::string g = phase + "/" + run;
+      if (!r.has(t::in_run(g, t::species_names))) continue;
+      const auto values_of = [&](const DatasetSpec& d) {
+        const std::string path = t::in_run(g, d);
+        return r.has(path) ? r.read_doubles(path) : std::vector<double>{};
+      };
+      for (double p : values_of(t::peak_surface_temperature))
+        if (std::isfinite(p) && !(peak >= p)) peak = p;
+      const auto names = r.read_strings(t::in_run(g, t::species_names));
+      const auto depth = values_of(t::deepest_front_depth);
+      for (std::size_t i = 0; i < names.size() && i < depth.size(); ++i) {
+        auto known = std::find_if(deepest.begin(), deepest.end(), [&](const auto& e) { return e.first == names[i]; });
+        if (known == deepest.end()) deepest.push_back({names[i], depth[i]});
+        else if (!(known->second >= depth[i])) known->second = depth[i];
+      }
+    }
+    out.push_back({phase + ".peak_surface_temperature", peak, "K", "the hottest peak surface temperature of the " +
+                   phase + " runs"});
+    for (const auto& [species, depth] : deepest)
+      out.push_back({phase + ".deepest_front." + species, depth, "m",
+                     "the deepest " + species + " sublimation front of the " + phase + " runs"});
+  }
+  return out;
 }
 
 }  // namespace tidalfrag::thermal

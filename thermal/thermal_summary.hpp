@@ -3,10 +3,17 @@
 // descriptor): peak surface temperature and front depths per run.
 #include <string>
 
+#include <vector>
+
 #include "core/artifact.hpp"
+#include "core/stage.hpp"
 
 namespace tidalfrag::thermal {
 
 std::string thermal_summary(const ArtifactReader& thermal);
+
+// The sweep table's columns (core/stage.hpp Headline), per phase (formation, passage):
+// the hottest peak surface temperature and each species' deepest front over its runs.
+std::vector<Headline> thermal_headlines(const ArtifactReader& thermal);
 
 }  // namespace tidalfrag::thermal

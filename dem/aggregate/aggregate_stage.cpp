@@ -32,7 +32,7 @@ const StageDescriptor& aggregate_descriptor() {
     s.sections = {"aggregate"};
     s.header_sections = {"seed"};
     s.effects = engine_effect_names();
-    s.output = {&aggregate_artifact::schema(), &aggregate_summary};
+    s.output = {&aggregate_artifact::schema(), &aggregate_summary, &aggregate_headlines};
     s.example_scene = "configs/aggregate_paper.yaml";
     return s;
   }();

@@ -125,7 +125,7 @@ const StageDescriptor& flyby_descriptor() {
     // How often progress is printed and when checkpoints are written: a resume is
     // bit-exact (docs/artifacts.md "Faults"), so neither changes a number in dem.h5.
     s.result_neutral_keys = {"flyby.progress_interval", "flyby.checkpoint"};
-    s.output = {&dem_artifact::schema(), &dem_summary};
+    s.output = {&dem_artifact::schema(), &dem_summary, &dem_headlines};
     s.plot = {"plot_dem.py", {"{artifact}", "-o", "{plots}"}};
     s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
                       {&dem_artifact::fragments_schema(), &fragments_summary},

@@ -45,6 +45,7 @@ if(TARGET tidalfrag)
   tidalfrag_cli_test(pipeline.interrupted_flyby_kept interrupted_flyby_kept.sh physics 300)
   tidalfrag_cli_test(cli.edges cli_edges.sh unit 120)
   tidalfrag_cli_test(pipeline.threads_as_asked threads_as_asked.sh unit 120)
+  tidalfrag_cli_test(pipeline.sweep_table sweep_table.sh unit 120)
   add_test(NAME pipeline.sweep_part_of_n
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_part.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR})
   set_tests_properties(pipeline.sweep_part_of_n PROPERTIES LABELS unit TIMEOUT 120)

@@ -5,7 +5,11 @@
 #include <filesystem>
 #include <functional>
 
+#include <cmath>
+#include <map>
+
 #include "core/artifact.hpp"
+#include "pipeline/registry.hpp"
 #include "pipeline/summary.hpp"
 
 namespace {
@@ -70,6 +74,40 @@ TEST(Summary, DemHeadlineSaysHowTheRunEndedAndWhatItCost) {
       << s;
   // A table without the run's attributes (tidalfrag fragments) has no run line.
   EXPECT_EQ(pipeline::physics_summary(dem_file("no_run_line", 2)).find("run: "), std::string::npos);
+}
+
+// The sweep table's dem columns, by hand from the four rows of dem_file: with the
+// rule of 2 spheres the fragments are rows 0 (1e9 kg, bound, c/a 0.8) and 3 (5e6 kg,
+// escaping, c/a 0.25, f_E 0.3); the whole mass is 1.035e9 kg.
+std::map<std::string, double> dem_headlines(const fs::path& path) {
+  const StageDescriptor* flyby = pipeline::descriptor_of_artifact("dem");
+  if (!flyby || !flyby->output.headlines) return {};
+  std::map<std::string, double> out;
+  for (const auto& headline : flyby->output.headlines(ArtifactReader(path))) out[headline.name] = headline.value;
+  return out;
+}
+
+TEST(Summary, DemHeadlinesAreOverFragmentsByTheRule) {
+  if (!pipeline::descriptor_of_artifact("dem")) GTEST_SKIP() << "this build has no flyby stage";
+  const fs::path path = dem_file("headlines", 2, [](ArtifactWriter& w) {
+    w.write("fragments/energy_change_fraction", std::vector<double>{-0.1, 0.9, 0.5, 0.3}, "1", "test data");
+  });
+  const std::map<std::string, double> h = dem_headlines(path);
+  EXPECT_EQ(h.at("fragments"), 2.0);
+  EXPECT_EQ(h.at("fragments_1e6kg"), 2.0);
+  EXPECT_EQ(h.at("escaping_1e6kg"), 1.0);
+  EXPECT_DOUBLE_EQ(h.at("escaping_mass_fraction"), 5e6 / 1.035e9);
+  EXPECT_DOUBLE_EQ(h.at("largest_mass_fraction"), 1e9 / 1.035e9);
+  EXPECT_EQ(h.at("min_c_over_a"), 0.25);
+  EXPECT_EQ(h.at("max_energy_change_fraction"), 0.3);  // not the single sphere's 0.9
+  EXPECT_EQ(h.count("end_time"), 0u);                   // a table without the run's attributes
+  // With the rule of 1 sphere the single spheres count: the escaping one's f_E leads.
+  const std::map<std::string, double> one = dem_headlines(dem_file("headlines1", 1, [](ArtifactWriter& w) {
+    w.write("fragments/energy_change_fraction", std::vector<double>{-0.1, 0.9, 0.5, 0.3}, "1", "test data");
+  }));
+  EXPECT_EQ(one.at("fragments"), 4.0);
+  EXPECT_EQ(one.at("max_energy_change_fraction"), 0.9);
+  EXPECT_DOUBLE_EQ(one.at("escaping_mass_fraction"), 2.5e7 / 1.035e9);
 }
 
 fs::path outgassing_file(const std::string& name, const std::vector<std::string>& verdicts) {
