@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,24 @@ struct PlotScript {
   std::vector<std::string> arguments = {"{artifact}", "{plots}"};
 };
 
+// A command a stage adds to `tidalfrag` (the flyby's `fragments`): `tidalfrag NAME
+// SCENE INPUT [-o FILE] [--print] [--set ...] [--unset ...]`, run by the stage as the
+// scene configures it (Stage::run_command). The pipeline wires it from this entry
+// alone: no stage is known to it by name.
+struct StageCommand {
+  std::string name;         // "fragments"
+  std::string description;  // one line for `tidalfrag --help`
+  std::string input_help;   // what INPUT is
+  std::string output_help;  // what -o writes, and where it goes without -o
+  std::string print_help;   // what --print prints; empty: the command has no --print
+};
+
+struct StageCommandRequest {
+  std::filesystem::path input;
+  std::filesystem::path output;  // empty: the command's default place
+  bool print = false;
+};
+
 // What a stage is, in one constant beside its run() (docs/architecture.md, "Stage
 // contract"): everything the pipeline needs to plan, cache, verify and summarise it.
 struct StageDescriptor {
@@ -99,6 +118,7 @@ struct StageDescriptor {
   // Files the stage writes beside its artifact that `tidalfrag info` and `verify` read
   // too (the flyby's snapshots, checkpoint and `tidalfrag fragments` tables).
   std::vector<ArtifactContract> side_outputs;
+  std::vector<StageCommand> commands;  // its own subcommands of `tidalfrag`
 };
 
 class Stage {
@@ -135,6 +155,13 @@ class Stage {
   // Runs the stage; writes datasets into `out` (provenance is set by the caller,
   // which commits the file on success).
   virtual void run(const StageContext& context, ArtifactWriter& out) = 0;
+
+  // One of descriptor().commands, on the stage as configure() left it; returns what
+  // the command prints. A stage without commands never gets called.
+  virtual std::string run_command(const std::string& name, const StageCommandRequest& request) const {
+    (void)request;
+    throw std::logic_error("stage '" + this->name() + "' has no command '" + name + "'");
+  }
 };
 
 }  // namespace tidalfrag

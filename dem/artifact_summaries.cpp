@@ -144,6 +144,28 @@ std::vector<Headline> dem_headlines(const ArtifactReader& r) {
   return out;
 }
 
+std::string fragment_table_text(const ArtifactReader& reader) {
+  const d::FragmentTable t = d::read_fragment_table(
+      reader, d::shape_columns | d::motion_columns);
+  const std::vector<char> keep = d::fragment_rows(t);
+  std::string text = "# row  spheres  mass_kg  a_m  b_m  c_m  b/a  c/a  escaping  v_infinity_m/s  spin_period_h\n";
+  char line[512];
+  std::size_t left_out = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (!keep[i]) {
+      ++left_out;
+      continue;
+    }
+    std::snprintf(line, sizeof line, "%zu  %lld  %.4g  %.4g  %.4g  %.4g  %.3f  %.3f  %s  %.4g  %.4g\n", i,
+                  static_cast<long long>(t.count[i]), t.mass[i], t.a[i], t.b[i], t.c[i], t.b[i] / t.a[i],
+                  t.c[i] / t.a[i], t.escaping[i] ? "yes" : "no", t.v_infinity[i], t.effective_spin_period[i] / constants::hour);
+    text += line;
+  }
+  text += "# " + std::to_string(t.rows() - left_out) + " fragments (>= " + std::to_string(t.min_spheres) +
+          " spheres); " + std::to_string(left_out) + " smaller bodies left out\n";
+  return text;
+}
+
 std::string fragments_summary(const ArtifactReader& r) {
   return "fragments of " + r.attribute("/", "source") + " at t = " +
          printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g") + " h since periastron\n" + dem_summary(r);

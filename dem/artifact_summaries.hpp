@@ -15,6 +15,10 @@ std::string aggregate_summary(const ArtifactReader& aggregate);
 std::string dem_summary(const ArtifactReader& dem);
 std::string fragments_summary(const ArtifactReader& fragments);  // `tidalfrag fragments` tables
 std::string snapshot_summary(const ArtifactReader& snapshot);
+// The fragment table of a `tidalfrag fragments` file or dem.h5, one row a fragment
+// (spheres, mass, axes and their ratios, escaping, v_inf, spin period), for
+// `tidalfrag fragments --print`.
+std::string fragment_table_text(const ArtifactReader& fragments);
 
 // The sweep table's columns (core/stage.hpp Headline): the pile's size and whether it
 // settled; the flyby's fragment counts, escaping and largest mass fractions, the most

@@ -165,15 +165,6 @@ Json stages_json() {
   return list;
 }
 
-// Where `tidalfrag fragments` writes without --out: <state name>_fragments.h5 beside
-// the state, or beside the output folder's artifacts for a checkpoint (its folder is
-// the flyby's own, removed when the run ends).
-fs::path default_fragments_file(const fs::path& state) {
-  fs::path dir = state.parent_path();
-  if (dir.filename() == "flyby_checkpoint") dir = dir.parent_path();
-  return dir / (state.stem().string() + "_fragments.h5");
-}
-
 // `validate`: the inputs: files that do not exist yet, and what writes them.
 void report_missing_inputs(const Plan& plan) {
   for (const auto& [artifact, path] : plan.external_inputs)
@@ -189,15 +180,16 @@ struct CommandLine {
   std::string scene, out, only, from, artifact, sweep_file, report_dir, part;
   bool force = false, dry_run = false, no_report = false, no_plots = false, resume_across_builds = false;
   std::vector<std::string> overrides, removals;
-  bool print_resolved = false, info_json = false, print_table = false, stages_as_json = false, redraw = false;
-  std::string state_file, fragments_out;
+  bool print_resolved = false, info_json = false, command_print = false, stages_as_json = false, redraw = false;
+  std::string command_input, command_output;  // a stage's command (StageDescriptor::commands)
   std::string json_record;  // run --json FILE
 };
 
 // The subcommands, to tell which one was given.
 struct Subcommands {
-  CLI::App *run = nullptr, *validate = nullptr, *info = nullptr, *fragments = nullptr, *stages = nullptr,
-           *version = nullptr, *report = nullptr, *sweep = nullptr;
+  CLI::App *run = nullptr, *validate = nullptr, *info = nullptr, *stages = nullptr, *version = nullptr,
+           *report = nullptr, *sweep = nullptr;
+  std::vector<std::pair<std::string, CLI::App*>> stage_commands;  // name -> its subcommand
 };
 
 const char* const kUnsetHelp =
@@ -240,23 +232,19 @@ CLI::App* add_info(CLI::App& app, CommandLine& c) {
   return info;
 }
 
-CLI::App* add_fragments(CLI::App& app, CommandLine& c) {
-  auto* fragments = app.add_subcommand(
-      "fragments", "The fragment table of a flyby snapshot, checkpoint or dem.h5, under a scene's flyby settings");
-  fragments->add_option("scene", c.scene, "Scene file (YAML) whose flyby section the run used")
+// A stage's own command (StageDescriptor::commands, e.g. the flyby's `fragments`):
+// SCENE INPUT [-o FILE] [--print] [--set ...] [--unset ...].
+CLI::App* add_stage_command(CLI::App& app, CommandLine& c, const StageCommand& command, const std::string& stage) {
+  auto* sub = app.add_subcommand(command.name, command.description + " (stage " + stage + ")");
+  sub->add_option("scene", c.scene, "Scene file (YAML) whose " + stage + " section applies")
       ->required()
       ->check(CLI::ExistingFile);
-  fragments->add_option("state", c.state_file,
-                        "dem_snapshots/snapshot_NNNN.h5, flyby_checkpoint/simulation.h5 or dem.h5")
-      ->required()
-      ->check(CLI::ExistingFile);
-  fragments->add_option("-o,--out", c.fragments_out,
-                        "Output file (default: <state name>_fragments.h5 beside the state; for a checkpoint, in its "
-                        "output folder)");
-  fragments->add_flag("--print", c.print_table, "Print the fragment table, one row a fragment");
-  fragments->add_option("--set", c.overrides, "Override a scene value (repeatable)");
-  fragments->add_option("--unset", c.removals, kUnsetHelp);
-  return fragments;
+  sub->add_option("input", c.command_input, command.input_help)->required()->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", c.command_output, command.output_help);
+  if (!command.print_help.empty()) sub->add_flag("--print", c.command_print, command.print_help);
+  sub->add_option("--set", c.overrides, "Override a scene value (repeatable)");
+  sub->add_option("--unset", c.removals, kUnsetHelp);
+  return sub;
 }
 
 CLI::App* add_stages(CLI::App& app, CommandLine& c) {
@@ -334,12 +322,9 @@ int info(const CommandLine& c) {
   return 0;
 }
 
-int fragments(const CommandLine& c) {
+int stage_command(const std::string& name, const CommandLine& c) {
   const Plan plan = load_plan(c.scene, "", c.overrides, c.removals);
-  const fs::path target = c.fragments_out.empty() ? default_fragments_file(c.state_file) : fs::path(c.fragments_out);
-  const std::size_t rows = fragments_of_flyby_state(plan, c.state_file, target);
-  std::cout << target.string() << ": " << rows << " rows\n" << physics_summary(target);
-  if (c.print_table) std::cout << fragment_table_text(target);
+  std::cout << run_stage_command(plan, name, {c.command_input, c.command_output, c.command_print});
   return 0;
 }
 
@@ -430,7 +415,8 @@ int dispatch(const Subcommands& sub, const CommandLine& c, const std::string& ve
   if (*sub.run) return run_scene(c.scene, c.out, c.overrides, c.removals, run_options(c), !c.no_report, c.json_record);
   if (*sub.validate) return is_sweep_file(c.scene) ? validate_sweep(c) : validate_scene(c);
   if (*sub.info) return info(c);
-  if (*sub.fragments) return fragments(c);
+  for (const auto& [name, command] : sub.stage_commands)
+    if (*command) return stage_command(name, c);
   if (*sub.version) {
     std::cout << version_text << "\nwaiting threads: " << wait_policy_description() << "\n";
     return 0;
@@ -489,7 +475,8 @@ int main(int argc, char** argv) {
   sub.run = add_run(app, c);
   sub.validate = add_validate(app, c);
   sub.info = add_info(app, c);
-  sub.fragments = add_fragments(app, c);
+  for (const KnownCommand& known : stage_commands())
+    sub.stage_commands.emplace_back(known.command->name, add_stage_command(app, c, *known.command, known.stage));
   sub.stages = add_stages(app, c);
   sub.version = app.add_subcommand("version", "Print the version, the commit it was built from and how threads wait");
   sub.report = add_report(app, c);

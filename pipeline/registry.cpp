@@ -80,18 +80,23 @@ std::vector<std::string> known_schema_names() {
   return names;
 }
 
-std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,
-                                     const std::filesystem::path& out) {
-#if TIDALFRAG_HAVE_FLYBY
-  const PlannedStage* flyby = plan.find("flyby");
-  if (!flyby || !flyby->stage)
-    throw UsageError(plan.scene_file + " has no flyby section: the fragments of a flyby state are found under "
-                     "the scene's flyby settings (orbit, star, flyby.fragments)");
-  return tidalfrag::dem::write_fragments_of_state(*flyby->stage, state, out);
-#else
-  (void)plan, (void)state, (void)out;
-  throw UsageError("this build has no flyby stage (-DTIDALFRAG_MODULES)");
-#endif
+std::vector<KnownCommand> stage_commands() {
+  std::vector<KnownCommand> out;
+  for (const auto& stage : build_stages())
+    for (const StageCommand& command : stage->descriptor().commands) out.push_back({&command, stage->name()});
+  return out;
+}
+
+std::string run_stage_command(const Plan& plan, const std::string& name, const StageCommandRequest& request) {
+  for (const KnownCommand& known : stage_commands()) {
+    if (known.command->name != name) continue;
+    const PlannedStage* planned = plan.find(known.stage);
+    if (!planned || !planned->stage)
+      throw UsageError(plan.scene_file + " has no " + known.stage + " section: `tidalfrag " + name +
+                       "` works under the scene's " + known.stage + " settings");
+    return planned->stage->run_command(name, request);
+  }
+  throw UsageError("no stage of this build has a command '" + name + "'");
 }
 
 }  // namespace tidalfrag::pipeline

@@ -42,11 +42,15 @@ KnownSchema find_schema(const std::string& schema_name);
 // Every schema name this build reads, sorted.
 std::vector<std::string> known_schema_names();
 
-// `tidalfrag fragments SCENE STATE`: the flyby's fragment table of a snapshot, a
-// checkpoint or dem.h5 under the plan's flyby section (dem/flyby/flyby_stage.hpp), written
-// to `out`; the number of rows. UsageError when the scene has no flyby section or this
-// build no flyby stage.
-std::size_t fragments_of_flyby_state(const Plan& plan, const std::filesystem::path& state,
-                                     const std::filesystem::path& out);
+// The stages' own commands (StageDescriptor::commands), each with its stage's name.
+struct KnownCommand {
+  const StageCommand* command = nullptr;
+  std::string stage;
+};
+std::vector<KnownCommand> stage_commands();
+
+// Runs stage command `name` on `plan`'s configured stage that declares it; returns what
+// it prints. UsageError when the scene has no section for that stage.
+std::string run_stage_command(const Plan& plan, const std::string& name, const StageCommandRequest& request);
 
 }  // namespace tidalfrag::pipeline

@@ -13,7 +13,6 @@
 #include "core/constants.hpp"
 #include "core/json.hpp"
 #include "core/number_format.hpp"
-#include "dem/schema/dem_artifact.hpp"
 #include "pipeline/registry.hpp"
 
 namespace tidalfrag::pipeline {
@@ -219,27 +218,5 @@ std::string physics_summary(const std::filesystem::path& path) {
   return known.contract->summary(r);
 }
 
-std::string fragment_table_text(const std::filesystem::path& path) {
-  const ArtifactReader reader(path);
-  const dem_artifact::FragmentTable t = dem_artifact::read_fragment_table(
-      reader, dem_artifact::shape_columns | dem_artifact::motion_columns);
-  const std::vector<char> keep = dem_artifact::fragment_rows(t);
-  std::string text = "# row  spheres  mass_kg  a_m  b_m  c_m  b/a  c/a  escaping  v_infinity_m/s  spin_period_h\n";
-  char line[512];
-  std::size_t left_out = 0;
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    if (!keep[i]) {
-      ++left_out;
-      continue;
-    }
-    std::snprintf(line, sizeof line, "%zu  %lld  %.4g  %.4g  %.4g  %.4g  %.3f  %.3f  %s  %.4g  %.4g\n", i,
-                  static_cast<long long>(t.count[i]), t.mass[i], t.a[i], t.b[i], t.c[i], t.b[i] / t.a[i],
-                  t.c[i] / t.a[i], t.escaping[i] ? "yes" : "no", t.v_infinity[i], t.effective_spin_period[i] / constants::hour);
-    text += line;
-  }
-  text += "# " + std::to_string(t.rows() - left_out) + " fragments (>= " + std::to_string(t.min_spheres) +
-          " spheres); " + std::to_string(left_out) + " smaller bodies left out\n";
-  return text;
-}
 
 }  // namespace tidalfrag::pipeline

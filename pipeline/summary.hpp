@@ -26,9 +26,5 @@ std::string physics_summary(const std::filesystem::path& path);
 // The warnings the stage logged while it made this artifact (its root attribute
 // `warnings`, a line each); empty for an artifact written before they were kept.
 std::vector<std::string> artifact_warnings(const ArtifactReader& reader);
-// The fragment table of a `tidalfrag fragments` file or dem.h5, one row a fragment
-// (spheres, mass, axes and their ratios, escaping, v_inf, spin period), for
-// `tidalfrag fragments --print`.
-std::string fragment_table_text(const std::filesystem::path& path);
 
 }  // namespace tidalfrag::pipeline

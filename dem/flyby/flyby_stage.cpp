@@ -130,9 +130,24 @@ const StageDescriptor& flyby_descriptor() {
     s.side_outputs = {{&dem_artifact::snapshot_schema(), &snapshot_summary},
                       {&dem_artifact::fragments_schema(), &fragments_summary},
                       {&dem_artifact::checkpoint_schema(), nullptr}};
+    s.commands = {{"fragments",
+                   "The fragment table of a flyby snapshot, checkpoint or dem.h5, under a scene's flyby settings",
+                   "dem_snapshots/snapshot_NNNN.h5, flyby_checkpoint/simulation.h5 or dem.h5",
+                   "Output file (default: <state name>_fragments.h5 beside the state; for a checkpoint, in its "
+                   "output folder)",
+                   "Print the fragment table, one row a fragment"}};
     return s;
   }();
   return descriptor;
+}
+
+// Where `tidalfrag fragments` writes without -o: <state name>_fragments.h5 beside the
+// state, or beside the output folder's artifacts for a checkpoint (its folder is the
+// flyby's own, removed when the run ends).
+fs::path default_fragments_file(const fs::path& state) {
+  fs::path dir = state.parent_path();
+  if (dir.filename() == "flyby_checkpoint") dir = dir.parent_path();
+  return dir / (state.stem().string() + "_fragments.h5");
 }
 
 class FlybyStage final : public Stage {
@@ -193,7 +208,18 @@ class FlybyStage final : public Stage {
   }
 
   void run(const StageContext& context, ArtifactWriter& out) override;
-  const std::optional<FlybyConfig>& config() const { return config_; }
+
+  // `tidalfrag fragments SCENE STATE` (descriptor().commands).
+  std::string run_command(const std::string& name, const StageCommandRequest& request) const override {
+    if (name != "fragments") return Stage::run_command(name, request);
+    if (!config_) throw std::logic_error("tidalfrag fragments: the flyby stage is not configured");
+    const fs::path target = request.output.empty() ? default_fragments_file(request.input) : request.output;
+    const std::size_t rows = write_fragments_of_state(*config_, request.input, target);
+    std::string text = target.string() + ": " + std::to_string(rows) + " rows\n" +
+                       fragments_summary(ArtifactReader(target));
+    if (request.print) text += fragment_table_text(ArtifactReader(target));
+    return text;
+  }
 
  private:
   std::optional<FlybyConfig> config_;
@@ -656,11 +682,7 @@ double state_time(const ArtifactReader& r) {
 
 std::unique_ptr<tidalfrag::Stage> make_flyby_stage() { return std::make_unique<FlybyStage>(); }
 
-std::size_t write_fragments_of_state(const Stage& flyby, const fs::path& state, const fs::path& out_path) {
-  const auto* stage = dynamic_cast<const FlybyStage*>(&flyby);
-  if (!stage || !stage->config())
-    throw std::logic_error("write_fragments_of_state: needs a configured flyby stage");
-  const FlybyConfig& cfg = *stage->config();
+std::size_t write_fragments_of_state(const FlybyConfig& cfg, const fs::path& state, const fs::path& out_path) {
   ArtifactReader r(state);
   const std::string schema = r.has_attribute("/", "schema_name") ? r.schema_name() : "";
   if (schema != dem_artifact::snapshot_schema().name && schema != dem_artifact::schema().name &&

@@ -15,17 +15,18 @@ namespace tidalfrag::dem {
 // Stage "flyby": artifact "dem", input "aggregate", scene section "flyby".
 std::unique_ptr<tidalfrag::Stage> make_flyby_stage();
 
-// `tidalfrag fragments SCENE STATE`: the fragment table of a particle state the flyby
-// wrote (a snapshot, its checkpoint or dem.h5) under `flyby`'s configuration (a
-// configured flyby stage): what dem.h5 would hold had the run ended at that state's
-// time, without exposure times (docs/artifacts.md, schema tidalfrag.dem_fragments).
-// Returns the number of rows.
-std::size_t write_fragments_of_state(const Stage& flyby, const std::filesystem::path& state,
+struct FlybyConfig;
+
+// `tidalfrag fragments SCENE STATE` (the stage's command, core/stage.hpp StageCommand):
+// the fragment table of a particle state the flyby wrote (a snapshot, its checkpoint
+// or dem.h5) under the scene's flyby configuration: what dem.h5 would hold had the run
+// ended at that state's time, without exposure times (docs/artifacts.md, schema
+// tidalfrag.dem_fragments). Returns the number of rows.
+std::size_t write_fragments_of_state(const FlybyConfig& config, const std::filesystem::path& state,
                                      const std::filesystem::path& out);
 
 }  // namespace tidalfrag::dem
 
 namespace tidalfrag {
 using dem::make_flyby_stage;
-using dem::write_fragments_of_state;
 }  // namespace tidalfrag
