@@ -1,5 +1,7 @@
 #include "core/log.hpp"
 
+#include "core/constants.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -99,10 +101,10 @@ std::string format_duration(double seconds) {
   char buf[64];
   if (seconds < 60) {
     std::snprintf(buf, sizeof buf, "%.1f s", seconds);
-  } else if (seconds < 3600) {
+  } else if (seconds < constants::hour) {
     std::snprintf(buf, sizeof buf, "%dm%02ds", int(seconds / 60), int(std::fmod(seconds, 60)));
   } else {
-    std::snprintf(buf, sizeof buf, "%dh%02dm", int(seconds / 3600), int(std::fmod(seconds, 3600) / 60));
+    std::snprintf(buf, sizeof buf, "%dh%02dm", int(seconds / constants::hour), int(std::fmod(seconds, constants::hour) / 60));
   }
   return buf;
 }

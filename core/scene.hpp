@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/constants.hpp"
 #include "core/kepler.hpp"
 
 namespace tidalfrag {
@@ -16,7 +17,7 @@ struct HostStar {
   double radius = 0.0;                 // m
   double flux_1AU = 0.0;               // W/m^2 (from luminosity or the M^3.5 law)
   double luminosity() const;           // W
-  double flux_at(double distance) const { return flux_1AU * (1.495978707e11 / distance) * (1.495978707e11 / distance); }
+  double flux_at(double distance) const { return flux_1AU * (constants::AU / distance) * (constants::AU / distance); }
 };
 
 struct OrbitSpec {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/constants.hpp"
 #include "core/fragment_rule.hpp"
 #include "core/scene.hpp"
 #include "thermal/depth_grid.hpp"
@@ -29,11 +30,11 @@ struct PassageSettings {
 };
 
 struct OutputSettings {
-  std::vector<double> depths;         // m
+  std::vector<double> depths;          // m
   long long samples = 2000;
-  std::string spacing = "asinh";      // asinh | linear
-  double time_scale = 86400.0;        // s, asinh spacing is linear within ~this of periastron
-  std::vector<double> profile_times;  // s since periastron
+  std::string spacing = "asinh";       // asinh | linear
+  double time_scale = constants::day;  // s, asinh spacing is linear within ~this of periastron
+  std::vector<double> profile_times;   // s since periastron
 };
 
 struct ThermalSettings {

@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
   std::printf("# %s, N = %zu, R = %.2f m, rho = %.1f kg/m^3, c_p = %g Pa, dt = %.3g s; w_orb = %.4g rad/s "
               "(P %.3f h), t_ff = %.0f s, S = pi G rho^2 a^2/5 = %.3g Pa\n",
               preset.c_str(), sim.particles().size(), a, rho, m.cohesion, sim.time_step(), w_orb,
-              2 * constants::pi / w_orb / 3600, t_ff, S);
+              2 * constants::pi / w_orb / constants::hour, t_ff, S);
   std::printf("# w/w_orb (measured)  W=w^2/(piGrho)  I_max/min(I_max)-1  outer/R  steps\n");
 
   double target = opt["--start"] * w_orb;
@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT preset %s c_p %g Pa N %zu: failure w/w_orb %.4f (between %.4f and %.4f), W %.4f, "
               "period %.3f h; DP sphere at paper phi %g deg, C = 0: W %.4f (w/w_orb %.4f); ",
               preset.c_str(), m.cohesion, sim.particles().size(), w_fail / w_orb, last_stable / w_orb,
-              failed_at / w_orb, W, 2 * constants::pi / w_fail / 3600, paper_phi.at(preset), W_dp0,
+              failed_at / w_orb, W, 2 * constants::pi / w_fail / constants::hour, paper_phi.at(preset), W_dp0,
               std::sqrt(W_dp0 * 0.75));
   if (m.cohesion == 0.0)
     std::printf("measured phi %.1f deg\n", phi_from_W(W));

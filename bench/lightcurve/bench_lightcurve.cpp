@@ -13,6 +13,7 @@
 #include <ctime>
 #include <string>
 
+#include "core/constants.hpp"
 #include "lightcurve/comparison.hpp"
 #include "lightcurve/geometry.hpp"
 
@@ -50,13 +51,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const auto g = orbit_geometry(oumuamua_orbit(), julian_date(2017, 10, 25.0), 4 * 86400.0, samples);
+  const auto g = orbit_geometry(oumuamua_orbit(), julian_date(2017, 10, 25.0), 4 * tidalfrag::constants::day, samples);
   ComparisonSettings s;
   s.draws = draws;
   s.threads = threads;
   s.mesh_longitudes = lon;
   s.mesh_latitudes = lat;
-  s.grid = {2.0 / (96 * 3600.0), 2.0 / (2 * 3600.0), 800};
+  s.grid = {2.0 / (96 * tidalfrag::constants::hour), 2.0 / (2 * tidalfrag::constants::hour), 800};
   // A fragment population like the flyby's: b/a in [0.3, 1], c/a in [0.15, b/a], rotation
   // index in [-1, 1], effective spin periods 4-20 h.
   std::uint64_t state = 0x9E3779B97F4A7C15ULL;
@@ -65,7 +66,7 @@ int main(int argc, char** argv) {
     const double ba = 0.3 + 0.7 * uniform(state);
     const double ca = 0.15 + (ba - 0.15) * uniform(state);
     const double lambda = -1.0 + 2.0 * uniform(state);
-    const double period = (4.0 + 16.0 * uniform(state)) * 3600.0;
+    const double period = (4.0 + 16.0 * uniform(state)) * tidalfrag::constants::hour;
     bodies.push_back(ideal_body("f" + std::to_string(k), ba, ca, lambda, period));
   }
   const EllipsoidMesh probe(1, 0.5, 0.3, lon, lat);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/constants.hpp"
 #include "dem/flyby/fragments.hpp"
 
 namespace tidalfrag::dem {
@@ -43,13 +44,13 @@ FragmentSignature fragment_signature(const FragmentCatalogue& catalogue, std::in
                                      double minimum_mass = 0.0);
 
 struct ConvergenceOptions {
-  double window = 4.0 * 3600.0;     // s the table must stay unchanged
-  double max_time = 2.0 * 86400.0;  // s since periastron: the cap
-  double check_interval = 600.0;    // s simulated between checks
-  double after = 0.0;               // s since periastron before which checks do not count
-  double ca_tolerance = 0.01;       // of the median c/a
-  double minimum_mass = 0.0;        // kg: fragments lighter than this are not compared
-  double mass_tolerance = 0.0;      // relative, of the largest fragment's mass
+  double window = 4.0 * constants::hour;   // s the table must stay unchanged
+  double max_time = 2.0 * constants::day;  // s since periastron: the cap
+  double check_interval = 600.0;           // s simulated between checks
+  double after = 0.0;                      // s since periastron before which checks do not count
+  double ca_tolerance = 0.01;              // of the median c/a
+  double minimum_mass = 0.0;               // kg: fragments lighter than this are not compared
+  double mass_tolerance = 0.0;             // relative, of the largest fragment's mass
   std::int64_t count_tolerance = 0;  // fragments the count may differ by
 };
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/artifact.hpp"
+#include "core/constants.hpp"
 #include "core/kepler.hpp"
 #include "core/rigid_body.hpp"
 #include "dem/engine/particles.hpp"
@@ -23,7 +24,7 @@ namespace tidalfrag::dem {
 struct FragmentOptions {
   double link_fraction = 0.02;  // gap allowed between "touching" spheres, of r_i + r_j
   bool merge_bound = false;     // merge mutually bound groups
-  double G = 6.67430e-11;
+  double G = constants::G;
 };
 
 // Fragment id of every particle, 0 .. n_groups-1, numbered by first particle index.
