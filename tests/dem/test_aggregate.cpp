@@ -11,6 +11,7 @@
 #include "dem/aggregate/aggregate_builder.hpp"
 #include "dem/aggregate/aggregate_stage.hpp"
 #include "tests/support/stage_artifact.hpp"
+#include "tests/support/stage_names.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;
@@ -72,7 +73,7 @@ TEST(Aggregate, SizeLawDifferentialOrCumulative) {
 namespace {
 // Configures and runs the aggregate stage of `root` into dir/aggregate.h5 (one thread).
 std::filesystem::path run_aggregate_stage(ConfigNode& root, const std::filesystem::path& dir) {
-  const SceneHeader header = read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
+  const SceneHeader header = read_scene_header(root, stage_testing::program_stage_names());
   auto stage = make_aggregate_stage();
   stage->configure(root, header);
   root.check_all_used();

@@ -21,6 +21,7 @@
 #include "dem/flyby/relax.hpp"
 #include "dem/flyby/tidal_field.hpp"
 #include "dem/engine/simulation.hpp"
+#include "tests/support/stage_names.hpp"
 
 using namespace tidalfrag;
 using namespace tidalfrag::dem;
@@ -125,7 +126,7 @@ Eigen::Vector3d momentum(const Diagnostics& d) {
 // Runs `stage` of the scene the way the pipeline does; returns the artifact path.
 fs::path run_stage(const std::string& scene_text, const std::string& stage_name, const fs::path& dir) {
   auto root = ConfigNode::load_string(scene_text, "superearth_stability.yaml");
-  const auto header = read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
+  const auto header = read_scene_header(root, stage_testing::program_stage_names());
   auto aggregate = make_aggregate_stage();
   auto flyby = make_flyby_stage();
   aggregate->configure(root, header);

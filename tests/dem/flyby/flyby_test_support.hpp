@@ -10,6 +10,7 @@
 #include "core/stage.hpp"
 #include "dem/aggregate/aggregate_stage.hpp"
 #include "dem/flyby/flyby_stage.hpp"
+#include "tests/support/stage_names.hpp"
 
 namespace flyby_test {
 
@@ -23,7 +24,7 @@ inline std::filesystem::path test_dir(const std::string& name) {
 inline std::filesystem::path run_stage(const std::string& scene_text, const std::string& stage_name,
                                        const std::filesystem::path& dir, int threads = 1) {
   auto root = tidalfrag::ConfigNode::load_string(scene_text, "test_scene.yaml");
-  const auto header = tidalfrag::read_scene_header(root, {"aggregate", "flyby", "thermal", "drift", "outgassing"});
+  const auto header = tidalfrag::read_scene_header(root, tidalfrag::stage_testing::program_stage_names());
   auto aggregate = tidalfrag::dem::make_aggregate_stage();
   auto flyby = tidalfrag::dem::make_flyby_stage();
   if (root.has("aggregate")) aggregate->configure(root, header);
