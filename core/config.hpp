@@ -98,6 +98,16 @@ class ConfigNode {
         fallback ? std::optional<std::string>(choice_name(*fallback)) : std::nullopt;
     return choice_from_name<E>(string(key, fallback_name, choice_names<E>()));
   }
+  // The same with only `allowed` (in that order) accepted here, e.g. a choice some of
+  // whose values apply only with another key's value.
+  template <class E>
+  E choice(const std::string& key, std::optional<E> fallback, const std::vector<E>& allowed) {
+    const std::optional<std::string> fallback_name =
+        fallback ? std::optional<std::string>(choice_name(*fallback)) : std::nullopt;
+    std::vector<std::string> names;
+    for (const E value : allowed) names.push_back(choice_name(value));
+    return choice_from_name<E>(string(key, fallback_name, names));
+  }
 
   // A nested map. An absent key gives an undefined node whose getters all take
   // their fallbacks (so a missing optional section means "all defaults").

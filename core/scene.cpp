@@ -20,12 +20,12 @@ KeplerOrbit SceneHeader::kepler() const {
 HostStar read_host_star(ConfigNode node) {
   if (!node.defined()) node.fail("", "section is required (the host star: mass, radius, ...)");
   HostStar star;
-  star.kind = node.string("kind", std::string("main_sequence"), {"main_sequence", "white_dwarf"});
+  star.kind = node.choice<StarKind>("kind", StarKind::main_sequence);
   // From a tenth of the Earth's mass (a planet as the tidal host) to 1000 M_sun: the
   // bound keeps the derived radius and flux finite, so an absurd mass is blamed here.
   star.mass = node.quantity("mass", dim::mass, std::nullopt,
                             Range::closed(1e-7 * constants::M_sun, 1e3 * constants::M_sun));
-  const bool white_dwarf = star.kind == "white_dwarf";
+  const bool white_dwarf = star.kind == StarKind::white_dwarf;
   if (white_dwarf) {
     // A white dwarf's radius and luminosity do not follow the main-sequence laws.
     star.radius = node.quantity("radius", dim::length, std::nullopt, Range::positive());

@@ -11,8 +11,11 @@
 
 namespace tidalfrag {
 
+// star.kind: a white dwarf's radius and luminosity must be given.
+enum class StarKind { main_sequence, white_dwarf };
+
 struct HostStar {
-  std::string kind = "main_sequence";  // main_sequence | white_dwarf
+  StarKind kind = StarKind::main_sequence;
   double mass = 0.0;                   // kg
   double radius = 0.0;                 // m
   double flux_1AU = 0.0;               // W/m^2 (from luminosity or the M^3.5 law)
@@ -60,3 +63,10 @@ std::string safe_name_from(const std::string& text);
 SceneHeader read_scene_header(ConfigNode& root, const std::vector<std::string>& known_stages);
 
 }  // namespace tidalfrag
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::StarKind> {
+  using K = StarKind;
+  static constexpr std::pair<K, const char*> entries[] = {{K::main_sequence, "main_sequence"},
+                                                          {K::white_dwarf, "white_dwarf"}};
+};
