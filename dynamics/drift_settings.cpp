@@ -44,7 +44,7 @@ DriftSettings read_drift_settings(ConfigNode d) {
   s.output_points = static_cast<int>(d.integer("output_points", 201, 2, 1000000));
 
   ConfigNode body = d.child("body");
-  s.body_from_dem = body.string("source", "scene", {"scene", "dem"}) == "dem";
+  s.body_source = body.choice<BodySource>("source", BodySource::scene);
   s.semi_major_axis = body.quantity("semi_major_axis", dim::length, 100.0, Range::positive());
   s.semi_minor_axis = body.quantity("semi_minor_axis", dim::length, 10.0, Range::positive());
   s.intermediate_axis =
@@ -63,8 +63,7 @@ DriftSettings read_drift_settings(ConfigNode d) {
   ConfigNode frag = d.child("fragments");
   // Escaping fragments of >= 1e6 kg (the paper's statistics) unless the scene says otherwise.
   s.fragments = read_fragment_selection(frag, FragmentSelection{true, 1e6});
-  s.initial_speed_from_dem =
-      frag.string("initial_speed", "v_infinity", {"v_infinity", "scene"}) == "v_infinity";
+  s.fragment_speed = frag.choice<FragmentSpeed>("initial_speed", FragmentSpeed::v_infinity);
 
   ConfigNode ism = d.child("ism");
   s.history = ism.choice<HistoryKind>("history", HistoryKind::averaged);

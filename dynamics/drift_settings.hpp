@@ -16,6 +16,12 @@ namespace tidalfrag::dynamics {
 // Which fragments of dem.h5 a dynamics stage analyses: core/fragment_rule.hpp.
 using tidalfrag::FragmentSelection;
 
+// body.source of drift and outgassing: the scene's one body, or the selected fragments
+// of dem.h5.
+enum class BodySource { scene, dem };
+// drift.fragments.initial_speed: each fragment's v_infinity, or the scene's initial_speed.
+enum class FragmentSpeed { v_infinity, scene };
+
 struct PopulationSettings {
   long long count = 0;           // 0: no population run
   double age = 0.0;              // s
@@ -39,9 +45,9 @@ struct DriftSettings {
   double terminal_tolerance = 1e-2;
   int output_points = 201;
 
-  bool body_from_dem = false;
+  BodySource body_source = BodySource::scene;
   FragmentSelection fragments;
-  bool initial_speed_from_dem = true;  // v_infinity of each fragment
+  FragmentSpeed fragment_speed = FragmentSpeed::v_infinity;
   double semi_major_axis = 100.0, intermediate_axis = 10.0, semi_minor_axis = 10.0;
   double density = 1000.0;
   double spin_period = 8.0 * constants::hour;
@@ -71,3 +77,15 @@ DriftProblem make_drift_problem(const DriftSettings& s, const DriftBody& body, d
 DriftSettings read_drift_settings(ConfigNode section);
 
 }  // namespace tidalfrag::dynamics
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::BodySource> {
+  using B = dynamics::BodySource;
+  static constexpr std::pair<B, const char*> entries[] = {{B::scene, "scene"}, {B::dem, "dem"}};
+};
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::FragmentSpeed> {
+  using F = dynamics::FragmentSpeed;
+  static constexpr std::pair<F, const char*> entries[] = {{F::v_infinity, "v_infinity"}, {F::scene, "scene"}};
+};

@@ -55,13 +55,13 @@ class DriftStage final : public Stage {
 };
 
 std::vector<FragmentRow> bodies_to_run(const DriftSettings& s, const StageContext& ctx) {
-  if (s.body_from_dem) {
+  if (s.body_source == BodySource::dem) {
     const auto it = ctx.inputs.find("dem");
     if (it == ctx.inputs.end())
       ctx.scene_error("drift.body.source", "is 'dem' but no dem artifact is available; run the flyby stage "
                                            "first, give inputs.dem, or set drift.body.source: scene");
     auto rows = read_fragments(it->second, s.fragments);
-    if (!s.initial_speed_from_dem)
+    if (s.fragment_speed == FragmentSpeed::scene)
       for (auto& r : rows) r.v_infinity = s.initial_speed;
     return rows;
   }
@@ -171,7 +171,7 @@ void write_run_attributes(ArtifactWriter& out, const DriftSettings& s, const Dri
     if (on) effects += (effects.empty() ? "" : ",") + std::string(n);
   out.set_attribute("/", "effects", effects);
   out.set_attribute("/", "ism_history", choice_name(s.history));
-  out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
+  out.set_attribute("/", "body_source", choice_name(s.body_source));
   out.set_attribute("/", "stepper", s.integrator.stepper);
   out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(run.total_steps), "1");
 }

@@ -24,7 +24,7 @@ namespace c = tidalfrag::constants;
 
 struct OutgassingSettings {
   OutgassingInputs nominal;  // body, physics and span; depths filled at run time
-  bool body_from_dem = false;
+  BodySource body_source = BodySource::scene;
   FragmentSelection fragments;
   std::string species = "H2O";
   std::optional<double> dry_depth, reached_depth, span_start_depth;  // scene overrides of thermal.h5
@@ -37,7 +37,7 @@ OutgassingSettings read_outgassing_settings(ConfigNode o) {
   OutgassingSettings s;
   auto& in = s.nominal;
   ConfigNode body = o.child("body");
-  s.body_from_dem = body.string("source", "scene", {"scene", "dem"}) == "dem";
+  s.body_source = body.choice<BodySource>("source", BodySource::scene);
   in.a = body.quantity("semi_major_axis", dim::length, 100.0, Range::positive());
   in.b = body.quantity("intermediate_axis", dim::length, 10.0, Range::positive());
   in.c = body.quantity("semi_minor_axis", dim::length, 10.0, Range::positive());
@@ -211,7 +211,7 @@ std::optional<ThermalDepths> thermal_input(const StageContext& context, const st
 
 // The scene's body, or the selected dem fragments (outgassing.body.source).
 std::vector<FragmentRow> bodies_to_check(const OutgassingSettings& s, const StageContext& context) {
-  if (s.body_from_dem) {
+  if (s.body_source == BodySource::dem) {
     const auto it = context.inputs.find("dem");
     if (it == context.inputs.end())
       context.scene_error("outgassing.body.source",
@@ -312,7 +312,7 @@ void write_check_settings(ArtifactWriter& out, const OutgassingSettings& s, cons
                           const DepthSources& sources, bool model_decides) {
   namespace o = outgassing_artifact;
   out.set_attribute("/", "species", s.species);
-  out.set_attribute("/", "body_source", std::string(s.body_from_dem ? "dem" : "scene"));
+  out.set_attribute("/", "body_source", choice_name(s.body_source));
   out.set_attribute("/", "dry_depth_source", sources.dry);
   out.set_attribute("/", "reached_depth_source", sources.reached);
   out.set_attribute("/", "rate_area", choice_name(base.rate_area));
