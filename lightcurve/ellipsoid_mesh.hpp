@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "core/choice.hpp"
+
 namespace tidalfrag::lightcurve {
 
 enum class ScatteringLaw { mixed, geometric };
@@ -58,3 +60,9 @@ double lambert_sphere_phase_function(double phase);
 double lommel_seeliger_sphere_phase_function(double phase);
 
 }  // namespace tidalfrag::lightcurve
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::lightcurve::ScatteringLaw> {
+  using L = lightcurve::ScatteringLaw;
+  static constexpr std::pair<L, const char*> entries[] = {{L::mixed, "mixed"}, {L::geometric, "geometric"}};
+};

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/choice.hpp"
+
 namespace tidalfrag::lightcurve {
 
 // Julian date (TT ~ UTC here: the minute between them is far below what a light curve
@@ -58,4 +60,14 @@ ObservingGeometry orbit_geometry(const HeliocentricOrbit& orbit, double start_jd
 // Fixed Sun along +x and the observer at phase angle `phase` in the x-y plane.
 ObservingGeometry fixed_geometry(double phase, double duration, std::size_t samples);
 
+// lightcurve.geometry.kind: 'Oumuamua's 2017 orbit (orbit_geometry) or a fixed phase
+// angle (fixed_geometry).
+enum class GeometryKind { oumuamua_2017, fixed };
+
 }  // namespace tidalfrag::lightcurve
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::lightcurve::GeometryKind> {
+  using G = lightcurve::GeometryKind;
+  static constexpr std::pair<G, const char*> entries[] = {{G::oumuamua_2017, "oumuamua_2017"}, {G::fixed, "fixed"}};
+};

@@ -37,7 +37,7 @@ struct FragmentChoice {
 
 struct LightcurveSettings {
   std::vector<std::string> effects;
-  std::string geometry_kind = "oumuamua_2017";
+  GeometryKind geometry_kind = GeometryKind::oumuamua_2017;
   HeliocentricOrbit orbit;
   double start_jd = 0.0, duration = 0.0, phase_angle = 0.0;
   std::size_t samples = 385;
@@ -62,11 +62,11 @@ LightcurveSettings read_settings(ConfigNode l) {
   s.comparison.tumbling = has("tumbling");
 
   ConfigNode g = l.child("geometry");
-  s.geometry_kind = g.string("kind", "oumuamua_2017", {"oumuamua_2017", "fixed"});
+  s.geometry_kind = g.choice<GeometryKind>("kind", GeometryKind::oumuamua_2017);
   s.start_jd = read_date(g, "start_date", "2017-10-25");
   s.duration = g.quantity("duration", dim::time, 4.0 * c::day, Range::positive());
   s.samples = static_cast<std::size_t>(g.integer("samples", 385, 16, 100000));
-  if (s.geometry_kind == "fixed") {
+  if (s.geometry_kind == GeometryKind::fixed) {
     s.phase_angle = g.quantity("phase_angle", dim::angle, 24.0 * kPi / 180.0, Range::half_open(0.0, kPi));
   } else if (g.has("phase_angle")) {
     g.fail("phase_angle", "is read only with kind: fixed (the orbit sets the phase angle)");
@@ -85,9 +85,7 @@ LightcurveSettings read_settings(ConfigNode l) {
 
   auto& cmp = s.comparison;
   ConfigNode sc = l.child("scattering");
-  cmp.scattering.law = sc.string("law", "mixed", {"mixed", "geometric"}) == "geometric"
-                           ? ScatteringLaw::geometric
-                           : ScatteringLaw::mixed;
+  cmp.scattering.law = sc.choice<ScatteringLaw>("law", ScatteringLaw::mixed);
   cmp.scattering.lambert_weight =
       sc.quantity("lambert_weight", dim::dimensionless, 0.1, Range::closed(0.0, 1.0));
   ConfigNode mesh = l.child("mesh");
@@ -287,9 +285,8 @@ void write_comparison_settings(ArtifactWriter& out, const LightcurveSettings& s)
   std::string effects;
   for (const auto& e : s.effects) effects += (effects.empty() ? "" : ",") + e;
   out.set_attribute("/", "effects", effects);
-  out.set_attribute("/", "geometry_kind", s.geometry_kind);
-  out.set_attribute("/", "scattering_law",
-                    std::string(s.comparison.scattering.law == ScatteringLaw::geometric ? "geometric" : "mixed"));
+  out.set_attribute("/", "geometry_kind", choice_name(s.geometry_kind));
+  out.set_attribute("/", "scattering_law", choice_name(s.comparison.scattering.law));
   write_scalar(out, l::lambert_weight, s.comparison.scattering.lambert_weight);
   write_scalar(out, l::amplitude_threshold, s.comparison.amplitude_threshold);
   write_scalar(out, l::period_min, s.comparison.period_min);
@@ -331,7 +328,7 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   if (bodies.empty()) throw std::runtime_error("lightcurve: no bodies to run");
 
   const ObservingGeometry g =
-      s.geometry_kind == "fixed"
+      s.geometry_kind == GeometryKind::fixed
           ? fixed_geometry(s.phase_angle, s.duration, s.samples)
           : orbit_geometry(s.orbit, s.start_jd, s.duration, s.samples, moving);
 
