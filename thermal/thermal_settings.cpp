@@ -102,15 +102,16 @@ PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool format
   out.initial_temperature =
       p.quantity("initial_temperature", dim::temperature, 10.0, Range::positive());
   if (formation) {
-    out.source = p.string("source", std::string("scene"), {"scene", "fragments"});
-    const std::string fallback = out.source == "fragments" ? "fragment" : "start";
-    out.exposure = p.string("exposure", fallback, out.source == "fragments"
-                                                      ? std::vector<std::string>{"fragment", "start", "periastron"}
-                                                      : std::vector<std::string>{"start", "periastron"});
-    if (out.exposure == "periastron" && !(out.start_time <= 0.0 && out.end_time > 0.0))
+    out.source = p.choice<PassageSource>("source", PassageSource::scene);
+    const bool fragments = out.source == PassageSource::fragments;
+    out.exposure = p.choice<Exposure>("exposure", fragments ? Exposure::fragment : Exposure::start,
+                                      fragments ? std::vector<Exposure>{Exposure::fragment, Exposure::start,
+                                                                        Exposure::periastron}
+                                                : std::vector<Exposure>{Exposure::start, Exposure::periastron});
+    if (out.exposure == Exposure::periastron && !(out.start_time <= 0.0 && out.end_time > 0.0))
       p.fail("exposure", "'periastron' needs start_time <= 0 < end_time");
     ConfigNode sel = p.child("fragments");
-    if (out.source == "fragments") {
+    if (fragments) {
       out.fragments = read_fragment_selection(sel, FragmentSelection{true, 1e6, 8});
     } else if (sel.defined()) {
       p.fail("fragments", "applies only with 'source: fragments'");
@@ -139,8 +140,7 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
   col.illumination.factor = t.quantity("illumination", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
   if (auto section = effect_section(t, "rotation", s.has("rotation"), "thermal.effects")) {
     ConfigNode& rot = *section;
-    const std::string mode = rot.string("mode", std::string("average"), {"average", "spin"});
-    if (mode == "average") {
+    if (rot.choice<RotationMode>("mode", RotationMode::average) == RotationMode::average) {
       col.illumination.factor *= 0.25;  // fast rotator: intercepted pi R^2 over area 4 pi R^2
     } else {
       col.illumination.spin_period = rot.quantity("spin_period", dim::time, std::nullopt, Range::positive());
@@ -206,7 +206,7 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
       out.fail("depths", "depth " + readable_number(z) + " m is below the column bottom L = " +
                              readable_number(s.grid.depth()) + " m; deepen thermal.grid.depth");
   s.output.samples = out.integer("samples", 2000, 2, 10'000'000);
-  s.output.spacing = out.string("spacing", std::string("asinh"), {"asinh", "linear"});
+  s.output.spacing = out.choice<TimeSpacing>("spacing", TimeSpacing::asinh);
   s.output.time_scale = out.quantity("time_scale", dim::time, constants::day, Range::positive());
   s.output.profile_times = out.quantity_list("profile_times", dim::time, std::vector<double>{});
   std::sort(s.output.profile_times.begin(), s.output.profile_times.end());
@@ -219,11 +219,11 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
   return s;
 }
 
-std::vector<double> sample_times(double start, double end, long long count,
-                                 const std::string& spacing, double scale) {
+std::vector<double> sample_times(double start, double end, long long count, TimeSpacing spacing,
+                                 double scale) {
   std::vector<double> t(static_cast<std::size_t>(count));
   const double n1 = static_cast<double>(count - 1);
-  if (spacing == "linear") {
+  if (spacing == TimeSpacing::linear) {
     for (long long i = 0; i < count; ++i) t[i] = start + (end - start) * static_cast<double>(i) / n1;
   } else {
     const double a = std::asinh(start / scale), b = std::asinh(end / scale);
@@ -234,6 +234,11 @@ std::vector<double> sample_times(double start, double end, long long count,
   t.back() = end;
   for (std::size_t i = 1; i < t.size(); ++i) t[i] = std::max(t[i], t[i - 1]);
   return t;
+}
+
+std::vector<double> sample_times(double start, double end, long long count,
+                                 const std::string& spacing, double scale) {
+  return sample_times(start, end, count, choice_from_name<TimeSpacing>(spacing), scale);
 }
 
 }  // namespace tidalfrag::thermal

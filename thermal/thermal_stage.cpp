@@ -162,11 +162,11 @@ class ThermalStage final : public Stage {
       const PassageSettings& f = *s.formation;
       const double mu = constants::G * f.star.mass;
       auto start_for = [&](double exposure_time) {
-        if (f.exposure == "periastron") return 0.0;
-        if (f.exposure == "fragment") return std::max(f.start_time, exposure_time);
+        if (f.exposure == Exposure::periastron) return 0.0;
+        if (f.exposure == Exposure::fragment) return std::max(f.start_time, exposure_time);
         return f.start_time;
       };
-      if (f.source == "scene") {
+      if (f.source == PassageSource::scene) {
         Job j;
         j.group = std::string(thermal_artifact::kFormation) + "/" + run_name(0);
         j.gravitational_parameter = mu;
@@ -196,7 +196,7 @@ class ThermalStage final : public Stage {
           j.eccentricity = table.eccentricity[i];
           j.flux_1AU = f.star.flux_1AU;
           // The parent's original surface has been exposed since formation.start_time.
-          j.start_time = f.exposure == "fragment" && parent[i] ? f.start_time : start_for(table.exposure_time[i]);
+          j.start_time = f.exposure == Exposure::fragment && parent[i] ? f.start_time : start_for(table.exposure_time[i]);
           j.end_time = f.end_time;
           j.initial_temperature = f.initial_temperature;
           if (!(j.end_time > j.start_time))
