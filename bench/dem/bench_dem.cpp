@@ -120,7 +120,7 @@ SimulationOptions engine_options(int k, double theta, const std::string& gravity
 
 MaterialParameters flyby_material() {
   MaterialParameters m;
-  apply_friction_preset(m, "phi35");
+  apply_friction_preset(m, FrictionPreset::phi35);
   m.normal_law = g_normal_law;
   return m;
 }

@@ -95,7 +95,7 @@ ParticleArrays place_loose(const std::vector<double>& radii, double reach, doubl
 
 dem::MaterialParameters flyby_material() {
   dem::MaterialParameters m;
-  dem::apply_friction_preset(m, "phi35");
+  dem::apply_friction_preset(m, dem::FrictionPreset::phi35);
   return m;
 }
 

@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
 
   StoredAggregate agg = read_aggregate(path);
   MaterialParameters m;
-  apply_friction_preset(m, preset);
+  apply_friction_preset(m, choice_from_name<FrictionPreset>(preset));
   m.cohesion = opt["--cohesion"];
   m.max_overlap_fraction = opt["--overlap"];
   m.expected_max_speed = opt["--speed"];

@@ -13,20 +13,24 @@
 namespace tidalfrag::dem {
 namespace {
 
-struct FrictionPreset {
-  const char* name;
+struct FrictionValues {
+  FrictionPreset preset;
   double mu_S, beta;
 };
 // Paper Methods: (mu_S, beta) -> friction angle phi.
-constexpr FrictionPreset kFriction[] = {
-    {"phi27", 0.2, 0.3}, {"phi32", 0.5, 0.4}, {"phi35", 1.0, 0.5}, {"phi38", 1.3, 0.7}};
-struct CohesionPreset {
-  const char* name;
+constexpr FrictionValues kFriction[] = {{FrictionPreset::phi27, 0.2, 0.3},
+                                        {FrictionPreset::phi32, 0.5, 0.4},
+                                        {FrictionPreset::phi35, 1.0, 0.5},
+                                        {FrictionPreset::phi38, 1.3, 0.7}};
+struct CohesionValue {
+  CohesionPreset preset;
   double c_p;
 };
 // Paper Methods: c_p 100/200/400 Pa -> bulk cohesive strength C 0.8/2.1/5.2 Pa at phi 35 deg.
-constexpr CohesionPreset kCohesion[] = {
-    {"none", 0.0}, {"C0.8", 100.0}, {"C2.1", 200.0}, {"C5.2", 400.0}};
+constexpr CohesionValue kCohesion[] = {{CohesionPreset::none, 0.0},
+                                       {CohesionPreset::C0_8, 100.0},
+                                       {CohesionPreset::C2_1, 200.0},
+                                       {CohesionPreset::C5_2, 400.0}};
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -36,34 +40,20 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-std::vector<std::string> friction_preset_names() {
-  std::vector<std::string> v;
-  for (const auto& p : kFriction) v.emplace_back(p.name);
-  return v;
-}
-
-void apply_friction_preset(MaterialParameters& m, const std::string& name) {
+void apply_friction_preset(MaterialParameters& m, FrictionPreset preset) {
   for (const auto& p : kFriction)
-    if (name == p.name) {
+    if (p.preset == preset) {
       m.mu_S = p.mu_S;
       m.beta = p.beta;
       return;
     }
-  throw std::invalid_argument("unknown friction preset '" + name + "'; allowed: " +
-                              join(friction_preset_names()));
+  throw std::invalid_argument("friction preset " + choice_name(preset) + " has no values");
 }
 
-std::vector<std::string> cohesion_preset_names() {
-  std::vector<std::string> v;
-  for (const auto& p : kCohesion) v.emplace_back(p.name);
-  return v;
-}
-
-double cohesion_preset(const std::string& name) {
+double cohesion_preset(CohesionPreset preset) {
   for (const auto& p : kCohesion)
-    if (name == p.name) return p.c_p;
-  throw std::invalid_argument("unknown cohesion preset '" + name + "'; allowed: " +
-                              join(cohesion_preset_names()));
+    if (p.preset == preset) return p.c_p;
+  throw std::invalid_argument("cohesion preset " + choice_name(preset) + " has no value");
 }
 
 double damping_coefficient(double k, double m, double eps) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/choice.hpp"
 #include "dem/engine/particles.hpp"
 
 namespace tidalfrag::dem {
@@ -40,15 +41,15 @@ struct MaterialParameters {
 // The normal laws the engine knows (dem/engine/contact/pieces.hpp), by name.
 std::vector<std::string> normal_law_names();
 
-// Friction-angle presets (paper Methods): name -> (mu_S, beta).
+// Friction-angle presets (paper Methods, material.preset): (mu_S, beta) -> friction angle.
 //   phi27 (0.2, 0.3), phi32 (0.5, 0.4), phi35 (1.0, 0.5), phi38 (1.3, 0.7).
-std::vector<std::string> friction_preset_names();
-// Sets mu_S and beta; throws std::invalid_argument listing the allowed names.
-void apply_friction_preset(MaterialParameters& m, const std::string& name);
-// Cohesion presets (paper Methods, at phi = 35 deg): bulk strength C -> c_p.
+enum class FrictionPreset { phi27, phi32, phi35, phi38 };
+// Sets mu_S and beta.
+void apply_friction_preset(MaterialParameters& m, FrictionPreset preset);
+// Cohesion presets (paper Methods, at phi = 35 deg, cohesion_preset): bulk strength C -> c_p.
 //   none 0, C0.8 100 Pa, C2.1 200 Pa, C5.2 400 Pa.
-std::vector<std::string> cohesion_preset_names();
-double cohesion_preset(const std::string& name);
+enum class CohesionPreset { none, C0_8, C2_1, C5_2 };
+double cohesion_preset(CohesionPreset preset);  // c_p, Pa
 
 // Damping coefficient of a spring k on an effective mass m for restitution eps
 // (docs/model.md section 4): 2 |ln eps| sqrt(k m / (pi^2 + ln^2 eps)). eps = 1 gives 0.
@@ -102,3 +103,17 @@ struct MaterialFault {
 std::optional<MaterialFault> material_fault(const ResolvedMaterial& r);
 
 }  // namespace tidalfrag::dem
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dem::FrictionPreset> {
+  using F = dem::FrictionPreset;
+  static constexpr std::pair<F, const char*> entries[] = {
+      {F::phi27, "phi27"}, {F::phi32, "phi32"}, {F::phi35, "phi35"}, {F::phi38, "phi38"}};
+};
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dem::CohesionPreset> {
+  using C = dem::CohesionPreset;
+  static constexpr std::pair<C, const char*> entries[] = {
+      {C::none, "none"}, {C::C0_8, "C0.8"}, {C::C2_1, "C2.1"}, {C::C5_2, "C5.2"}};
+};

@@ -58,9 +58,8 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   if (auto section = effect_section(node, "sintering", c.sintering, "flyby.effects")) {
     ConfigNode& s = *section;
     c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
-    std::string preset = s.string("cohesion_preset", std::string("C5.2"), cohesion_preset_names());
-    c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset),
-                                      Range::positive());
+    const CohesionPreset preset = s.choice<CohesionPreset>("cohesion_preset", CohesionPreset::C5_2);
+    c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset), Range::positive());
   }
   if (auto section = effect_section(node, "planet", c.has_effect("planet"), "flyby.effects")) {
     ConfigNode& pl = *section;

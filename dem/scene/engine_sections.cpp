@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/number_format.hpp"
+#include "dem/engine/gravity/gravity.hpp"
 
 namespace tidalfrag::dem {
 namespace {
@@ -15,9 +16,8 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 
 MaterialParameters read_material(ConfigNode node) {
   MaterialParameters m;
-  apply_friction_preset(m, node.string("preset", std::string("phi35"), friction_preset_names()));
-  m.cohesion = cohesion_preset(
-      node.string("cohesion_preset", std::string("none"), cohesion_preset_names()));
+  apply_friction_preset(m, node.choice<FrictionPreset>("preset", FrictionPreset::phi35));
+  m.cohesion = cohesion_preset(node.choice<CohesionPreset>("cohesion_preset", CohesionPreset::none));
   const Dimension none = dim::dimensionless;
   m.mu_S = node.quantity("mu_S", none, m.mu_S, Range::nonnegative());
   m.beta = node.quantity("beta", none, m.beta, Range::closed(0.0, 1.0));
@@ -50,7 +50,7 @@ SimulationOptions read_integration(ConfigNode node, const std::vector<std::strin
   o.time_step = node.quantity("time_step", dim::time, 0.0, Range::nonnegative());
   o.steps_per_contact = node.quantity("steps_per_contact", none, 30.0, Range::at_least(5.0));
   o.gravity_interval = static_cast<int>(node.integer("gravity_interval", 1, 1, 100000));
-  const std::string solver = node.string("gravity_solver", std::string("tree"), {"tree", "direct"});
+  const GravityMethod solver = node.choice<GravityMethod>("gravity_solver", GravityMethod::tree);
   o.opening_angle = node.quantity("opening_angle", none, 0.5, Range{0.0, 1.5, false, true});
   o.tree_leaf_size = static_cast<int>(node.integer("tree_leaf_size", 8, 1, 256));
   o.quadrupole = node.boolean("quadrupole", true);
@@ -63,7 +63,7 @@ SimulationOptions read_integration(ConfigNode node, const std::vector<std::strin
   o.effects.clear();
   for (const auto& e : effects)
     if (contains(engine_effect_names(), e)) o.effects.push_back(e);
-  o.gravity = contains(o.effects, "self_gravity") ? solver : "none";
+  o.gravity = contains(o.effects, "self_gravity") ? choice_name(solver) : "none";
   return o;
 }
 

@@ -33,6 +33,7 @@
 #include <memory>
 #include <string>
 
+#include "core/choice.hpp"
 #include "core/constants.hpp"
 
 namespace tidalfrag::dem {
@@ -80,9 +81,19 @@ class GravitySolver {
 
 std::unique_ptr<GravitySolver> make_direct_gravity(const GravityOptions& options = {});
 std::unique_ptr<GravitySolver> make_tree_gravity(const GravityOptions& options = {});
-// By name, for scene options: "direct" or "tree" (throws std::invalid_argument
-// naming the allowed values otherwise).
+
+// The solvers by the names a scene gives them (integration.gravity_solver).
+enum class GravityMethod { tree, direct };
+std::unique_ptr<GravitySolver> make_gravity(GravityMethod method, const GravityOptions& options = {});
+// By name, for SimulationOptions::gravity: "direct" or "tree" (throws
+// std::invalid_argument naming the allowed values otherwise).
 std::unique_ptr<GravitySolver> make_gravity(const std::string& name,
                                             const GravityOptions& options = {});
 
 }  // namespace tidalfrag::dem
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dem::GravityMethod> {
+  using M = dem::GravityMethod;
+  static constexpr std::pair<M, const char*> entries[] = {{M::tree, "tree"}, {M::direct, "direct"}};
+};
