@@ -97,6 +97,21 @@ TEST(Config, TypedChoiceReadsTheTableAndNamesTheAllowedValues) {
   EXPECT_EQ(choice_names<Fruit>(), (std::vector<std::string>{"apple", "pear"}));
 }
 
+TEST(Config, TypedChoiceWithASubsetAcceptsAndNamesOnlyThatSubset) {
+  ConfigNode root = ConfigNode::load_string("basket:\n  first: pear\n  second: apple\n", "fruit.yaml");
+  ConfigNode basket = root.child("basket");
+  EXPECT_EQ(basket.choice<Fruit>("first", std::nullopt, {Fruit::pear}), Fruit::pear);
+  EXPECT_EQ(basket.choice<Fruit>("third", Fruit::pear, {Fruit::pear}), Fruit::pear);  // absent: the fallback
+  try {
+    basket.choice<Fruit>("second", std::nullopt, {Fruit::pear});
+    FAIL() << "apple is in the table but not in the subset";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fruit.yaml:3:11"), std::string::npos) << what;
+    EXPECT_NE(what.find("\"apple\" is not allowed; allowed: pear"), std::string::npos) << what;
+  }
+}
+
 TEST(Config, ASectionOfAnEffectThatIsOffIsAnError) {
   ConfigNode root = ConfigNode::load_string("flyby:\n  planet: {mass: 1 M_jupiter}\n", "fx.yaml");
   ConfigNode flyby = root.child("flyby");

@@ -45,6 +45,7 @@ drift:
 )"), dir);
   ArtifactReader in(path, "tidalfrag.drift");
   EXPECT_EQ(in.attribute("/", "effects"), "galactic_heating,gas_drag");
+  EXPECT_EQ(in.attribute("/", "body_source"), "scene");  // the choice's name, as before it was an enum
   const auto speed = in.read_matrix("bodies/speed");
   EXPECT_EQ(speed.rows, 1u);
   EXPECT_EQ(speed.cols, 31u);

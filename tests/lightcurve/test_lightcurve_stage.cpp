@@ -85,6 +85,8 @@ TEST(LightcurveStage, IdealBodiesArtifact) {
   EXPECT_NEAR(phase.front() * 180 / M_PI, 19.1, 0.5);
   EXPECT_EQ(r.read_strings("bodies/rotation_mode")[1], "principal");
   EXPECT_EQ(r.attribute("/", "effects"), "tumbling,moving_geometry");
+  EXPECT_EQ(r.attribute("/", "geometry_kind"), "oumuamua_2017");  // the choices' names
+  EXPECT_EQ(r.attribute("/", "scattering_law"), "mixed");
 }
 
 TEST(LightcurveStage, ResultsDoNotDependOnThreads) {

@@ -296,6 +296,49 @@ TEST(ThermalSettings, ABoundOrbitWithTooManyPassagesIsASceneError) {
   EXPECT_EQ(config_error(s), "") << "121 passages are within the limit";
 }
 
+namespace {
+// The good scene with `formation` as its formation section.
+std::string with_formation(const std::string& formation) {
+  std::string s = scene("0.001 W/m/K", "0.95", "{depth: 20 m}");
+  const std::string old = "formation: {start_time: -10 d, end_time: 10 d}";
+  s.replace(s.find(old), old.size(), formation);
+  return s;
+}
+}  // namespace
+
+TEST(ThermalSettings, ExposureNamesOnlyTheValuesItsSourceAllows) {
+  // source: scene has no per-fragment exposure times: 'fragment' is refused there, and the
+  // error lists the two values that apply, at the key's line.
+  const std::string m = config_error(with_formation("formation: {start_time: -10 d, end_time: 10 d, exposure: fragment}"));
+  EXPECT_NE(m.find("scene.yaml:9:"), std::string::npos) << m;
+  EXPECT_NE(m.find("thermal.formation.exposure"), std::string::npos) << m;
+  EXPECT_NE(m.find("\"fragment\" is not allowed; allowed: start, periastron"), std::string::npos) << m;
+  // With source: fragments all three apply, the fragment's own first; a typo gets a hint.
+  const std::string f = config_error(
+      with_formation("formation: {start_time: -10 d, end_time: 10 d, source: fragments, exposure: periastro}"));
+  EXPECT_NE(f.find("allowed: fragment, start, periastron (did you mean 'periastron'?)"), std::string::npos) << f;
+}
+
+TEST(ThermalSettings, ChoicesReadAsTheirEnums) {
+  ConfigNode root = ConfigNode::load_string(
+      with_formation("formation: {start_time: -10 d, end_time: 10 d, exposure: periastron}\n"
+                     "  output: {spacing: linear}"),
+      "scene.yaml");
+  const auto header = read_scene_header(root, {"thermal"});
+  const ThermalSettings s = read_thermal_settings(root.child("thermal"), header);
+  ASSERT_TRUE(s.formation);
+  EXPECT_EQ(s.formation->source, PassageSource::scene);
+  EXPECT_EQ(s.formation->exposure, Exposure::periastron);
+  EXPECT_EQ(s.output.spacing, TimeSpacing::linear);
+  EXPECT_EQ(choice_name(s.output.spacing), "linear");
+}
+
+TEST(SampleTimes, TheSpacingByNameIsTheSpacingByEnum) {
+  EXPECT_EQ(sample_times(-1e5, 2e5, 50, "linear", 864.0), sample_times(-1e5, 2e5, 50, TimeSpacing::linear, 864.0));
+  EXPECT_EQ(sample_times(-1e5, 2e5, 50, "asinh", 864.0), sample_times(-1e5, 2e5, 50, TimeSpacing::asinh, 864.0));
+  EXPECT_THROW(sample_times(-1e5, 2e5, 50, "log", 864.0), std::invalid_argument);
+}
+
 TEST(SampleTimes, AsinhSpacingIsDenseNearPeriastron) {
   const auto t = sample_times(-153000 * 86400.0, 110000 * 86400.0, 2000, "asinh", 864.0);
   ASSERT_EQ(t.size(), 2000u);

@@ -146,6 +146,8 @@ TEST(DirectGravity, RejectsNonPositiveRadiusAndUnknownSolver) {
                std::invalid_argument);
   EXPECT_THROW(make_gravity("fmm"), std::invalid_argument);
   EXPECT_EQ(make_gravity("direct")->name(), "direct");
+  for (const GravityMethod method : {GravityMethod::tree, GravityMethod::direct})
+    EXPECT_EQ(make_gravity(method)->name(), choice_name(method));
 }
 
 }  // namespace
