@@ -110,6 +110,9 @@ def seeds(dirs):
     return sealed, plain
 
 
+STARTUP_SECONDS = 60.0  # the most a worker may take to reach its first case
+
+
 def worker(args) -> int:
     """Runs cases, announcing each on stdout before it starts ("case K") and after it
     passed ("ok K"); the driver watches. TIDALFRAG_FUZZ_LOAD_SELF_TEST=crash|hang makes
@@ -182,11 +185,15 @@ def drive(args) -> int:
             p = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             last_case, message, outcome = None, "", None
             while outcome is None:
-                ready, _, _ = select.select([p.stdout], [], [], args.hang_seconds)
+                # The hang clock runs per case; before the first one the worker imports
+                # numpy and h5py and reads the seeds, which a loaded machine slows.
+                wait = args.hang_seconds if last_case is not None else max(STARTUP_SECONDS, args.hang_seconds)
+                ready, _, _ = select.select([p.stdout], [], [], wait)
                 if not ready:
                     p.kill()
                     p.wait()
-                    outcome = f"hang: case {last_case} ran over {args.hang_seconds:g} s"
+                    outcome = (f"hang: case {last_case} ran over {args.hang_seconds:g} s" if last_case is not None
+                               else f"hang: the worker started no case in {wait:g} s")
                     break
                 line = p.stdout.readline()
                 if not line:
@@ -207,6 +214,9 @@ def drive(args) -> int:
             if outcome == "done":
                 break
             findings += 1
+            if last_case is None:  # no input to blame: the worker itself failed to start
+                print(f"fuzz_load: {outcome}; {message.strip()}")
+                break
             os.makedirs(args.findings, exist_ok=True)
             saved = os.path.join(args.findings, f"finding-{seed}-{last_case}.h5")
             shutil.copyfile(os.path.join(scratch, "current.h5"), saved)

@@ -34,7 +34,7 @@ class FuzzLoadTest(unittest.TestCase):
     def test_the_driver_sees_a_crash_and_a_hang(self):
         for kind in ("crash", "hang"):
             env = dict(os.environ, TIDALFRAG_FUZZ_LOAD_SELF_TEST=kind)
-            p = self.fuzz("--seconds", "30", "--hang-seconds", "1", env=env)
+            p = self.fuzz("--seconds", "30", "--hang-seconds", "5", env=env)  # a loaded box is slow
             self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
             self.assertIn("signal 11" if kind == "crash" else "hang: case", p.stdout)
             self.assertEqual(len(os.listdir(self.findings)), 1, kind)
