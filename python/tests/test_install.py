@@ -4,7 +4,8 @@
    python/ (offline, Debian's setuptools; --target sees no installed package, so numpy
    stays the system's: --no-deps), imported from DIR with the checkout out of reach;
 2. ``cmake --install BUILD --prefix P``: the package (and the compiled module when it
-   is built) in P/lib/python3.X/dist-packages, finding P/bin/tidalfrag by itself;
+   is built) in P/lib/python3.X/dist-packages, finding P/bin/tidalfrag by itself; the
+   installed examples/figure3.py runs from another folder and writes ./out/figure3.png;
 3. ``__version__`` is the project VERSION (TIDALFRAG_PROJECT_VERSION, from CMake) and
    what ``tidalfrag --version`` prints.
 """
@@ -91,6 +92,15 @@ class InstallTest(unittest.TestCase):
         self.assertEqual(version, VERSION)
         found = self.probe(site, "import tidalfrag; print(tidalfrag.find_binary())")[0]
         self.assertEqual(os.path.realpath(found), os.path.realpath(os.path.join(prefix, "bin", "tidalfrag")))
+        # The installed examples/figure3.py, run from a folder of its own with nothing of
+        # the checkout in reach: scenes, package and executable found relative to itself.
+        elsewhere = os.path.join(self.tmp, "elsewhere")
+        os.makedirs(elsewhere)
+        example = os.path.join(prefix, "share", "tidalfrag", "examples", "figure3.py")
+        p = subprocess.run(["/usr/bin/python3", example], cwd=elsewhere, env=clean_env(""), capture_output=True,
+                           text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(elsewhere, "out", "figure3.png")), p.stdout + p.stderr)
         if HAVE_CORE:
             out = self.probe(site, "from tidalfrag import engine; import os; "
                                    "print(os.path.realpath(engine._core.__file__)); print(engine.__version__)")

@@ -42,6 +42,19 @@ if(TIDALFRAG_BUILD_PYTHON_MODULE AND TARGET tidalfrag)
     ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR};TIDALFRAG_BIN=$<TARGET_FILE:tidalfrag>;TIDALFRAG_CORE=${CMAKE_BINARY_DIR}/bindings")
 endif()
 
+# examples/figure3.py from a folder that is not the checkout (issue 33): it finds its
+# scenes, package and executable relative to itself. (The installed copy is run the
+# same way by python.install.)
+if(TARGET tidalfrag)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/figure3_elsewhere)
+  add_test(NAME python.figure3_elsewhere
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/figure3.py ${CMAKE_CURRENT_BINARY_DIR}/figure3_out
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/figure3_elsewhere)
+  set_tests_properties(python.figure3_elsewhere PROPERTIES LABELS physics TIMEOUT 300
+    ENVIRONMENT "TIDALFRAG_BIN=$<TARGET_FILE:tidalfrag>"
+    PASS_REGULAR_EXPRESSION "wrote [^\n]*figure3_out/figure3.png")
+endif()
+
 # The tutorial (examples/tutorial.py) end to end, with shortened runs.
 if(TARGET tidalfrag)
   add_test(NAME python.tutorial COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/tutorial.py)
