@@ -401,8 +401,17 @@ double ContactEngine::compute(const ParticleArrays& p, double dt, double* ax, do
   return max_fraction;
 }
 
-ContactSummary ContactEngine::summary(const ParticleArrays& p) const {
-  ContactSummary s;
+ContactSummary ContactEngine::summary(const ParticleArrays& p, const std::uint32_t* ids) const {
+  // Each touching pair's values first, then the sums in the order of the pairs' caller
+  // ids when given: the list runs in slot order, which depends on when it was built
+  // (a resumed run rebuilds it at the restart), so a sum in list order would differ in
+  // the last bits between a resumed run and an uninterrupted one.
+  struct Touching {
+    std::uint64_t key;
+    double fraction, spring, cohesive;
+    std::uint32_t i, j;
+  };
+  std::vector<Touching> touching;
   const Model& c = model_;
   const ContactHistory& h = history_;
   for (std::size_t k = 0; k < list_.pair_count(); ++k) {
@@ -412,14 +421,6 @@ ContactSummary ContactEngine::summary(const ParticleArrays& p) const {
     const double d = std::sqrt(ex * ex + ey * ey + ez * ez);
     const double overlap = ri + rj - d;
     if (overlap <= 0.0) continue;
-    ++s.contacts;
-    const double fraction = overlap / std::min(ri, rj);
-    s.sum_overlap_fraction += fraction;
-    if (fraction > s.max_overlap_fraction) {
-      s.max_overlap_fraction = fraction;
-      s.max_i = i;
-      s.max_j = j;
-    }
     const contact::PairGeometry g{ri, rj, overlap, ri * rj / (ri + rj)};
     double spring = 0.0, cohesive = 0.0;
     Registry::for_each_on(law_, mask_, [&](auto piece) {
@@ -431,8 +432,22 @@ ContactSummary ContactEngine::summary(const ParticleArrays& p) const {
       const double e = std::get<pi>(c).energy(g, hist);
       (Piece::energy_account == contact::EnergyAccount::cohesion ? cohesive : spring) += e;
     });
-    s.spring_energy += spring;
-    s.cohesion_energy += cohesive;
+    const std::uint64_t key = ids ? (std::uint64_t{ids[i]} << 32) | ids[j] : k;
+    touching.push_back({key, overlap / std::min(ri, rj), spring, cohesive, i, j});
+  }
+  if (ids)
+    std::sort(touching.begin(), touching.end(), [](const Touching& a, const Touching& b) { return a.key < b.key; });
+  ContactSummary s;
+  for (const Touching& t : touching) {
+    ++s.contacts;
+    s.sum_overlap_fraction += t.fraction;
+    if (t.fraction > s.max_overlap_fraction) {
+      s.max_overlap_fraction = t.fraction;
+      s.max_i = t.i;
+      s.max_j = t.j;
+    }
+    s.spring_energy += t.spring;
+    s.cohesion_energy += t.cohesive;
   }
   return s;
 }

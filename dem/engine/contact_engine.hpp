@@ -97,8 +97,10 @@ class ContactEngine {
   // overlap fraction seen (for the abort check).
   double compute(const ParticleArrays& p, double dt, double* ax, double* ay, double* az,
                  double* alx, double* aly, double* alz);
-  // Overlaps and stored spring energies at the current positions and history.
-  ContactSummary summary(const ParticleArrays& p) const;
+  // Overlaps and stored spring energies at the current positions and history. With
+  // `ids` (ids[slot]: the caller index) the sums run in the order of the pairs' ids, so
+  // they are the same bit for bit whatever the slot order and the list's build time.
+  ContactSummary summary(const ParticleArrays& p, const std::uint32_t* ids = nullptr) const;
   // Slots of the pairs whose spheres overlap now.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> touching_pairs(const ParticleArrays& p) const;
 

@@ -193,7 +193,7 @@ void Simulation::compute_fast_forces(double history_dt) {
                                           faz_.data(), alx_.data(), aly_.data(), alz_.data());
   timings_.contacts += seconds_since(t0);
   if (!(worst <= options_.overlap_abort) || (worst > options_.overlap_warning && !overlap_warned_)) {
-    const ContactSummary s = contacts_->summary(particles_);
+    const ContactSummary s = contacts_->summary(particles_, ids_.data());
     std::ostringstream msg;
     msg << "DEM: overlap " << 100.0 * s.max_overlap_fraction << "% of the smaller radius between particles "
         << id_of(s.max_i) << " and " << id_of(s.max_j) << " at t = " << time_ << " s (step " << steps_ << ")";
@@ -331,7 +331,7 @@ Diagnostics Simulation::quick_diagnostics() const {
   Diagnostics d;
   d.time = time_;
   d.steps = steps_;
-  const ContactSummary s = contacts_->summary(particles_);
+  const ContactSummary s = contacts_->summary(particles_, ids_.data());
   d.contact_count = s.contacts;
   d.max_overlap_fraction = s.max_overlap_fraction;
   d.mean_overlap_fraction = s.contacts ? s.sum_overlap_fraction / static_cast<double>(s.contacts) : 0.0;
@@ -365,7 +365,8 @@ Diagnostics Simulation::diagnostics() {
     d.gravitational_energy = gravity_->potential_energy(sources_of(particles_, ids_));
     timings_.gravity += seconds_since(t0);
   }
-  for (const auto& f : fields_) d.external_energy += f->potential_energy(time_, particles_);
+  // In the caller's order too: the slots' order depends on when they were last sorted.
+  for (const auto& f : fields_) d.external_energy += f->potential_energy(time_, p);
   return d;
 }
 

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -213,6 +214,50 @@ Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
   o.skin_fraction = skin_fraction;
   return Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
 }
+
+// A weak pull towards the origin with a potential energy: the energy diagnostic sums
+// it over the particles it is given.
+class HarmonicField : public ExternalField {
+ public:
+  static constexpr double k = 1e-9;  // 1/s^2
+  void add_accelerations(double, const ParticleArrays& p, const std::uint32_t*, double* ax, double* ay,
+                         double* az) const override {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ax[i] -= k * p.x[i];
+      ay[i] -= k * p.y[i];
+      az[i] -= k * p.z[i];
+    }
+  }
+  double potential_energy(double, const ParticleArrays& p) const override {
+    double u = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      u += 0.5 * k * p.mass[i] * (p.x[i] * p.x[i] + p.y[i] * p.y[i] + p.z[i] * p.z[i]);
+    return u;
+  }
+};
+
+// Every sum of the diagnostics, bit for bit: they must not depend on the slots' order
+// or on when the contact list was built (a resumed run sorts and builds at its restart).
+void expect_same_diagnostics(Simulation& a, Simulation& b) {
+  const Diagnostics x = a.diagnostics(), y = b.diagnostics();
+  const auto same = [](double u, double v) { return std::memcmp(&u, &v, sizeof u) == 0; };
+  const std::pair<const char*, std::pair<double, double>> values[] = {
+      {"kinetic", {x.kinetic_energy, y.kinetic_energy}},
+      {"rotational", {x.rotational_energy, y.rotational_energy}},
+      {"gravitational", {x.gravitational_energy, y.gravitational_energy}},
+      {"spring", {x.spring_energy, y.spring_energy}},
+      {"cohesion", {x.cohesion_energy, y.cohesion_energy}},
+      {"external", {x.external_energy, y.external_energy}},
+      {"total", {x.total_energy(), y.total_energy()}},
+      {"momentum x", {x.linear_momentum[0], y.linear_momentum[0]}},
+      {"angular momentum z", {x.angular_momentum[2], y.angular_momentum[2]}},
+      {"max overlap", {x.max_overlap_fraction, y.max_overlap_fraction}},
+      {"mean overlap", {x.mean_overlap_fraction, y.mean_overlap_fraction}}};
+  for (const auto& [name, v] : values)
+    EXPECT_TRUE(same(v.first, v.second)) << name << ": " << std::hexfloat << v.first << " against " << v.second;
+  EXPECT_EQ(x.contact_count, y.contact_count);
+  EXPECT_NE(x.spring_energy, 0.0);
+}
 }  // namespace
 
 TEST(SpatialOrder, MortonOrderIsAPermutationThatGroupsCells) {
@@ -278,6 +323,7 @@ TEST(Simulation, CheckpointRestartIsExact) {
     ASSERT_EQ(p.x[i], q.x[i]) << i;
     ASSERT_EQ(p.wx[i], q.wx[i]) << i;
   }
+  expect_same_diagnostics(a, b);
 }
 
 TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
@@ -307,10 +353,14 @@ TEST(Simulation, SpaceFillingCurveOrderChangesNoBit) {
   m.expected_max_speed = 5e-3;
   m.cohesion = 2.0;
   Simulation b(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+  const auto field = std::make_shared<HarmonicField>();
+  a.add_external_field(field);
+  b.add_external_field(field);
   for (int s = 0; s < 1500; ++s) {
     a.step();
     b.step();
   }
+  expect_same_diagnostics(a, b);
   std::size_t moved = 0;
   for (std::size_t k = 0; k < a.slot_ids().size(); ++k) moved += a.slot_ids()[k] != k;
   EXPECT_GT(moved, 250u) << "the slots were not re-sorted";
