@@ -1,11 +1,14 @@
 #include "core/safe_file.hpp"
 
 #include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -33,6 +36,57 @@ constexpr std::size_t kRecordMaxBytes = 4u << 20;  // a record longer than this 
 std::mutex record_mutex;
 fs::path record_dir;
 int record_fd = -1;
+// The same for the signal handler, which may neither lock nor allocate.
+std::atomic<int> record_fd_for_signal{-1};
+char record_dir_for_signal[PATH_MAX];
+
+// The PID in a temporary's file name of `n` bytes, 0 when it is not of that form.
+// Async-signal-safe.
+pid_t owner_in_name(const char* name, std::size_t n) {
+  const std::size_t mark = std::strlen(kTemporaryMark);
+  if (n < mark + 2 + kRandomDigits) return 0;
+  // The mark is the last one in the name: the random part has no '~'.
+  std::size_t at = n;
+  for (std::size_t i = n - mark + 1; i-- > 0;)
+    if (std::memcmp(name + i, kTemporaryMark, mark) == 0) {
+      at = i;
+      break;
+    }
+  if (at == n || at == 0) return 0;
+  std::size_t i = at + mark;
+  const std::size_t digits_start = i;
+  long pid = 0;
+  while (i < n && name[i] >= '0' && name[i] <= '9') pid = pid * 10 + (name[i++] - '0');
+  if (i == digits_start || i - digits_start > 9 || i >= n || name[i] != '-') return 0;
+  ++i;
+  if (n - i != kRandomDigits) return 0;
+  for (; i < n; ++i) {
+    const char c = name[i];
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'))) return 0;
+  }
+  return static_cast<pid_t>(pid);
+}
+
+// One line of the record: unlinked when it stays below the record's folder and its
+// file name is a temporary of `pid`'s. Async-signal-safe.
+void remove_entry_of(const char* entry, std::size_t n, pid_t pid) {
+  if (n == 0 || entry[0] == '/') return;
+  for (std::size_t i = 0; i + 1 < n; ++i)  // no ".." component
+    if (entry[i] == '.' && entry[i + 1] == '.' && (i == 0 || entry[i - 1] == '/') && (i + 2 == n || entry[i + 2] == '/'))
+      return;
+  std::size_t base = n;
+  while (base > 0 && entry[base - 1] != '/') --base;
+  if (owner_in_name(entry + base, n - base) != pid) return;
+  char full[PATH_MAX];
+  const std::size_t d = std::strlen(record_dir_for_signal);
+  if (d == 0 || d + 1 + n >= sizeof full) return;
+  std::memcpy(full, record_dir_for_signal, d);
+  full[d] = '/';
+  std::memcpy(full + d + 1, entry, n);
+  full[d + 1 + n] = 0;
+  struct stat st {};
+  if (::lstat(full, &st) == 0 && (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) ::unlink(full);
+}
 
 // Appends `temporary` (relative to the record's directory) before it is created, so a
 // run killed at any point leaves nothing unrecorded. A failed append only means the
@@ -83,6 +137,7 @@ TemporaryFile create_temporary(const fs::path& final_path) {
     last_error = errno;
     if (last_error != EEXIST) break;  // a name taken (or planted): draw another
   }
+  if (last_error == ENAMETOOLONG) throw ArtifactWriteError(path_too_long_message(final_path));
   throw ArtifactWriteError("cannot create a temporary file beside " + final_path.string() + ": " +
                            std::strerror(last_error) + " (is the directory writable?)");
 }
@@ -119,19 +174,67 @@ void replace_file_atomically(const fs::path& final_path, const std::string& cont
   }
 }
 
-pid_t temporary_owner(const std::string& file_name) {
-  const auto at = file_name.rfind(kTemporaryMark);
-  if (at == std::string::npos || at == 0) return 0;
-  std::size_t i = at + std::strlen(kTemporaryMark);
-  const std::size_t digits_start = i;
-  while (i < file_name.size() && std::isdigit(static_cast<unsigned char>(file_name[i]))) ++i;
-  if (i == digits_start || i - digits_start > 9 || i >= file_name.size() || file_name[i] != '-') return 0;
-  const pid_t pid = static_cast<pid_t>(std::stol(file_name.substr(digits_start, i - digits_start)));
-  ++i;
-  if (file_name.size() - i != kRandomDigits) return 0;
-  for (; i < file_name.size(); ++i)
-    if (!std::isxdigit(static_cast<unsigned char>(file_name[i]))) return 0;
-  return pid;
+pid_t temporary_owner(const std::string& file_name) { return owner_in_name(file_name.data(), file_name.size()); }
+
+std::size_t temporary_suffix_bytes() {
+  // ".tmp~tidalfrag-" + the PID (at most 7 digits on Linux, pid_max <= 2^22; 10 allowed)
+  // + "-" + the random digits.
+  return std::strlen(kTemporaryMark) + 10 + 1 + kRandomDigits;
+}
+
+std::string path_too_long_message(const fs::path& final_path) {
+  std::size_t longest_name = 0;
+  for (const auto& part : final_path) longest_name = std::max(longest_name, part.native().size());
+  const std::size_t suffix = temporary_suffix_bytes();
+  return "cannot write " + final_path.string() + ": the path is too long (" +
+         std::to_string(final_path.native().size()) + " bytes, its longest name " + std::to_string(longest_name) +
+         " bytes; with the " + std::to_string(suffix) + "-byte temporary suffix it must stay below PATH_MAX = " +
+         std::to_string(PATH_MAX) + " bytes and NAME_MAX = " + std::to_string(NAME_MAX) +
+         " bytes a name); nothing was written: choose a shorter output_dir or scene name";
+}
+
+void check_path_length(const fs::path& dir, std::size_t below_bytes) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(dir, ec);
+  const std::size_t length = (ec ? dir : absolute).native().size();
+  const std::size_t limit = PATH_MAX - 1 - below_bytes;
+  if (length > limit)
+    throw InputError("the output folder " + dir.string() + " is too long a path (" + std::to_string(length) +
+                     " bytes; at most " + std::to_string(limit) + " bytes leave room below PATH_MAX = " +
+                     std::to_string(PATH_MAX) + " for the " + std::to_string(below_bytes) +
+                     " bytes of the files written in it, their temporaries' names included); nothing was "
+                     "written: choose a shorter output_dir (or --out)");
+  std::size_t longest_name = 0;
+  for (const auto& part : dir) longest_name = std::max(longest_name, part.native().size());
+  if (longest_name > NAME_MAX)
+    throw InputError("the output folder " + dir.string() + " has a name of " + std::to_string(longest_name) +
+                     " bytes, more than NAME_MAX = " + std::to_string(NAME_MAX) +
+                     "; nothing was written: choose a shorter output_dir (or --out)");
+}
+
+void remove_recorded_temporaries_of(pid_t pid) noexcept {
+  const int fd = record_fd_for_signal.load();
+  if (fd < 0 || pid <= 0) return;
+  char chunk[8192];
+  char line[PATH_MAX];
+  std::size_t length = 0;
+  bool overlong = false;
+  for (off_t at = 0; at < static_cast<off_t>(kRecordMaxBytes);) {
+    const ssize_t n = ::pread(fd, chunk, sizeof chunk, at);
+    if (n <= 0) break;
+    at += n;
+    for (ssize_t i = 0; i < n; ++i) {
+      if (chunk[i] == '\n') {
+        if (!overlong) remove_entry_of(line, length, pid);
+        length = 0;
+        overlong = false;
+      } else if (length + 1 < sizeof line) {
+        line[length++] = chunk[i];
+      } else {
+        overlong = true;
+      }
+    }
+  }
 }
 
 int open_file_of_own(const fs::path& path, int flags, const std::string& what) {
@@ -169,12 +272,18 @@ TemporaryRecord::TemporaryRecord(const fs::path& dir) {
   }
   record_dir = dir_;
   record_fd = fd_;
+  const std::string& dir_text = dir_.native();
+  const std::size_t n = std::min(dir_text.size(), sizeof record_dir_for_signal - 1);
+  std::memcpy(record_dir_for_signal, dir_text.data(), n);
+  record_dir_for_signal[n] = 0;
+  record_fd_for_signal.store(fd_);
   ::setenv(kRecordEnvironment, path.c_str(), 1);  // for the scripts this run starts
 }
 
 TemporaryRecord::~TemporaryRecord() {
   std::lock_guard<std::mutex> hold(record_mutex);
   if (record_fd == fd_) {
+    record_fd_for_signal.store(-1);
     record_fd = -1;
     record_dir.clear();
     ::unsetenv(kRecordEnvironment);

@@ -3,6 +3,7 @@
 // world-writable folder): nothing is ever opened through a symbolic link, temporaries
 // get unpredictable names and are created exclusively, and a file appears under its
 // final name only by an atomic rename (docs/artifacts.md "Faults").
+#include <limits.h>
 #include <sys/types.h>
 
 #include <filesystem>
@@ -32,6 +33,19 @@ std::filesystem::path temporary_name(const std::filesystem::path& final_path);
 // is removed, final_path is untouched, and ArtifactWriteError names the file and cause.
 void replace_file_atomically(const std::filesystem::path& final_path, const std::string& content);
 
+// The bytes a temporary's name adds to its target's (the suffix above, PID at its longest).
+std::size_t temporary_suffix_bytes();
+// The message of a write refused for ENAMETOOLONG: the lengths and the limits.
+std::string path_too_long_message(const std::filesystem::path& final_path);
+// The longest path a run writes below its output folder, a temporary's name included:
+// "/flyby_checkpoint/" and a name of NAME_MAX bytes (every name, with its temporary's
+// suffix, must fit NAME_MAX anyway).
+constexpr std::size_t kBytesBelowOutputFolder = 1 + 16 + 1 + NAME_MAX;
+// Before anything is written into `dir`: throws InputError (exit 2) when `dir` is so
+// long a path that a file `below_bytes` bytes below it would pass PATH_MAX, or a name
+// in it passes NAME_MAX.
+void check_path_length(const std::filesystem::path& dir, std::size_t below_bytes = kBytesBelowOutputFolder);
+
 // The PID in a temporary's name ("x.h5.tmp~tidalfrag-1234-0a1b2c3d4e5f6789"), or 0 when
 // `file_name` is not of that form (older "x.h5.tmp-1234" names are not: a user may
 // have chosen them).
@@ -43,6 +57,12 @@ pid_t temporary_owner(const std::string& file_name);
 // the record through TIDALFRAG_TEMPORARY_RECORD). Leftover cleanup removes only what is
 // both recorded and of the temporary form, so no file of the user's is ever deleted.
 // Open it holding the directory's lock; one is active at a time.
+// Async-signal-safe (no lock, no allocation): removes the temporaries the open record
+// lists whose names carry `pid` as their owner. For a child that has exited (a plot
+// script ended by a signal), so nothing it was writing is left; the interrupt handler
+// calls it for every child it ended (core/interrupt.hpp ChildGuard).
+void remove_recorded_temporaries_of(pid_t pid) noexcept;
+
 class TemporaryRecord {
  public:
   // Throws UsageError when the record is a link or has other hard links (planted).

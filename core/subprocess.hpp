@@ -17,7 +17,9 @@ struct ProgramResult {
 // Runs argv[0] (an absolute path; no PATH search) with argv, stdin from /dev/null,
 // stdout and stderr into a fresh temporary beside `log_path` that is renamed onto it
 // when the program ends (a symlink at log_path is replaced, never written through).
-// Waits for the program to finish.
+// Waits for the program to finish. The program leads a process group of its own, and a
+// SIGINT or SIGTERM meanwhile ends it and its group before this process dies
+// (core/interrupt.hpp ChildGuard); temporaries it recorded and left are removed.
 ProgramResult run_program(const std::vector<std::string>& argv, const std::filesystem::path& log_path);
 
 // The same, returning what the program wrote (stdout and stderr together) instead of

@@ -2,7 +2,9 @@
 // Exit codes: 0 ok, 2 bad input (scene, units, missing/stale artifact, usage), 1 failure.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -298,8 +300,15 @@ RunOptions run_options(const CommandLine& c) {
 int validate_sweep(const CommandLine& c) {
   if (!c.overrides.empty() || !c.removals.empty())
     throw UsageError("--set and --unset apply to a scene, not to a sweep file");
-  char scratch[] = "/tmp/tidalfrag_validate.XXXXXX";
-  if (!::mkdtemp(scratch)) throw std::runtime_error("cannot create a scratch folder in /tmp");
+  // The points' scenes go to a scratch folder in $TMPDIR (or /tmp), removed on return
+  // and, by the interrupt handler, on SIGINT or SIGTERM (core/interrupt.hpp).
+  std::error_code ec;
+  fs::path tmp = fs::temp_directory_path(ec);
+  if (ec) tmp = "/tmp";
+  std::string scratch = (tmp / "tidalfrag_validate.XXXXXX").string();
+  if (!::mkdtemp(scratch.data()))
+    throw std::runtime_error("cannot create a scratch folder in " + tmp.string() + ": " + std::strerror(errno));
+  ScratchFolderGuard guard(scratch);
   struct Remove {
     std::filesystem::path dir;
     ~Remove() {

@@ -98,6 +98,7 @@ ReportResult write_report(const fs::path& output_dir_arg, bool make_plots, bool 
   if (!fs::is_directory(output_dir_arg)) throw UsageError(output_dir_arg.string() + " is not a directory");
   // Absolute paths for the scripts: a relative one starting with '-' would read as an option.
   const fs::path output_dir = fs::absolute(output_dir_arg).lexically_normal();
+  check_path_length(output_dir);  // too long for the plots' temporaries: exit 2, nothing written
   if (::access(output_dir.c_str(), W_OK) != 0)
     throw UsageError("cannot write the report into " + output_dir_arg.string() + ": " + std::strerror(errno) +
                      " (read-only file system or no permission); run `tidalfrag report` on a writable copy, "

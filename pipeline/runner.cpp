@@ -393,6 +393,7 @@ std::vector<StageOutcome> run_plan(Plan& plan, const RunOptions& options) {
   state.started_from = options.from.empty();
 
   std::vector<StageOutcome> outcomes;
+  check_path_length(plan.output_dir);  // too long for the temporaries below it: exit 2, nothing written
   create_output_directory(plan.output_dir);
   // Held until the last artifact is committed: two runs into one directory would
   // otherwise overwrite each other's scene copy and race on the cache.

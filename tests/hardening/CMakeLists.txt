@@ -42,7 +42,8 @@ if(TARGET tidalfrag)
   endforeach()
   # Symlinks, hard links, stale temporaries and signals in an output directory.
   foreach(_case lock_symlink lock_hardlink lock_not_truncated planted_temporaries artifact_symlink report_symlinks
-                stale_temporaries plot_symlinks sigterm_aggregate readonly_report)
+                stale_temporaries plot_symlinks sigterm_aggregate readonly_report sigterm_report sigint_report
+                long_output_path sigint_validate_sweep sigterm_validate_sweep)
     add_test(NAME cli.symlinks.${_case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_symlinks.sh $<TARGET_FILE:tidalfrag> ${PROJECT_SOURCE_DIR} ${_case})
     set_tests_properties(cli.symlinks.${_case} PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)

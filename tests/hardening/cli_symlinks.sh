@@ -18,6 +18,13 @@
 #   sigterm_aggregate     SIGTERM while the aggregate stage runs: exit 143, a message naming
 #                         the stage, no temporary left, no artifact
 #   readonly_report       `report` into a directory it cannot write: exit 2 with the reason
+#   sigterm_report        SIGTERM while `report` runs a plot script: the script and its helper
+#   sigint_report         die with the report, its half-written PNG temporary is removed, no PNG
+#                         appears; the same with the real scripts (no Python process left)
+#   long_output_path      an output_dir too long for the temporaries below it: exit 2 before
+#                         anything is written; one at the limit runs, and SIGTERM leaves nothing
+#   sigint_validate_sweep an interrupted `validate` of a sweep removes its scratch folder
+#   sigterm_validate_sweep  (in $TMPDIR) with every scene it had written
 #   cli_symlinks.sh TIDALFRAG SOURCE_DIR CASE
 set -u
 tidalfrag=$1
@@ -184,6 +191,132 @@ PY
     ls -a "$dir/out" | grep -q 'tmp' && fail "temporary left: $(ls -a "$dir/out")"
     [ -e "$dir/out/aggregate.h5" ] && fail "an artifact was committed"
     [ -e "$dir/out/scene.resolved.yaml" ] && fail "scene.resolved.yaml written for a run that produced nothing"
+    true
+    ;;
+  sigterm_report|sigint_report)
+    # A signal while `report` runs a plot script: the script and what it started end with
+    # the report (its process group is signalled, then killed), nothing it half-wrote is
+    # left (its recorded temporary is removed), and no PNG appears.
+    if [ "$case_name" = sigterm_report ]; then sig=TERM; expected=143; else sig=INT; expected=130; fi
+    "$tidalfrag" -q run "$scene" --no-report > /dev/null 2>&1 || fail "run failed"
+    alive() { local s; s=$(ps -o stat= -p "$1" 2>/dev/null) && [[ $s != Z* ]]; }
+    # 1. A stand-in for the drift plot script that writes its PNG the way every plot
+    #    script does (tidalfrag.replaced: a recorded temporary, renamed when complete),
+    #    starts a helper process, and hangs half-way.
+    mkdir -p "$dir/scripts"
+    cp "$source_dir/scripts/plot_thermal.py" "$dir/scripts/"
+    cat > "$dir/scripts/plot_dynamics.py" <<PY
+import os, subprocess, sys, time
+sys.path.insert(0, "$source_dir/python")
+from tidalfrag.safe_write import replaced
+helper = subprocess.Popen(["sleep", "300"])
+with replaced(os.path.join(sys.argv[2], "drift_speed.png"), "wb") as f:
+    f.write(b"\\x89PNG half of it")
+    f.flush()
+    with open("$dir/pids.part", "w") as p:
+        p.write("%d %d\\n" % (os.getpid(), helper.pid))
+    os.rename("$dir/pids.part", "$dir/pids")
+    time.sleep(300)
+PY
+    TIDALFRAG_SCRIPTS_DIR="$dir/scripts" "$tidalfrag" report "$dir/out" > "$dir/log.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 400); do [ -e "$dir/pids" ] && break; sleep 0.05; done
+    [ -e "$dir/pids" ] || { cat "$dir/log.txt"; fail "the plot script never started"; }
+    read -r script helper < "$dir/pids"
+    ls "$dir/out/plots" | grep -q 'drift_speed.png.tmp~tidalfrag-' || fail "the script's temporary is not there"
+    start=$(date +%s%N)
+    kill -$sig $pid; wait $pid; rc=$?
+    took=$(( ($(date +%s%N) - start) / 1000000 ))
+    cat "$dir/log.txt"
+    echo "report ended $took ms after SIG$sig"
+    [ $rc -eq $expected ] || fail "exit code $rc, expected $expected"
+    for _ in $(seq 100); do alive "$helper" || break; sleep 0.02; done
+    alive "$script" && fail "the plot script (pid $script) survived the report"
+    alive "$helper" && fail "the plot script's helper (pid $helper) survived the report"
+    [ -z "$(pgrep -f "$dir/scripts")" ] || fail "a plot process survived: $(pgrep -af "$dir/scripts")"
+    ls -a "$dir/out/plots" | grep -q 'tmp~' && fail "temporary left: $(ls -a "$dir/out/plots")"
+    ls "$dir/out/plots" | grep -q '\.png$' && fail "a PNG appeared: $(ls "$dir/out/plots")"
+    [ "$took" -lt 5000 ] || fail "the report took $took ms to end"
+    # 2. The real plot scripts: a signal while one runs leaves no Python process.
+    rm -f "$dir/out/report.md"
+    "$tidalfrag" report --force "$dir/out" > "$dir/log2.txt" 2>&1 &
+    pid=$!
+    child=
+    for _ in $(seq 400); do child=$(pgrep -P $pid) && break; sleep 0.01; done
+    [ -n "$child" ] || { cat "$dir/log2.txt"; fail "no plot script seen running"; }
+    kill -$sig $pid; wait $pid; rc=$?
+    cat "$dir/log2.txt"
+    [ $rc -eq $expected ] || fail "exit code $rc, expected $expected (real scripts)"
+    for c in $child; do alive "$c" && fail "the plot script (pid $c) survived the report"; done
+    ls -a "$dir/out/plots" | grep -q 'tmp~' && fail "temporary left: $(ls -a "$dir/out/plots")"
+    true
+    ;;
+  long_output_path)
+    # An output folder so long a path that a temporary below it would pass PATH_MAX: a
+    # clear error (exit 2) before anything is written. One just within the limit runs,
+    # and a SIGTERM there leaves no temporary (the handler covers paths up to PATH_MAX).
+    limit=$(( $(getconf PATH_MAX /) - 1 - (1 + 16 + 1 + $(getconf NAME_MAX /)) ))  # core/safe_file.hpp
+    deep() {  # a path of exactly $1 bytes below $dir/deep
+      local p=$dir/deep
+      while [ $(( ${#p} + 201 )) -lt "$1" ]; do p=$p/$(printf 'd%.0s' $(seq 200)); done
+      printf '%s/%s' "$p" "$(printf 'e%.0s' $(seq $(( $1 - ${#p} - 1 ))))"
+    }
+    long=$(deep $(( limit + 1 )))
+    [ ${#long} -eq $(( limit + 1 )) ] || fail "test setup: ${#long} bytes"
+    sed "s|^output_dir: .*|output_dir: $long|" "$scene" > "$dir/long.yaml"
+    out=$("$tidalfrag" run "$dir/long.yaml" 2>&1); rc=$?
+    echo "$out" | cut -c1-300
+    [ $rc -eq 2 ] || fail "exit code $rc, expected 2"
+    grep -qF "too long a path" <<< "$out" || fail "no message saying the path is too long"
+    grep -qF "nothing was written" <<< "$out" || fail "the message does not say nothing was written"
+    [ -e "$dir/deep" ] && fail "something was created: $(find "$dir/deep" | tail -1 | cut -c1-200)"
+    ok=$(deep "$limit")
+    cat > "$dir/agg.yaml" <<YAML
+name: agg
+stages: [aggregate]
+output_dir: $ok
+star: {mass: 0.5 M_sun}
+orbit: {periastron_distance: 3.5e8 m}
+aggregate: {count: 3000, time_limit: 600}
+YAML
+    "$tidalfrag" -q run "$dir/agg.yaml" --no-report > "$dir/log.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 200); do ls "$ok" 2>/dev/null | grep -q 'aggregate.h5.tmp~tidalfrag-' && break; sleep 0.05; done
+    ls "$ok" | grep -q 'aggregate.h5.tmp~tidalfrag-' || { cat "$dir/log.txt"; fail "the run at the limit never started its artifact"; }
+    sleep 0.3
+    kill -TERM $pid; wait $pid; rc=$?
+    cut -c1-300 "$dir/log.txt"
+    [ $rc -eq 143 ] || fail "exit code $rc, expected 143"
+    grep -qF "its temporary files removed" "$dir/log.txt" || fail "the message does not say the temporaries were removed"
+    ls -a "$ok" | grep -q 'tmp~' && fail "temporary left: $(ls -a "$ok")"
+    true
+    ;;
+  sigint_validate_sweep|sigterm_validate_sweep)
+    # `validate` of a sweep writes every point's scene into a scratch folder ($TMPDIR):
+    # an interrupt removes it.
+    if [ "$case_name" = sigterm_validate_sweep ]; then sig=TERM; expected=143; else sig=INT; expected=130; fi
+    mkdir -p "$dir/tmp"
+    temps=$(seq -s ', ' 10 129 | sed 's/\([0-9][0-9]*\)/\1 K/g')
+    cat > "$dir/sweep.yaml" <<YAML
+base: $source_dir/configs/fig3b_fragment.yaml
+output_dir: $dir/sweep_out
+grid:
+  thermal.formation.initial_temperature: [$temps]
+  thermal.formation.end_time: [$(seq -s ', ' 30 79 | sed 's/\([0-9][0-9]*\)/\1 d/g')]
+YAML
+    TMPDIR=$dir/tmp "$tidalfrag" validate "$dir/sweep.yaml" > "$dir/log.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 400); do
+      scratch=$(ls -d "$dir"/tmp/tidalfrag_validate.* 2>/dev/null) && [ -n "$(ls "$scratch" 2>/dev/null)" ] && break
+      sleep 0.02
+    done
+    [ -n "$scratch" ] || { cat "$dir/log.txt"; fail "validate made no scratch folder in \$TMPDIR"; }
+    kill -$sig $pid; wait $pid; rc=$?
+    cat "$dir/log.txt"
+    [ $rc -eq $expected ] || fail "exit code $rc, expected $expected (did validate finish first?)"
+    [ -e "$scratch" ] && fail "the scratch folder $scratch is left ($(ls "$scratch" | wc -l) files)"
+    [ -z "$(ls -A "$dir/tmp")" ] || fail "left in \$TMPDIR: $(ls -A "$dir/tmp")"
+    [ -e "$dir/sweep_out" ] && fail "validate wrote into the sweep's output folder"
     true
     ;;
   readonly_report)
