@@ -181,14 +181,17 @@ def drive(args) -> int:
                        "--regressions", args.regressions] + args.seed_dirs
             p = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             last_case, message, outcome = None, "", None
+            started = False  # the worker's start-up (python, h5py: ~1 s on a loaded box) is no case's time
             while outcome is None:
-                ready, _, _ = select.select([p.stdout], [], [], args.hang_seconds)
+                wait = args.hang_seconds if started else max(args.hang_seconds, 60.0)
+                ready, _, _ = select.select([p.stdout], [], [], wait)
                 if not ready:
                     p.kill()
                     p.wait()
                     outcome = f"hang: case {last_case} ran over {args.hang_seconds:g} s"
                     break
                 line = p.stdout.readline()
+                started = True
                 if not line:
                     rc = p.wait()
                     if rc == 0:
