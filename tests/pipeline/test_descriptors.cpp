@@ -12,6 +12,7 @@
 #include "core/artifact.hpp"
 #include "core/schema.hpp"
 #include "pipeline/registry.hpp"
+#include "pipeline/sweep_table.hpp"
 #include "pipeline/runner.hpp"
 
 namespace {
@@ -31,6 +32,7 @@ TEST(StageDescriptors, EveryStageHasOneContractFoundByItsSchemaName) {
     EXPECT_FALSE(d.sections.empty()) << d.name;
     ASSERT_NE(d.output.schema, nullptr) << d.name;
     EXPECT_NE(d.output.summary, nullptr) << d.name;
+    EXPECT_NE(d.output.headlines, nullptr) << d.name;  // its columns of a sweep's table
     EXPECT_EQ(stage->schema_name(), "tidalfrag." + d.artifact) << d.name;
     EXPECT_EQ(find_schema(stage->schema_name()).producer, d.name);
     // The stage list of pipeline/CMakeLists.txt and the descriptors agree.
@@ -44,6 +46,9 @@ TEST(StageDescriptors, EveryStageHasOneContractFoundByItsSchemaName) {
       EXPECT_TRUE(schemas.insert(side.schema->name).second) << side.schema->name;
     }
   }
+  // Besides the stages' files, the one table `tidalfrag sweep` writes.
+  EXPECT_EQ(find_schema(pipeline::kSweepTableSchema).producer, "sweep");
+  schemas.insert(pipeline::kSweepTableSchema);
   const auto known = known_schema_names();
   EXPECT_EQ(std::set<std::string>(known.begin(), known.end()), schemas);
   EXPECT_EQ(find_schema("tidalfrag.no_such_schema").contract, nullptr);
