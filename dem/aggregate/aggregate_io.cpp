@@ -6,6 +6,7 @@
 #include "core/artifact.hpp"
 #include "core/constants.hpp"
 #include "dem/schema/aggregate_artifact.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dem {
 
@@ -75,14 +76,13 @@ StoredAggregate read_aggregate(const fs::path& path) {
   return a;
 }
 
-void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p) {
-  w.write_matrix(group + "/position", stack_columns(p.x, p.y, p.z), "m",
-                 "position relative to the reference centre of mass (N x 3)");
-  w.write_matrix(group + "/velocity", stack_columns(p.vx, p.vy, p.vz), "m/s",
-                 "velocity relative to the reference orbit (N x 3)");
-  w.write_matrix(group + "/spin", stack_columns(p.wx, p.wy, p.wz), "rad/s", "angular velocity (N x 3)");
-  w.write(group + "/radius", p.radius, "m", "sphere radius");
-  w.write(group + "/mass", p.mass, "kg", "sphere mass");
+void write_particles(ArtifactWriter& w, const ParticleArrays& p) {
+  namespace d = dem_artifact;
+  write(w, d::state_position, stack_columns(p.x, p.y, p.z));
+  write(w, d::state_velocity, stack_columns(p.vx, p.vy, p.vz));
+  write(w, d::state_spin, stack_columns(p.wx, p.wy, p.wz));
+  write(w, d::particle_radius, p.radius);
+  write(w, d::particle_mass, p.mass);
 }
 
 }  // namespace tidalfrag::dem

@@ -17,8 +17,9 @@ struct StoredAggregate {
 };
 
 // The particle datasets of dem.h5 and its snapshots, laid out as in aggregate.h5 but in
-// the flyby's frame: `group`/position, velocity, spin (N x 3), radius and mass (N).
-void write_particles(ArtifactWriter& w, const std::string& group, const ParticleArrays& p);
+// the flyby's frame: particles/position, velocity, spin (N x 3), radius and mass (N),
+// through their specs in dem/schema/dem_artifact.hpp (state_position, ...).
+void write_particles(ArtifactWriter& w, const ParticleArrays& p);
 
 // The particle datasets under `group` of any artifact that holds them (aggregate.h5,
 // dem.h5, snapshots, checkpoints), as stored (no shift), with uniform-sphere inertia.

@@ -125,9 +125,7 @@ class AggregateStage : public Stage {
     write(out, g::position, columns(p.x, p.y, p.z));
     write(out, g::velocity, columns(p.vx, p.vy, p.vz));
     write(out, g::spin, columns(p.wx, p.wy, p.wz));
-    out.write(g::radius.name, p.radius, g::radius.units,
-              spec_.size_law == SizeLaw::cumulative ? "sphere radii, N(>r) ~ r^size_index"
-                                                    : "sphere radii, dN/dr ~ r^size_index");
+    write(out, spec_.size_law == SizeLaw::cumulative ? g::radius_cumulative : g::radius_differential, p.radius);
     out.set_attribute("/", "size_index", spec_.size_index, "1");
     out.set_attribute("/", "size_distribution", choice_name(spec_.size_law));
     write(out, g::mass, p.mass);

@@ -36,10 +36,12 @@ void for_each_history_dataset(F&& f) {
   });
 }
 
+// Each piece names its history dataset once (its HistorySpec), written through it.
 void write_history(ArtifactWriter& w, const ContactHistory& h) {
-  for_each_history_dataset([&](const std::string& name, int offset, int width, const contact::HistorySpec& spec) {
+  for_each_history_dataset([&](const std::string& name, int offset, int width, const contact::HistorySpec& history) {
+    const DatasetSpec spec{history.name, history.units, history.description};
     if (width == 1) {
-      w.write(name, h.column[offset], spec.units, spec.description);
+      write_at(w, name, spec, h.column[offset]);
       return;
     }
     Matrix m;
@@ -48,7 +50,7 @@ void write_history(ArtifactWriter& w, const ContactHistory& h) {
     m.data.resize(m.rows * m.cols);
     for (std::size_t r = 0; r < m.rows; ++r)
       for (int c = 0; c < width; ++c) m.data[r * m.cols + c] = h.column[offset + c][r];
-    w.write_matrix(name, m, spec.units, spec.description);
+    write_at(w, name, spec, m);
   });
 }
 
@@ -85,26 +87,23 @@ void Simulation::write_checkpoint(const std::filesystem::path& path,
   // Everything in the caller's order: a restart sorts its own slots, and no result
   // depends on that order.
   const ParticleArrays& p = particles();
-  w.write_matrix("particles/position", columns(p.x, p.y, p.z), "m", "sphere centres (N x 3)");
-  w.write_matrix("particles/velocity", columns(p.vx, p.vy, p.vz), "m/s", "sphere velocities (N x 3)");
-  w.write_matrix("particles/spin", columns(p.wx, p.wy, p.wz), "rad/s", "sphere angular velocities (N x 3)");
-  w.write("particles/radius", p.radius, "m", "sphere radius");
-  w.write("particles/mass", p.mass, "kg", "sphere mass");
-  w.write("particles/inertia", p.inertia, "kg m^2", "sphere moment of inertia");
+  namespace d = dem_artifact;
+  write(w, d::particle_position, columns(p.x, p.y, p.z));
+  write(w, d::checkpoint_velocity, columns(p.vx, p.vy, p.vz));
+  write(w, d::checkpoint_spin, columns(p.wx, p.wy, p.wz));
+  write(w, d::particle_radius, p.radius);
+  write(w, d::particle_mass, p.mass);
+  write(w, d::particle_inertia, p.inertia);
   const ContactState c = contact_state();
   const ContactHistory& h = c.history;
-  w.write("contacts/first", std::vector<std::int64_t>(c.first.begin(), c.first.end()), "1",
-      "first sphere of each contact with a history (caller index)");
-  w.write("contacts/second", std::vector<std::int64_t>(c.second.begin(), c.second.end()), "1",
-      "second sphere of each contact with a history (caller index)");
+  write(w, d::contact_first, std::vector<std::int64_t>(c.first.begin(), c.first.end()));
+  write(w, d::contact_second, std::vector<std::int64_t>(c.second.begin(), c.second.end()));
   write_history(w, h);
   std::vector<double> f[6];
   const std::vector<double>* slotted[6] = {&fax_, &fay_, &faz_, &alx_, &aly_, &alz_};
   for (int a = 0; a < 6; ++a) to_caller_order(*slotted[a], ids_, f[a]);
-  w.write_matrix("forces/fast_acceleration", columns(f[0], f[1], f[2]), "m/s^2",
-      "contact and field acceleration of the last step (N x 3)");
-  w.write_matrix("forces/angular_acceleration", columns(f[3], f[4], f[5]), "rad/s^2",
-      "angular acceleration of the last step (N x 3)");
+  write(w, d::fast_acceleration, columns(f[0], f[1], f[2]));
+  write(w, d::angular_acceleration, columns(f[3], f[4], f[5]));
   w.set_attribute("/", "time", time_, "s");
   w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_), "1");
   // The clock's origin: time = clock_origin + (steps - step_origin) dt, the same
@@ -130,14 +129,15 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
 Simulation Simulation::read_checkpoint(const std::filesystem::path& path, MaterialParameters material,
                                        SimulationOptions options,
                                        std::vector<std::shared_ptr<const ExternalField>> fields) {
-  ArtifactReader r(path, dem_artifact::checkpoint_schema().name, dem_artifact::checkpoint_schema().version);
+  namespace d = dem_artifact;
+  ArtifactReader r(path, d::checkpoint_schema().name, d::checkpoint_schema().version);
   ParticleArrays p;
-  split(r.read_matrix("particles/position"), p.x, p.y, p.z, "particles/position");
-  split(r.read_matrix("particles/velocity"), p.vx, p.vy, p.vz, "particles/velocity");
-  split(r.read_matrix("particles/spin"), p.wx, p.wy, p.wz, "particles/spin");
-  p.radius = r.read_doubles("particles/radius");
-  p.mass = r.read_doubles("particles/mass");
-  p.inertia = r.read_doubles("particles/inertia");
+  split(r.read_matrix(d::particle_position.name), p.x, p.y, p.z, d::particle_position.name);
+  split(r.read_matrix(d::checkpoint_velocity.name), p.vx, p.vy, p.vz, d::checkpoint_velocity.name);
+  split(r.read_matrix(d::checkpoint_spin.name), p.wx, p.wy, p.wz, d::checkpoint_spin.name);
+  p.radius = r.read_doubles(d::particle_radius.name);
+  p.mass = r.read_doubles(d::particle_mass.name);
+  p.inertia = r.read_doubles(d::particle_inertia.name);
   // The stored stiffness and step win over re-derivation, so the restart is exact.
   material.k_N = r.attribute_double("/", "k_N");
   material.k_S = r.attribute_double("/", "k_S");
@@ -156,16 +156,16 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   for (auto& f : fields) sim.add_external_field(std::move(f));
   if (cohesion > 0.0 && cohesion != sim.material_.input.cohesion) sim.set_cohesion(cohesion);
 
-  const auto first = r.read_ints("contacts/first");
-  const auto second = r.read_ints("contacts/second");
+  const auto first = r.read_ints(d::contact_first.name);
+  const auto second = r.read_ints(d::contact_second.name);
   ContactHistory h;
   read_history(r, h);
   sim.restore_contact_state({std::vector<std::uint32_t>(first.begin(), first.end()),
                              std::vector<std::uint32_t>(second.begin(), second.end()), std::move(h)});
   if (r.attribute_double("/", "fast_forces_valid") != 0.0) {
     std::vector<double> f[6];
-    split(r.read_matrix("forces/fast_acceleration"), f[0], f[1], f[2], "forces/fast_acceleration");
-    split(r.read_matrix("forces/angular_acceleration"), f[3], f[4], f[5], "forces/angular_acceleration");
+    split(r.read_matrix(d::fast_acceleration.name), f[0], f[1], f[2], d::fast_acceleration.name);
+    split(r.read_matrix(d::angular_acceleration.name), f[3], f[4], f[5], d::angular_acceleration.name);
     std::vector<double>* slotted[6] = {&sim.fax_, &sim.fay_, &sim.faz_, &sim.alx_, &sim.aly_, &sim.alz_};
     for (int a = 0; a < 6; ++a) {
       if (f[a].size() != sim.ids_.size())

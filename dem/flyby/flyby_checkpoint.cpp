@@ -119,13 +119,12 @@ void write_checkpoint(const Simulation& sim, const RunRecord& rec, const Checkpo
   sim.write_checkpoint(file, [&](ArtifactWriter& w) {
     w.set_attribute(kRunGroup, "scene_key", key.run);
     w.set_attribute(kRunGroup, "build", key.build);
-    w.write_strings(in_run("builds"), builds_with(rec, key.build),
-                    "the builds that ran the segments so far, in order");
+    write(w, dem_artifact::checkpoint_builds, builds_with(rec, key.build));
     w.set_attribute(kRunGroup, "next_exposure", rec.next_exposure, "s");
     w.set_attribute(kRunGroup, "next_diagnostic", rec.next_diagnostic, "s");
     w.set_attribute(kRunGroup, "wall_time", rec.earlier_wall_time + segment_wall_time, "s");
     w.set_attribute(kRunGroup, "segments", rec.earlier_segments + 1, "1");
-    w.write(in_run("exposure"), rec.exposure, "s", "first time each particle was on a surface (NaN: not yet)");
+    write(w, dem_artifact::checkpoint_exposure, rec.exposure);
     write_series(w, in_run("series"), rec.series);
     write_start_record(w, rec, kRunGroup);
     write_convergence_state(w, rec, kRunGroup);
@@ -160,17 +159,18 @@ std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const Chec
                 " (--resume-across-builds): the result is not bit for bit either build's; dem.h5 lists both");
     }
     RunRecord rec;
-    rec.builds = r.read_strings(in_run("builds"));
+    rec.builds = r.read_strings(dem_artifact::checkpoint_builds.name);
     *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
     rec.next_exposure = r.attribute_double(kRunGroup, "next_exposure");
     rec.next_diagnostic = r.attribute_double(kRunGroup, "next_diagnostic");
     if (r.has_attribute(kRunGroup, "wall_time")) rec.earlier_wall_time = r.attribute_double(kRunGroup, "wall_time");
     if (r.has_attribute(kRunGroup, "segments"))
       rec.earlier_segments = static_cast<std::int64_t>(r.attribute_double(kRunGroup, "segments"));
-    rec.exposure = r.read_doubles(in_run("exposure"));
+    rec.exposure = r.read_doubles(dem_artifact::checkpoint_exposure.name);
     rec.series = read_series(r, in_run("series"));
     read_start_record(r, rec, kRunGroup);
-    if (r.has(in_run("convergence_state"))) rec.convergence = r.read_doubles(in_run("convergence_state"));
+    const std::string convergence = in_run(dem_artifact::convergence_state.name);
+    if (r.has(convergence)) rec.convergence = r.read_doubles(convergence);
     return rec;
   } catch (const std::exception& e) {
     log::warn("flyby: ignoring unreadable checkpoint " + file.string() + ": " + e.what());

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/schema.hpp"
 #include "dem/flyby/fragments.hpp"
+#include "dem/schema/dem_artifact.hpp"
 
 namespace tidalfrag::dem {
 
@@ -79,7 +81,7 @@ void append_sample(const DiagnosticSample& sample, SeriesColumns& columns) {
 void write_series(ArtifactWriter& w, const std::string& group, const SeriesColumns& columns) {
   for (const auto& q : diagnostic_series()) {
     auto it = columns.find(q.name);
-    if (it != columns.end()) w.write(group + "/" + q.name, it->second, q.unit, q.description);
+    if (it != columns.end()) write_at(w, group + "/" + q.name, DatasetSpec{q.name, q.unit, q.description}, it->second);
   }
 }
 
@@ -116,9 +118,9 @@ void write_start_record(ArtifactWriter& w, const RunRecord& rec, const std::stri
 }
 
 void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std::string& group) {
+  const DatasetSpec& spec = dem_artifact::convergence_state;
   if (!rec.convergence.empty())
-    w.write(group.empty() ? "convergence_state" : group + "/convergence_state", rec.convergence, "1",
-        "ConvergenceTracker state (resumes end_time: converged)");
+    write_at(w, group.empty() ? std::string(spec.name) : group + "/" + spec.name, spec, rec.convergence);
 }
 
 void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::string& object) {

@@ -22,7 +22,7 @@ void write_snapshot(const fs::path& path, const ParticleArrays& p,
   Provenance prov;
   prov.schema_name = dem_artifact::snapshot_schema().name;
   ArtifactWriter w(path, prov);
-  write_particles(w, "particles", p);
+  write_particles(w, p);
   write(w, dem_artifact::snapshot_group, labels);
   w.set_attribute("/", "time", t, "s");
   w.commit();

@@ -366,7 +366,7 @@ struct FlybyOutcome {
 void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simulation& sim,
                         const FragmentCatalogue& cat, const RunRecord& rec, const OrbitalFrame& frame,
                         const StoredAggregate& agg, double body_mass, const FlybyOutcome& o) {
-  write_particles(out, "particles", sim.particles());
+  write_particles(out, sim.particles());
   write(out, dem_artifact::particle_fragment, cat.particle_fragment);
   write(out, dem_artifact::particle_exposure_time, rec.exposure);
   write_fragment_table(out, cat.fragments);
@@ -396,17 +396,14 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   out.set_attribute("/", "impact_speed", sim.material().impact_speed, "m/s");
   write_start_record(out, rec);
   if (cfg.initial_spin)
-    out.write("initial_spin", std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()), "rad/s",
-              "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)");
+    write(out, dem_artifact::initial_spin, std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()));
   out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
   out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
   out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
   out.set_attribute("/", "wall_time", o.wall_time, "s");
   out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
   out.set_attribute("/", "segments", o.segments, "1");
-  out.write_strings("builds", o.builds,
-                    "the builds (version+commit) that ran the flyby, in order; more than one only after "
-                    "tidalfrag run --resume-across-builds");
+  write(out, dem_artifact::builds, o.builds);
 }
 
 // --- the stepping loop and its events -----------------------------------------------
@@ -701,7 +698,7 @@ std::size_t write_fragments_of_state(const FlybyConfig& cfg, const fs::path& sta
   prov.schema_name = dem_artifact::fragments_schema().name;
   prov.resolved_scene_yaml = cfg.resolved;
   ArtifactWriter out(out_path, prov);
-  write_particles(out, "particles", p);
+  write_particles(out, p);
   write(out, dem_artifact::particle_fragment, cat.particle_fragment);
   write_fragment_table(out, cat.fragments);
   out.set_attribute("/", "source", state.string());

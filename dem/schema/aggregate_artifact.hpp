@@ -10,8 +10,14 @@ inline const DatasetSpec position{"particles/position", "m", "sphere centres, ce
                                   ValueRule::finite};
 inline const DatasetSpec velocity{"particles/velocity", "m/s", "zero: the pile is at rest", ValueRule::finite};
 inline const DatasetSpec spin{"particles/spin", "rad/s", "zero: the pile is at rest", ValueRule::finite};
-// Its description names the size law, so the writer gives it (units and rule from here).
+// The name, unit and rule readers hold the radii to; the file's description names the
+// size law (the two specs below).
 inline const DatasetSpec radius{"particles/radius", "m", "sphere radii", ValueRule::positive};
+// What the writer writes, by the size law (aggregate.size_distribution).
+inline const DatasetSpec radius_cumulative{"particles/radius", "m", "sphere radii, N(>r) ~ r^size_index",
+                                           ValueRule::positive};
+inline const DatasetSpec radius_differential{"particles/radius", "m", "sphere radii, dN/dr ~ r^size_index",
+                                             ValueRule::positive};
 inline const DatasetSpec mass{"particles/mass", "kg", "sphere masses at particle_density", ValueRule::positive};
 
 inline const ArtifactSchema& schema() {

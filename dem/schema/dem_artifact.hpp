@@ -26,6 +26,22 @@ inline const DatasetSpec particle_fragment{"particles/fragment", "1",
 inline const DatasetSpec snapshot_group{"particles/fragment", "1", "touching group (friends-of-friends, no merging)"};
 inline const DatasetSpec particle_exposure_time{"particles/exposure_time", "s",
                                                 "time since periastron at which the particle was first on a surface"};
+// dem.h5's final state and the snapshots (dem/aggregate/aggregate_io.cpp, write_particles):
+// positions and velocities in the frame of the reference orbit; radius and mass as above.
+inline const DatasetSpec state_position{"particles/position", "m",
+                                        "position relative to the reference centre of mass (N x 3)",
+                                        ValueRule::finite};
+inline const DatasetSpec state_velocity{"particles/velocity", "m/s", "velocity relative to the reference orbit (N x 3)",
+                                        ValueRule::finite};
+inline const DatasetSpec state_spin{"particles/spin", "rad/s", "angular velocity (N x 3)", ValueRule::finite};
+
+// ---- dem.h5's record of the run (dem/flyby/flyby_stage.cpp) ---------------------------
+inline const DatasetSpec initial_spin{
+    "initial_spin", "rad/s",
+    "angular velocity of the rigid rotation the pile started with (flyby.initial_spin)", ValueRule::finite};
+inline const DatasetSpec builds{"builds", "1",
+                                "the builds (version+commit) that ran the flyby, in order; more than one only after "
+                                "tidalfrag run --resume-across-builds"};
 
 // ---- The fragment table, one row per touching (or merged bound) group, by mass -----
 inline const DatasetSpec mass{"fragments/mass", "kg", "fragment mass, rows sorted by mass (largest first)",
@@ -83,6 +99,32 @@ inline const DatasetSpec principal_axes{
 inline const DatasetSpec angular_momentum{
     "fragments/angular_momentum", "kg m^2/s",
     "angular momentum about the centre of mass, particle spins included (n x 3)"};
+
+// ---- The checkpoint, flyby_checkpoint/simulation.h5 (dem/engine/checkpoint.cpp) -------
+// The engine's state in the caller's order: particle_position, particle_radius and
+// particle_mass above, and these.
+inline const DatasetSpec checkpoint_velocity{"particles/velocity", "m/s", "sphere velocities (N x 3)",
+                                             ValueRule::finite};
+inline const DatasetSpec checkpoint_spin{"particles/spin", "rad/s", "sphere angular velocities (N x 3)",
+                                         ValueRule::finite};
+inline const DatasetSpec particle_inertia{"particles/inertia", "kg m^2", "sphere moment of inertia",
+                                          ValueRule::positive};
+inline const DatasetSpec contact_first{"contacts/first", "1",
+                                       "first sphere of each contact with a history (caller index)"};
+inline const DatasetSpec contact_second{"contacts/second", "1",
+                                        "second sphere of each contact with a history (caller index)"};
+inline const DatasetSpec fast_acceleration{"forces/fast_acceleration", "m/s^2",
+                                           "contact and field acceleration of the last step (N x 3)"};
+inline const DatasetSpec angular_acceleration{"forces/angular_acceleration", "rad/s^2",
+                                              "angular acceleration of the last step (N x 3)"};
+// The flyby's record so far, in group run/ (dem/flyby/flyby_checkpoint.cpp); the
+// diagnostics series under run/series/ are named in dem/flyby/flyby_record.cpp.
+inline const DatasetSpec checkpoint_builds{"run/builds", "1", "the builds that ran the segments so far, in order"};
+inline const DatasetSpec checkpoint_exposure{"run/exposure", "s",
+                                             "first time each particle was on a surface (NaN: not yet)"};
+// The path inside the group it is written to (run/ in the checkpoint).
+inline const DatasetSpec convergence_state{"convergence_state", "1",
+                                           "ConvergenceTracker state (resumes end_time: converged)"};
 
 // ---- Schemas -------------------------------------------------------------------------
 // dem.h5: what the next stages read.
