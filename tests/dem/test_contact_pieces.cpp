@@ -2,7 +2,10 @@
 // of its force (or torque) and stored energy.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "dem/engine/contact/cohesion.hpp"
 #include "dem/engine/contact/damping.hpp"
@@ -10,6 +13,9 @@
 #include "dem/engine/contact/rolling.hpp"
 #include "dem/engine/contact/tangential.hpp"
 #include "dem/engine/contact/twisting.hpp"
+#include "dem/engine/contact_engine.hpp"
+#include "dem/engine/material.hpp"
+#include "dem/engine/particles.hpp"
 
 using namespace tidalfrag::dem::contact;
 
@@ -135,4 +141,142 @@ TEST(ContactPieces, CohesionForceAndEnergy) {
   EXPECT_NEAR(coh.force(ri, rj, ri + rj), 100.0 * br2 * br2, 1e-12);
   EXPECT_NEAR(coh.stored_energy(ri, rj, 1e-3), -100.0 * br2 * br2 * 1e-3, 1e-15);
   EXPECT_EQ(Cohesion::history_width, 0);
+}
+
+// ---- Cohesion against the hand calculation --------------------------------------------
+// docs/model.md section 4, the component table, row "cohesion": while two spheres touch
+// (overlap x = r_i + r_j - d > 0) the piece pulls i towards j with
+//   F_C = c_p (2 beta R_r)^2,   R_r = r_i r_j / (r_i + r_j)                        (4.C)
+// whatever the overlap, and stores -c_p (2 beta R_r)^2 x. At d >= r_i + r_j the pair is
+// not in contact (the engine's cut-off, dem/engine/contact_engine.cpp) and the pull is zero.
+namespace {
+
+constexpr double kCohesion = 400.0;  // c_p, Pa (the C5.2 preset)
+constexpr double kBeta = 0.7;        // phi38 preset
+constexpr double kRi = 0.25, kRj = 0.5;  // m: r_i + r_j = 0.75 exactly in binary
+
+// Eq. (4.C), written out.
+double hand_cohesion(double ri, double rj) {
+  const double reduced_radius = ri * rj / (ri + rj);
+  const double side = 2.0 * kBeta * reduced_radius;  // 2 beta R_r
+  return kCohesion * side * side;
+}
+
+Cohesion cohesion_piece() {
+  tidalfrag::dem::ResolvedMaterial m;
+  m.input.cohesion = kCohesion;
+  m.input.beta = kBeta;
+  return Cohesion::from(m);
+}
+
+// The pair as the kernel would see it at overlap x, i at the origin and j along +x, at rest.
+PairKinematics pair_at_overlap(double x) {
+  PairKinematics k{};
+  k.n[0] = 1.0;
+  k.ri = kRi;
+  k.rj = kRj;
+  k.s = kRi + kRj;
+  k.overlap = x;
+  k.li = kRi - 0.5 * x;
+  k.lj = kRj - 0.5 * x;
+  k.reduced_radius = kRi * kRj / (kRi + kRj);
+  return k;
+}
+
+}  // namespace
+
+TEST(ContactPieces, CohesionPullWithOverlapIsTheHandValue) {
+  // R_r = 0.25 * 0.5 / 0.75 = 1/6 m; 2 beta R_r = 0.2333.. m; F_C = 400 * 0.05444.. = 21.78 N.
+  const double expected = hand_cohesion(kRi, kRj);
+  EXPECT_NEAR(expected, 400.0 * (1.4 / 6.0) * (1.4 / 6.0), 1e-12 * expected);
+  const Cohesion coh = cohesion_piece();
+  for (const double x : {1e-3, 1e-2, 0.05}) {  // 0.4%, 4% and 20% of the smaller radius
+    PairLoad load;
+    double unused = 0.0;
+    coh.apply(pair_at_overlap(x), &unused, &unused, 1e-3, load);
+    EXPECT_NEAR(load.fn, expected, 1e-12 * expected) << "overlap " << x;  // +: towards j
+    EXPECT_EQ(load.normal_magnitude, 0.0);  // not a normal law: no Coulomb cap from it
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(load.ft[a], 0.0);
+      EXPECT_EQ(load.ti[a], 0.0);
+      EXPECT_EQ(load.tj[a], 0.0);
+    }
+    // Stored energy -F_C x (the work of the constant pull over the overlap).
+    const PairGeometry g{kRi, kRj, x, kRi * kRj / (kRi + kRj)};
+    EXPECT_NEAR(coh.energy(g, &unused), -expected * x, 1e-12 * expected * x);
+  }
+  // Equal spheres: R_r = r/2, F_C = c_p (beta r)^2.
+  const double r = 0.1;
+  EXPECT_NEAR(coh.force(r, r, 2 * r), kCohesion * (kBeta * r) * (kBeta * r), 1e-12 * hand_cohesion(r, r));
+}
+
+TEST(ContactPieces, CohesionPullAtTheContactEdgeIsTheFullHandValue) {
+  // The law has no ramp: at an overlap of 1e-12 m (the spheres just touch) the pull is
+  // already the full F_C of eq. (4.C), and the stored energy goes to zero with x.
+  const double expected = hand_cohesion(kRi, kRj);
+  const Cohesion coh = cohesion_piece();
+  PairLoad load;
+  double unused = 0.0;
+  coh.apply(pair_at_overlap(1e-12), &unused, &unused, 1e-3, load);
+  EXPECT_NEAR(load.fn, expected, 1e-12 * expected);
+  const PairGeometry g{kRi, kRj, 1e-12, kRi * kRj / (kRi + kRj)};
+  EXPECT_NEAR(coh.energy(g, &unused), -expected * 1e-12, 1e-12 * expected * 1e-12);
+  const PairGeometry apart{kRi, kRj, 0.0, kRi * kRj / (kRi + kRj)};
+  EXPECT_EQ(coh.energy(apart, &unused), 0.0);
+}
+
+namespace {
+
+constexpr double kMi = 2.0, kMj = 3.0;  // kg
+
+// The x accelerations of i and j that the contact engine gives the pair at rest, i at the
+// origin and j at (d, 0, 0), with the optional pieces `effects` on (the normal spring
+// always acts; k_N = 2e4 N/m makes its push at x = 1e-3 m about the size of F_C, so the
+// difference of two runs keeps the pull to the last bits).
+std::array<double, 2> engine_acceleration(double d, const std::vector<std::string>& effects) {
+  using namespace tidalfrag::dem;
+  ParticleArrays p;
+  p.add_sphere(0.0, 0.0, 0.0, kRi, kMi);
+  p.add_sphere(d, 0.0, 0.0, kRj, kMj);
+  MaterialParameters m;
+  m.k_N = 2e4;
+  m.cohesion = kCohesion;
+  m.beta = kBeta;
+  ContactEngine engine(resolve_material(m, p), effects, 0.05, 1);  // skin 0.05 m: the pair is listed
+  engine.rebuild(p, {0, 1});
+  EXPECT_EQ(engine.neighbours().pair_count(), 1u);
+  std::vector<double> a[6];
+  for (auto& v : a) v.assign(2, 0.0);  // previous accelerations: none (nothing moves)
+  engine.compute(p, 1e-4, a[0].data(), a[1].data(), a[2].data(), a[3].data(), a[4].data(), a[5].data());
+  for (int c = 1; c < 6; ++c) {
+    EXPECT_EQ(a[c][0], 0.0);
+    EXPECT_EQ(a[c][1], 0.0);
+  }
+  return {a[0][0], a[0][1]};
+}
+
+}  // namespace
+
+// The pull the engine applies, as (cohesion on) - (cohesion off) times the mass, against
+// eq. (4.C): inside contact (overlap 1e-3 m and 1e-9 m) F_C on i towards j and -F_C on j.
+TEST(ContactPieces, CohesionInTheEngineIsTheHandValueWhileTouching) {
+  const double expected = hand_cohesion(kRi, kRj);
+  for (const double x : {1e-3, 1e-9}) {
+    const double d = kRi + kRj - x;
+    const auto with = engine_acceleration(d, {"cohesion"});
+    const auto without = engine_acceleration(d, {});
+    EXPECT_LT(without[0], 0.0) << "the normal spring pushes i away from j";
+    EXPECT_NEAR((with[0] - without[0]) * kMi, expected, 1e-12 * expected) << "overlap " << x;
+    EXPECT_NEAR((with[1] - without[1]) * kMj, -expected, 1e-12 * expected) << "overlap " << x;
+  }
+}
+
+// At the cut-off (centre distance exactly r_i + r_j, zero overlap) and beyond it (gaps
+// inside the neighbour skin) the pair is not in contact: no pull, no force at all.
+TEST(ContactPieces, CohesionInTheEngineIsZeroAtAndBeyondContact) {
+  for (const double gap : {0.0, 1e-9, 1e-3, 0.04}) {
+    const auto with = engine_acceleration(kRi + kRj + gap, {"cohesion"});
+    EXPECT_EQ(with[0], 0.0) << "gap " << gap;
+    EXPECT_EQ(with[1], 0.0) << "gap " << gap;
+  }
 }
