@@ -19,6 +19,7 @@
 #include "core/hash.hpp"
 #include "core/interrupt.hpp"
 #include "core/log.hpp"
+#include "core/number_format.hpp"
 #include "core/safe_file.hpp"
 #include "core/version.hpp"
 #include "dem/aggregate/aggregate_io.hpp"
@@ -44,13 +45,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string fmt(double v, int precision = 3) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return kNaN;
@@ -86,9 +80,9 @@ void log_fragment_summary(const std::vector<Fragment>& fragments, const FlybyCon
   }
   log::info("flyby: " + std::to_string(counted) + (counted == 1 ? " fragment" : " fragments") + " of >= " +
             std::to_string(cfg.fragment_min_spheres) + " spheres (" + std::to_string(big) + " >= " +
-            fmt(cfg.statistics_min_mass) + " kg, " + std::to_string(escaping) + " escaping) and " +
+            readable_number(cfg.statistics_min_mass, 3) + " kg, " + std::to_string(escaping) + " escaping) and " +
             std::to_string(below) + " smaller groups; largest " +
-            fmt(fragments.front().body.mass / body_mass, 4) + " of the mass; " + std::to_string(steps) +
+            readable_number(fragments.front().body.mass / body_mass, 4) + " of the mass; " + std::to_string(steps) +
             " steps in " + format_duration(wall_total) +
             (segments > 1 ? " over " + std::to_string(segments) + " segments (resumed)" : std::string()));
 }
@@ -101,7 +95,7 @@ double flyby_start_time(const FlybyConfig& cfg, const KeplerOrbit& orbit, double
   double d = tidal_onset_distance(star_mass, body_mass, body_radius, cfg.start_tidal_fraction);
   if (d <= orbit.periastron_distance()) {
     if (warn)
-      log::warn("flyby: the tide never reaches " + fmt(cfg.start_tidal_fraction) +
+      log::warn("flyby: the tide never reaches " + readable_number(cfg.start_tidal_fraction, 3) +
                 " of the surface gravity on this orbit; starting at periastron");
     d = orbit.periastron_distance();
   }
@@ -191,19 +185,19 @@ class FlybyStage final : public Stage {
     if (cfg.relax) steps += cfg.relax_criterion.max_contact_times * m.contact_time / dt;
     e.memory_bytes = 1200.0 * n + 64.0 * 1048576.0;
     e.key = "the pile's size (inputs.aggregate or aggregate.count)";
-    e.detail = fmt(n) + " spheres x ~1.2 KB";
+    e.detail = readable_number(n, 3) + " spheres x ~1.2 KB";
     const StepCost cost = engine_step_cost(cfg.integration, agg.particles.size());
     e.cpu_seconds = steps * n * cost.total();
     e.work_keys = "flyby.material.max_overlap_fraction (or k_N), flyby.integration.time_step, "
                   "flyby.integration.gravity_interval, flyby.end_time";
     // With end_time: converged the end is the cap: the run usually stops well before it.
-    e.work_detail = fmt(n) + " spheres x " + (cfg.end_converged ? "at most " : "") + fmt(steps) + " steps of " +
-                    fmt(dt) + " s" +
+    e.work_detail = readable_number(n, 3) + " spheres x " + (cfg.end_converged ? "at most " : "") + readable_number(steps, 3) + " steps of " +
+                    readable_number(dt, 3) + " s" +
                     (cfg.end_converged
-                         ? " to the convergence cap at +" + fmt(cfg.end_time / constants::hour, 3) + " h"
+                         ? " to the convergence cap at +" + readable_number(cfg.end_time / constants::hour, 3) + " h"
                          : std::string()) +
                     " (contact time " +
-                    fmt(m.contact_time) + " s, k_N " + fmt(m.k_N) + " N/m); " + cost.detail;
+                    readable_number(m.contact_time, 3) + " s, k_N " + readable_number(m.k_N, 3) + " N/m); " + cost.detail;
     return e;
   }
 
@@ -267,7 +261,7 @@ std::optional<FlybyStart> resumed_from(const fs::path& checkpoint, const Checkpo
   s.sim.emplace(std::move(restored));
   s.rec = std::move(*saved);
   s.resumed = true;
-  log::info("flyby: resuming from " + checkpoint.string() + " at t = " + fmt(s.sim->time() / constants::hour, 4) +
+  log::info("flyby: resuming from " + checkpoint.string() + " at t = " + readable_number(s.sim->time() / constants::hour, 4) +
             " h (step " + std::to_string(s.sim->step_count()) + ")");
   return s;
 }
@@ -295,11 +289,11 @@ FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const S
     const StartReport& r = settled.report;
     s.rec.start = start_values(r);
     s.rec.relax_stop_reason = r.stop_reason;
-    log::info("flyby: settled the pile at k_N = " + fmt(settled.k_N) + " N/m for " + fmt(r.duration) + " s (" +
-              fmt(r.contact_times, 4) + " contact times, " + std::to_string(r.steps) + " steps, " + r.stop_reason +
-              "): coordination " + fmt(r.stored_coordination) + " -> " + fmt(r.coordination) + ", max overlap " +
-              fmt(100 * r.max_overlap) + "%, K/|U| " + fmt(r.kinetic_to_potential) + ", radius change " +
-              fmt(r.radius_change) + ", " + std::to_string(r.histories) + " contact histories kept");
+    log::info("flyby: settled the pile at k_N = " + readable_number(settled.k_N, 3) + " N/m for " + readable_number(r.duration, 3) + " s (" +
+              readable_number(r.contact_times, 4) + " contact times, " + std::to_string(r.steps) + " steps, " + r.stop_reason +
+              "): coordination " + readable_number(r.stored_coordination, 3) + " -> " + readable_number(r.coordination, 3) + ", max overlap " +
+              readable_number(100 * r.max_overlap, 3) + "%, K/|U| " + readable_number(r.kinetic_to_potential, 3) + ", radius change " +
+              readable_number(r.radius_change, 3) + ", " + std::to_string(r.histories) + " contact histories kept");
     s.sim.emplace(simulation_from_start(settled, cfg.material, options, fields));
   } else {
     s.sim.emplace(agg.particles, cfg.material, options);
@@ -309,8 +303,8 @@ FlybyStart start_or_resume(const FlybyConfig& cfg, StoredAggregate& agg, const S
     // After the settle, so the pile starts rigidly rotating with its contacts intact.
     s.sim->edit_particles([&](ParticleArrays& p) { set_rigid_rotation(p, *cfg.initial_spin); });
     const auto& w = *cfg.initial_spin;
-    log::info("flyby: initial rigid spin (" + fmt(w[0]) + ", " + fmt(w[1]) + ", " + fmt(w[2]) + ") rad/s, period " +
-              fmt(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / constants::hour, 4) +
+    log::info("flyby: initial rigid spin (" + readable_number(w[0], 3) + ", " + readable_number(w[1], 3) + ", " + readable_number(w[2], 3) + ") rad/s, period " +
+              readable_number(2 * constants::pi / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / constants::hour, 4) +
               " h");
   }
   s.rec.exposure.assign(n, kNaN);
@@ -454,8 +448,8 @@ class FlybyEvents {
   void sinter_now() {
     sim_.set_cohesion(cfg_.sintering_cohesion);
     sintered_ = true;
-    log::info("flyby: sintering at t = " + fmt(sim_.time() / constants::hour, 4) + " h: cohesion c_p = " +
-              fmt(cfg_.sintering_cohesion) + " Pa");
+    log::info("flyby: sintering at t = " + readable_number(sim_.time() / constants::hour, 4) + " h: cohesion c_p = " +
+              readable_number(cfg_.sintering_cohesion, 3) + " Pa");
   }
 
   const FlybyConfig& cfg_;
@@ -555,8 +549,8 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
   const auto progress_detail = [&](double t) {
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
     const double rate = wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0;
-    return "t=" + fmt(t / constants::hour, 4) + " h  r=" + fmt(orbit.distance_at(t), 3) + " m  contacts=" +
-           std::to_string(sim.quick_diagnostics().contact_count) + "  " + fmt(rate, 3) + " steps/s" +
+    return "t=" + readable_number(t / constants::hour, 4) + " h  r=" + readable_number(orbit.distance_at(t), 3) + " m  contacts=" +
+           std::to_string(sim.quick_diagnostics().contact_count) + "  " + readable_number(rate, 3) + " steps/s" +
            (cfg.end_converged ? "  " + convergence_progress(convergence.tracker(), t) : std::string());
   };
 
@@ -567,8 +561,8 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
     if (sim.step_count() % interval == 0 && convergence.converged(sim)) {
       result.stop_reason = "converged";
       log::info("flyby: the fragment table has not changed since t = " +
-                fmt(convergence.tracker().last_change() / constants::hour, 4) + " h; stopping at t = " +
-                fmt(t / constants::hour, 4) + " h");
+                readable_number(convergence.tracker().last_change() / constants::hour, 4) + " h; stopping at t = " +
+                readable_number(t / constants::hour, 4) + " h");
       break;
     }
     if (sim.step_count() % interval == 0) {
@@ -580,7 +574,7 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
       }
       if (signals.pending() != 0)
         throw std::runtime_error("flyby: interrupted by signal " + std::to_string(signals.pending()) +
-                                 " at t = " + fmt(t / constants::hour, 5) + " h; checkpoint written to " +
+                                 " at t = " + readable_number(t / constants::hour, 5) + " h; checkpoint written to " +
                                  checkpoint.string() + "; run the scene again to resume");
     }
     if ((sim.step_count() & 63u) == 0) {
@@ -612,12 +606,12 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
 
   const double start = flyby_start_time(cfg, orbit, star_mass, body_mass, agg.body_radius, true);
   if (!(start < cfg.end_time))
-    context.scene_error("flyby.end_time", "the flyby starts at " + fmt(start) + " s, not before end_time " +
-                                              fmt(cfg.end_time) + " s (times are seconds since periastron)");
+    context.scene_error("flyby.end_time", "the flyby starts at " + readable_number(start, 3) + " s, not before end_time " +
+                                              readable_number(cfg.end_time, 3) + " s (times are seconds since periastron)");
   if (!cfg.snapshot_times.empty() && cfg.snapshot_times.front() < start)
     throw ConfigError(context.scene ? context.scene->file : std::string("scene"), 0, 0, "flyby.snapshots.times",
-                      "snapshot time " + fmt(cfg.snapshot_times.front()) + " s is before the flyby starts (t = " +
-                          fmt(start) + " s, where the tide reaches start_tidal_fraction); allowed: times within "
+                      "snapshot time " + readable_number(cfg.snapshot_times.front(), 3) + " s is before the flyby starts (t = " +
+                          readable_number(start, 3) + " s, where the tide reaches start_tidal_fraction); allowed: times within "
                           "the run, or set flyby.start_time");
   SimulationOptions options = cfg.integration;
   options.threads = context.threads;
