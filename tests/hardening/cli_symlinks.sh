@@ -47,20 +47,21 @@ printf 'precious thesis text\n' > "$victim"
 victim_sum=$(sha256sum < "$victim")
 victim_intact() { [ "$(sha256sum < "$victim")" = "$victim_sum" ] || fail "the victim file was changed: $(head -c 200 "$victim")"; }
 regular() { [ -f "$1" ] && [ ! -L "$1" ] || fail "$1 is not a regular file"; [ "$(stat -c %h "$1")" = 1 ] || fail "$1 has other links"; }
-# An aggregate run of a few seconds in the background ($pid, its output in $dir/log.txt),
-# returning once its artifact's temporary exists.
+# An aggregate run of a few seconds in the background ($pid, its output in $dir/log.txt)
+# into OUTPUT_DIR (default $dir/out), returning once its artifact's temporary exists.
 start_aggregate_run() {
+  local out=${1:-$dir/out}
   cat > "$dir/agg.yaml" <<YAML
 name: agg
 stages: [aggregate]
-output_dir: $dir/out
+output_dir: $out
 star: {mass: 0.5 M_sun}
 orbit: {periastron_distance: 3.5e8 m}
 aggregate: {count: 3000, time_limit: 600}
 YAML
   "$tidalfrag" -q run "$dir/agg.yaml" --no-report > "$dir/log.txt" 2>&1 &
   pid=$!
-  for _ in $(seq 200); do ls "$dir/out" | grep -q 'aggregate.h5.tmp~tidalfrag-' && break; sleep 0.05; done
+  for _ in $(seq 200); do ls "$out" 2>/dev/null | grep -q 'aggregate.h5.tmp~tidalfrag-' && break; sleep 0.05; done
 }
 mkdir -p "$dir/out"
 case $case_name in
@@ -271,17 +272,7 @@ PY
     grep -qF "nothing was written" <<< "$out" || fail "the message does not say nothing was written"
     [ -e "$dir/deep" ] && fail "something was created: $(find "$dir/deep" | tail -1 | cut -c1-200)"
     ok=$(deep "$limit")
-    cat > "$dir/agg.yaml" <<YAML
-name: agg
-stages: [aggregate]
-output_dir: $ok
-star: {mass: 0.5 M_sun}
-orbit: {periastron_distance: 3.5e8 m}
-aggregate: {count: 3000, time_limit: 600}
-YAML
-    "$tidalfrag" -q run "$dir/agg.yaml" --no-report > "$dir/log.txt" 2>&1 &
-    pid=$!
-    for _ in $(seq 200); do ls "$ok" 2>/dev/null | grep -q 'aggregate.h5.tmp~tidalfrag-' && break; sleep 0.05; done
+    start_aggregate_run "$ok"
     ls "$ok" | grep -q 'aggregate.h5.tmp~tidalfrag-' || { cat "$dir/log.txt"; fail "the run at the limit never started its artifact"; }
     sleep 0.3
     kill -TERM $pid; wait $pid; rc=$?
