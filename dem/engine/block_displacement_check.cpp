@@ -83,6 +83,11 @@ void BlockDisplacementCheck::reset(const std::vector<double>& x0, const std::vec
   spread_.assign(static_cast<std::size_t>(threads_) * m, 0.0);
 }
 
+void BlockDisplacementCheck::set_threads(int threads) {
+  threads_ = std::max(1, threads);
+  spread_.assign(static_cast<std::size_t>(threads_) * reference_.size(), 0.0);
+}
+
 bool BlockDisplacementCheck::valid(const ParticleArrays& p, const std::vector<double>& x0,
                                    const std::vector<double>& y0, const std::vector<double>& z0,
                                    int threads) const {

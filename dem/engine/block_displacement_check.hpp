@@ -35,6 +35,9 @@ class BlockDisplacementCheck {
   bool valid(const ParticleArrays& p, const std::vector<double>& x0, const std::vector<double>& y0,
              const std::vector<double>& z0, int threads) const;
   std::size_t block_count() const { return reference_.size(); }
+  // The most threads valid() is called with from now on (between resets, when the
+  // engine's count changes); resizes the per-thread scratch.
+  void set_threads(int threads);
 
  private:
   double edge_ = 0.0, skin_ = 0.0, r_max_ = 0.0;

@@ -246,6 +246,11 @@ void ContactEngine::set_cohesion(double c_p) {
   select_kernel();
 }
 
+void ContactEngine::set_threads(int threads) {
+  threads_ = std::max(1, threads);
+  list_.set_threads(threads_);
+}
+
 void ContactEngine::rebuild(const ParticleArrays& p, const std::vector<std::uint32_t>& ids) {
   list_.build(p, skin_, threads_, ids.data());
   const std::size_t np = list_.pair_count();

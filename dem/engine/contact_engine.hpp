@@ -85,6 +85,8 @@ class ContactEngine {
                 int threads);
 
   void set_cohesion(double c_p);
+  // The thread count from the next call on (>= 1; Simulation::set_threads).
+  void set_threads(int threads);
   // True when some particle moved more than half the skin since the last rebuild.
   bool needs_rebuild(const ParticleArrays& p) const { return list_.needs_rebuild(p, threads_); }
   // Rebuilds the neighbour list over the slots of `p` (ids[slot]: the particle's

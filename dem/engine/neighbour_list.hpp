@@ -28,6 +28,9 @@ class NeighbourList {
   // particle has moved more than skin/2 since the last build and the block test
   // (dem/engine/block_displacement_check.hpp) cannot rule it out; or there is no list yet.
   bool needs_rebuild(const ParticleArrays& p, int threads) const;
+  // The most threads needs_rebuild() is called with from now on (the engine's count
+  // changed between builds): sizes the block test's per-thread scratch.
+  void set_threads(int threads) { blocks_.set_threads(threads); }
   // Blocks of the relative-displacement test (for diagnostics and tests).
   std::size_t displacement_blocks() const { return blocks_.block_count(); }
 

@@ -154,6 +154,16 @@ void Simulation::set_cohesion(double c_p) {
   fast_valid_ = false;
 }
 
+void Simulation::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("Simulation::set_threads: threads must be >= 1, got " + std::to_string(threads));
+  if (threads == threads_) return;
+  threads_ = threads;
+  options_.threads = threads;
+  contacts_->set_threads(threads);
+  if (gravity_) gravity_->set_threads(threads);
+  for (const auto& f : fields_) f->set_threads(threads);
+}
+
 void Simulation::damp_velocities(double factor) {
   caller_view_valid_ = false;
   ParticleArrays& p = particles_;

@@ -41,6 +41,10 @@ class ExternalField {
                                  double* ax, double* ay, double* az) const = 0;
   // Potential energy (J) of the particles in the field, for the energy diagnostic.
   virtual double potential_energy(double /*t*/, const ParticleArrays& /*p*/) const { return 0.0; }
+  // The engine's thread count changed (Simulation::set_threads, between steps): a field
+  // that runs its own loop on the engine's threads takes the new count. It must change
+  // no result (const: the count is how the field runs, not what it computes).
+  virtual void set_threads(int /*threads*/) const {}
 };
 
 // Effects the engine knows: "self_gravity", "friction", "rolling", "twisting", "cohesion".
@@ -145,6 +149,12 @@ class Simulation {
   void damp_velocities(double factor);
   // Sintering: switches cohesion on (or changes c_p) mid-run.
   void set_cohesion(double c_p);
+  // The thread count from the next step on (>= 1; the flyby follows the machine's load
+  // with it): the contacts, the neighbour list, gravity and the external fields take it,
+  // with their per-thread scratch resized. Changes no bit of any result, whenever it is
+  // called: every sum runs in a fixed order whatever the count.
+  void set_threads(int threads);
+  int threads() const { return threads_; }
 
   // One kick-drift-kick step of time_step(). Throws SimulationError on a NaN or an
   // overlap above options.overlap_abort (with the time and the particle ids).

@@ -63,6 +63,7 @@ class StellarTide : public ExternalField {
   // Sum of m_i phi(x_i); with the reference orbit's kinetic terms this makes the
   // offset-frame energy whose rate is the (explicit) time dependence of the tide.
   double potential_energy(double t, const ParticleArrays& p) const override;
+  void set_threads(int threads) const override { threads_ = std::max(1, threads); }
 
   const KeplerOrbit& reference_orbit() const { return orbit_; }
   double star_gm() const { return gm_; }
@@ -70,7 +71,7 @@ class StellarTide : public ExternalField {
  private:
   double gm_;
   KeplerOrbit orbit_;
-  int threads_;
+  mutable int threads_;  // how the loop runs, never what it computes (set_threads)
 };
 
 // Effect `planet`: a Jupiter-like planet on a circular orbit of radius a_J, used only

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <random>
 #include <set>
 
@@ -254,6 +255,50 @@ TEST(Simulation, BitwiseIdenticalAcrossThreadCounts) {
     ASSERT_EQ(p.vz[i], q.vz[i]) << i;
     ASSERT_EQ(p.wy[i], q.wy[i]) << i;
   }
+}
+
+TEST(Simulation, ChangingTheThreadCountMidRunChangesNoBit) {
+  // 2 -> 1 -> 2 threads (and once 3, more than it started with) at steps inside
+  // gravity cycles and between neighbour rebuilds (a thin skin rebuilds often, so lists
+  // are built and checked on every count), against a plain 2-thread run: every bit
+  // must agree, with the tree and with the direct sum.
+  for (const char* solver : {"tree", "direct"}) {
+    Simulation a = busy_cloud(2, 0.005);
+    SimulationOptions o = a.options();
+    o.gravity = solver;
+    MaterialParameters m;
+    m.expected_max_speed = 5e-3;
+    m.cohesion = 2.0;
+    a = Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+    Simulation b(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+    const std::map<int, int> switches = {{301, 1}, {702, 2}, {903, 1}, {1104, 3}, {1257, 2}};
+    std::set<int> seen;
+    for (int s = 0; s < 1500; ++s) {
+      if (const auto it = switches.find(s); it != switches.end()) b.set_threads(it->second);
+      seen.insert(b.threads());
+      a.step();
+      b.step();
+    }
+    EXPECT_EQ(seen, (std::set<int>{1, 2, 3})) << solver;
+    EXPECT_EQ(b.options().threads, 2) << solver;
+    EXPECT_EQ(a.threads(), 2) << solver;
+    EXPECT_GT(a.quick_diagnostics().neighbour_rebuilds, 20u) << solver;
+    EXPECT_GT(a.quick_diagnostics().contact_count, 10u) << solver;
+    const auto &p = a.particles(), &q = b.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(p.x[i], q.x[i]) << solver << " " << i;
+      ASSERT_EQ(p.vy[i], q.vy[i]) << solver << " " << i;
+      ASSERT_EQ(p.wz[i], q.wz[i]) << solver << " " << i;
+    }
+    EXPECT_EQ(a.contacts(), b.contacts()) << solver;
+    const ContactState ca = a.contact_state(), cb = b.contact_state();
+    EXPECT_EQ(ca.first, cb.first) << solver;
+    EXPECT_EQ(ca.history.sx, cb.history.sx) << solver;
+    EXPECT_EQ(ca.history.twist, cb.history.twist) << solver;
+    EXPECT_EQ(a.diagnostics().total_energy(), b.diagnostics().total_energy()) << solver;
+  }
+  Simulation c = busy_cloud(1);
+  EXPECT_THROW(c.set_threads(0), std::invalid_argument);
 }
 
 TEST(Simulation, CheckpointRestartIsExact) {

@@ -2,6 +2,7 @@
 // Each target sums over all sources in index order, or id order when the sources have
 // ids (no reductions across threads), so the result does not depend on the thread
 // count, the schedule or, with ids, the order of the sources.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -69,6 +70,7 @@ class DirectGravity final : public GravitySolver {
   }
 
   std::string name() const override { return "direct"; }
+  void set_threads(int threads) override { options_.threads = std::max(0, threads); }
 
  private:
   // The sources' indices in summation order: by id when given, else 0 .. n-1.

@@ -77,6 +77,9 @@ class GravitySolver {
   // kernel (and, for the tree, the same nodes and moments) as the forces.
   virtual double potential_energy(const GravitySources& s) = 0;
   virtual std::string name() const = 0;  // "direct" or "tree"
+  // OpenMP threads for the evaluations from now on (GravityOptions::threads; the
+  // engine's count changed). Changes no result: each target sums in a fixed order.
+  virtual void set_threads(int threads) = 0;
 };
 
 std::unique_ptr<GravitySolver> make_direct_gravity(const GravityOptions& options = {});

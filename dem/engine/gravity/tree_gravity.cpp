@@ -49,6 +49,7 @@ class TreeGravity final : public GravitySolver {
   }
 
   std::string name() const override { return "tree"; }
+  void set_threads(int threads) override { options_.threads = std::max(0, threads); }
 
  private:
   void build(const GravitySources& s) {
