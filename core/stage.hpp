@@ -3,6 +3,7 @@
 // artifacts it reads, the scene sections it reads, and run(inputs, config) ->
 // artifact. Stages never call each other; they talk only through artifacts.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -23,6 +24,11 @@ struct StageContext {
   // Optional inputs that do not exist are absent from the map.
   std::map<std::string, std::filesystem::path> inputs;
   int threads = 1;
+  // A long stage (the flyby) asks it between steps for the thread count to run on from
+  // now on, giving the count it runs on (cheap: it looks at the machine's load every
+  // 30 s of wall time; pipeline/thread_policy.hpp load_follower). Empty: the count stays
+  // `threads` (OMP_NUM_THREADS or `threads: 1` fixes it, or no runner set it).
+  std::function<int(int)> follow_threads;
   // `tidalfrag run --resume-across-builds`: a long stage may continue a checkpoint that
   // another build wrote (the result is then not bit for bit one build's).
   bool resume_across_builds = false;

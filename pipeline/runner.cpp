@@ -344,6 +344,7 @@ double execute(PlannedStage& s, Plan& plan, StageInputs& inputs, const std::stri
   const auto path = plan.artifact_path(s.stage->artifact());
   if (state.threads == 0) state.threads = run_threads(plan.header.threads);
   inputs.context.threads = state.threads;
+  inputs.context.follow_threads = load_follower(plan.header.threads);
   // Refuse before starting what cannot fit or would run for years.
   enforce_budgets(plan, name, s.stage->estimate(inputs.context), state.threads);
   log::info("stage " + name + ": running on " + std::to_string(state.threads) + " thread(s) -> " + path.string());

@@ -1,16 +1,19 @@
 #include "pipeline/thread_policy.hpp"
 
 #include <sched.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -19,6 +22,8 @@
 namespace tidalfrag::pipeline {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 // Set in the second execution only, so it happens once.
 constexpr const char* kMarker = "TIDALFRAG_WAIT_POLICY_APPLIED";
@@ -44,26 +49,78 @@ std::map<int, CpuTicks> cpu_ticks() {
   return out;
 }
 
-// CPU equivalents busy with other work at normal priority over a short sample, on the
-// CPUs in `allowed`.
-double busy_cpus(const cpu_set_t& allowed) {
-  const auto before = cpu_ticks();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const auto after = cpu_ticks();
-  double busy = 0.0;
-  for (const auto& [cpu, now] : after) {
-    const auto then = before.find(cpu);
-    if (cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed) || then == before.end()) continue;
-    const double total = static_cast<double>(now.total - then->second.total);
-    if (total > 0) busy += static_cast<double>(now.busy - then->second.busy) / total;
-  }
-  return busy;
+// CPU seconds this process has used so far, all its threads (user + system).
+double own_cpu_seconds() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
 }
+
+// Whether this process's own work shows as busy in /proc/stat: at nice 0 or below it
+// counts as user time; under `nice` it counts as nice, which the sample leaves out.
+bool own_work_counts_as_busy() {
+  errno = 0;
+  const int nice = ::getpriority(PRIO_PROCESS, 0);
+  return errno != 0 || nice <= 0;
+}
+
+// The CPUs this process may run on; false when the mask cannot be read.
+bool allowed_cpus(cpu_set_t& allowed) {
+  CPU_ZERO(&allowed);
+  return ::sched_getaffinity(0, sizeof allowed, &allowed) == 0;
+}
+
+// The load of the allowed CPUs between two moments: the CPU equivalents busy with
+// other processes' work at normal priority since the window began.
+class LoadWindow {
+ public:
+  explicit LoadWindow(const cpu_set_t& allowed) : allowed_(allowed) { restart(); }
+  // The CPU equivalents busy with other work over the window so far, and how long it
+  // has run (s); starts the next window.
+  double busy_by_others_and_restart(double& seconds) {
+    const auto ticks = cpu_ticks();
+    const double own = own_cpu_seconds();
+    const auto now = Clock::now();
+    double busy = 0.0;
+    for (const auto& [cpu, after] : ticks) {
+      const auto before = ticks_.find(cpu);
+      if (cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed_) || before == ticks_.end()) continue;
+      const double total = static_cast<double>(after.total - before->second.total);
+      if (total > 0) busy += static_cast<double>(after.busy - before->second.busy) / total;
+    }
+    seconds = std::chrono::duration<double>(now - at_).count();
+    const double others = busy_by_others(busy, own - own_, seconds, own_work_counts_as_busy());
+    ticks_ = ticks;
+    own_ = own;
+    at_ = now;
+    return others;
+  }
+  void restart() {
+    ticks_ = cpu_ticks();
+    own_ = own_cpu_seconds();
+    at_ = Clock::now();
+  }
+
+ private:
+  cpu_set_t allowed_;
+  std::map<int, CpuTicks> ticks_;
+  double own_ = 0.0;
+  Clock::time_point at_;
+};
 
 std::string readable_busy(double busy) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f", busy);
   return text;
+}
+
+// Why the policy chose a count, for the log: `busy` of the `count` CPUs were busy with
+// other work `when`.
+std::string load_reason(int count, double busy, const std::string& when) {
+  return "of the " + std::to_string(count) + " CPUs this run may use, " + readable_busy(busy) +
+         " are busy with other work at normal priority " + when +
+         " (threads wait for each other at every step; OMP_NUM_THREADS=N takes N exactly)";
 }
 
 // What wait_policy_description() says; set once, in apply_wait_policy().
@@ -107,24 +164,68 @@ int choose_threads(int scene_threads, const std::string& omp_num_threads_value, 
   return static_cast<int>(scene_threads > 0 ? std::min<long>(scene_threads, free_cpus) : free_cpus);
 }
 
-int run_threads(int scene_threads) {
+double busy_by_others(double busy, double own_cpu_seconds, double seconds, bool own_counted) {
+  const double own = own_counted && seconds > 0.0 ? own_cpu_seconds / seconds : 0.0;
+  return std::max(0.0, busy - own);
+}
+
+namespace {
+
+std::string omp_environment() {
   const char* env = std::getenv("OMP_NUM_THREADS");
-  const std::string omp = env ? env : "";
+  return env ? env : "";
+}
+
+}  // namespace
+
+bool follows_load(int scene_threads) {
+  cpu_set_t allowed;
+  return omp_num_threads(omp_environment()) == 0 && scene_threads != 1 && allowed_cpus(allowed) &&
+         CPU_COUNT(&allowed) > 1;
+}
+
+int run_threads(int scene_threads) {
+  const std::string omp = omp_environment();
   if (omp_num_threads(omp) > 0 || scene_threads == 1) return choose_threads(scene_threads, omp, 1, 0.0);
   cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (::sched_getaffinity(0, sizeof allowed, &allowed) != 0)
+  if (!allowed_cpus(allowed))
     return scene_threads > 0 ? scene_threads : static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
   const int count = CPU_COUNT(&allowed);
-  const double busy = count > 1 ? busy_cpus(allowed) : 0.0;
+  double busy = 0.0;
+  if (count > 1) {
+    LoadWindow window(allowed);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    double seconds = 0.0;
+    busy = window.busy_by_others_and_restart(seconds);
+  }
   const int threads = choose_threads(scene_threads, "", count, busy);
   const int asked = scene_threads > 0 ? scene_threads : count;
   if (threads < asked)
-    log::info("threads: " + std::to_string(threads) + " instead of " + std::to_string(asked) + ": of the " +
-              std::to_string(count) + " CPUs this run may use, " + readable_busy(busy) +
-              " are busy with other work (threads wait for each other at every step; OMP_NUM_THREADS=N takes "
-              "N exactly)");
+    log::info("threads: " + std::to_string(threads) + " instead of " + std::to_string(asked) + ": " +
+              load_reason(count, busy, "now"));
   return threads;
+}
+
+std::function<int(int)> load_follower(int scene_threads, double interval) {
+  if (!follows_load(scene_threads)) return {};
+  cpu_set_t allowed;
+  allowed_cpus(allowed);
+  const int count = CPU_COUNT(&allowed);
+  auto window = std::make_shared<LoadWindow>(allowed);
+  auto next = std::make_shared<Clock::time_point>(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                                     std::chrono::duration<double>(interval)));
+  return [=](int current) {
+    const auto now = Clock::now();
+    if (now < *next) return current;
+    *next = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval));
+    double seconds = 0.0;
+    const double busy = window->busy_by_others_and_restart(seconds);
+    const int threads = choose_threads(scene_threads, "", count, busy);
+    if (threads != current)
+      log::info("threads: " + std::to_string(current) + " -> " + std::to_string(threads) + " from now on: " +
+                load_reason(count, busy, "over the last " + readable_busy(seconds) + " s (this run's own work left out)"));
+    return threads;
+  };
 }
 
 }  // namespace tidalfrag::pipeline

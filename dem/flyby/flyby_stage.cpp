@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -360,6 +361,7 @@ struct FlybyOutcome {
   double segment_wall_time = 0.0;  // s, the segment that finished it
   std::int64_t segments = 1;       // 1 + the number of resumes
   std::vector<std::string> builds;  // the builds that ran it, in order (one unless resumed across builds)
+  std::vector<int> thread_counts;   // the counts the last segment ran on, in order (following the load)
 };
 
 // dem.h5 (docs/artifacts.md).
@@ -404,6 +406,11 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   out.set_attribute("/", "wall_time", o.wall_time, "s");
   out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
   out.set_attribute("/", "segments", o.segments, "1");
+  // How the last segment ran, not what it computed (every count gives the same bits).
+  std::string counts;
+  for (const int t : o.thread_counts) counts += (counts.empty() ? "" : ",") + std::to_string(t);
+  out.set_attribute("/", "thread_counts", counts);
+  out.set_attribute("/", "thread_changes", static_cast<std::int64_t>(o.thread_counts.size()) - 1, "1");
   out.write_strings("builds", o.builds,
                     "the builds (version+commit) that ran the flyby, in order; more than one only after "
                     "tidalfrag run --resume-across-builds");
@@ -534,15 +541,20 @@ struct LoopResult {
   std::string stop_reason;  // end_time, converged or cap
   double wall_time = 0.0;   // s
   bool wrote_checkpoint = false;
+  std::vector<int> thread_counts;  // the counts it ran on, in order
 };
 
 // Steps from the current time to the end (end_time, or convergence, or its cap), with
 // the events after every step, and the convergence checks and checkpoints at
 // gravity-interval boundaries, where a restart is exact; a progress line as it goes.
+// Every 64 steps it asks `follow_threads` (when given) for the thread count to run on
+// (the machine's load changed): any count gives the same bits.
 LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbit& orbit, double start,
                        FlybyEvents& events, ConvergenceCheck& convergence, const RunRecord& rec,
-                       const CheckpointKey& run_key, const fs::path& checkpoint) {
+                       const CheckpointKey& run_key, const fs::path& checkpoint,
+                       const std::function<int(int)>& follow_threads) {
   LoopResult result;
+  result.thread_counts = {sim.threads()};
   result.stop_reason = cfg.end_converged ? "cap" : "end_time";
   const double end = cfg.end_time;
   const InterruptDeferral signals;
@@ -587,6 +599,13 @@ LoopResult step_to_end(Simulation& sim, const FlybyConfig& cfg, const KeplerOrbi
                                  checkpoint.string() + "; run the scene again to resume");
     }
     if ((sim.step_count() & 63u) == 0) {
+      if (follow_threads) {
+        const int threads = std::max(1, follow_threads(sim.threads()));
+        if (threads != sim.threads()) {
+          sim.set_threads(threads);
+          result.thread_counts.push_back(threads);
+        }
+      }
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_detail_wall).count() >= 1.0) {
         detail = progress_detail(t);
@@ -644,12 +663,14 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   outcome.start = start;
   outcome.convergence = cfg.end_converged ? &convergence.tracker() : nullptr;
   outcome.resumed = resumed;
-  const LoopResult loop = step_to_end(sim, cfg, orbit, start, events, convergence, rec, run_key, checkpoint);
+  const LoopResult loop = step_to_end(sim, cfg, orbit, start, events, convergence, rec, run_key, checkpoint,
+                                     context.follow_threads);
   outcome.stop_reason = loop.stop_reason;
   outcome.segment_wall_time = loop.wall_time;
   outcome.wall_time = rec.earlier_wall_time + loop.wall_time;
   outcome.segments = rec.earlier_segments + 1;
   outcome.builds = builds_with(rec, run_key.build);
+  outcome.thread_counts = loop.thread_counts;
   const bool wrote_checkpoint = loop.wrote_checkpoint;
   const auto frame_at = [&](double t) { return orbital_frame_at(orbit, cfg.planet, t); };
 

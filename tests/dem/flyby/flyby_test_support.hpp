@@ -2,6 +2,7 @@
 // Runs scene stages the way the pipeline does (configure every present section,
 // check_all_used, run, commit), for the flyby tests.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "core/artifact.hpp"
@@ -21,8 +22,10 @@ inline std::filesystem::path test_dir(const std::string& name) {
 }
 
 // Runs `stage` ("aggregate" or "flyby") of the scene text; returns the artifact path.
+// `follow_threads`: the stage's StageContext::follow_threads (none: a fixed count).
 inline std::filesystem::path run_stage(const std::string& scene_text, const std::string& stage_name,
-                                       const std::filesystem::path& dir, int threads = 1) {
+                                       const std::filesystem::path& dir, int threads = 1,
+                                       std::function<int(int)> follow_threads = {}) {
   auto root = tidalfrag::ConfigNode::load_string(scene_text, "test_scene.yaml");
   const auto header = tidalfrag::read_scene_header(root, tidalfrag::stage_testing::program_stage_names());
   auto aggregate = tidalfrag::dem::make_aggregate_stage();
@@ -35,6 +38,7 @@ inline std::filesystem::path run_stage(const std::string& scene_text, const std:
   ctx.scene = &header;
   ctx.output_dir = dir;
   ctx.threads = threads;
+  ctx.follow_threads = std::move(follow_threads);
   ctx.inputs["aggregate"] = dir / "aggregate.h5";
   tidalfrag::Provenance p;
   p.schema_name = stage.schema_name();

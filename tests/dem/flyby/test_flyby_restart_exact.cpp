@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "flyby_test_support.hpp"
 
@@ -25,6 +26,40 @@ TEST(FlybyRestart, ResumedRunIsBitwiseIdentical) {
   EXPECT_EQ(a.read_doubles("fragments/mass"), b.read_doubles("fragments/mass"));
   EXPECT_EQ(a.read_doubles("fragments/c_over_a"), b.read_doubles("fragments/c_over_a"));
   EXPECT_EQ(a.read_doubles("diagnostics/total_energy"), b.read_doubles("diagnostics/total_energy"));
+}
+
+TEST(FlybyThreads, FollowingTheLoadChangesNoBit) {
+  // A flyby whose thread count changes 2 -> 1 -> 2 -> ... as a load follower would
+  // decide it (every few dozen asks here), against a plain 2-thread run: every dataset
+  // agrees bit for bit; only the thread_counts / thread_changes attributes differ.
+  const std::string extra =
+      "  effects: [self_gravity, friction, rolling, twisting, stellar_tide]\n"
+      "  start_time: -1.5 h\n";
+  const auto scene = [&](const std::filesystem::path& dir) { return flyby_test::tiny_scene(dir, extra, "-1.25 h"); };
+  const auto plain = flyby_test::fresh_dir("flyby_threads_plain", "flyby_exact_aggregate");
+  const auto follow = flyby_test::fresh_dir("flyby_threads_follow", "flyby_exact_aggregate");
+  flyby_test::run_stage(scene(plain), "flyby", plain, 2);
+  int asks = 0;
+  flyby_test::run_stage(scene(follow), "flyby", follow, 2, [&](int current) {
+    ++asks;
+    return asks % 20 == 0 ? 3 - current : current;  // 2 -> 1 -> 2 ...
+  });
+  ASSERT_GT(asks, 40) << "too few asks for two changes";
+  tidalfrag::ArtifactReader a(plain / "dem.h5", "tidalfrag.dem", 1);
+  tidalfrag::ArtifactReader b(follow / "dem.h5", "tidalfrag.dem", 1);
+  EXPECT_EQ(a.read_matrix("particles/position").data, b.read_matrix("particles/position").data);
+  EXPECT_EQ(a.read_matrix("particles/velocity").data, b.read_matrix("particles/velocity").data);
+  EXPECT_EQ(a.read_matrix("particles/spin").data, b.read_matrix("particles/spin").data);
+  EXPECT_EQ(a.read_doubles("fragments/mass"), b.read_doubles("fragments/mass"));
+  EXPECT_EQ(a.read_doubles("diagnostics/total_energy"), b.read_doubles("diagnostics/total_energy"));
+  const auto ea = a.read_doubles("particles/exposure_time"), eb = b.read_doubles("particles/exposure_time");
+  ASSERT_EQ(ea.size(), eb.size());  // NaN where never exposed: compared bit for bit
+  EXPECT_EQ(std::memcmp(ea.data(), eb.data(), ea.size() * sizeof(double)), 0);
+  EXPECT_EQ(a.attribute("/", "thread_counts"), "2");
+  EXPECT_EQ(a.attribute_double("/", "thread_changes"), 0.0);
+  const std::string counts = b.attribute("/", "thread_counts");
+  EXPECT_EQ(counts.rfind("2,1,2", 0), 0u) << counts;
+  EXPECT_EQ(b.attribute_double("/", "thread_changes"), static_cast<double>(asks / 20)) << counts;
 }
 
 }  // namespace
