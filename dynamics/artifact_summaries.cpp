@@ -6,23 +6,13 @@
 #include <vector>
 
 #include "core/constants.hpp"
+#include "core/finite_extremes.hpp"
 #include "core/number_format.hpp"
 #include "dynamics/schema/drift_artifact.hpp"
 
 namespace tidalfrag::dynamics {
 
 namespace {
-// The smallest and largest finite value of a per-body column (NaN, NaN when none).
-std::pair<double, double> extremes(const std::vector<double>& v) {
-  double lo = std::nan(""), hi = std::nan("");
-  for (double x : v) {
-    if (!std::isfinite(x)) continue;
-    if (!(lo <= x)) lo = x;
-    if (!(hi >= x)) hi = x;
-  }
-  return {lo, hi};
-}
-
 // Range "lo .. hi" of a per-body column, scaled.
 std::string range_of(const std::vector<double>& v, double scale, const char* unit) {
   if (v.empty()) return "";
@@ -95,8 +85,8 @@ std::string outgassing_summary(const ArtifactReader& r) {
 
 std::vector<Headline> drift_headlines(const ArtifactReader& r) {
   namespace d = drift_artifact;
-  const auto speed = extremes(read_if_present(r, d::final_speed));
-  const auto harris = extremes(read_if_present(r, d::harris_damping_time));
+  const auto speed = finite_extremes(read_if_present(r, d::final_speed));
+  const auto harris = finite_extremes(read_if_present(r, d::harris_damping_time));
   return {{"bodies", static_cast<double>(read_if_present(r, d::final_speed).size()), "1", "bodies drifted"},
           {"min_final_speed", speed.first, "m/s", "the slowest body's speed relative to the LSR at the age"},
           {"max_final_speed", speed.second, "m/s", "the fastest body's speed relative to the LSR at the age"},
@@ -112,12 +102,12 @@ std::vector<Headline> outgassing_headlines(const ArtifactReader& r) {
   std::vector<Headline> out = {
       {"bodies", static_cast<double>(verdicts.size()), "1", "bodies checked"},
       {"sufficient_bodies", static_cast<double>(sufficient), "1", "bodies whose verdict is sufficient"},
-      {"min_rate_margin", extremes(read_if_present(r, o::minimum_rate_margin_span)).first, "1",
+      {"min_rate_margin", finite_extremes(read_if_present(r, o::minimum_rate_margin_span)).first, "1",
        "the smallest min Q_max/Q_req over the observation span"},
-      {"min_inventory_margin", extremes(read_if_present(r, o::inventory_margin)).first, "1",
+      {"min_inventory_margin", finite_extremes(read_if_present(r, o::inventory_margin)).first, "1",
        "the smallest inventory / required mass"}};
   if (r.has(o::model_minimum_rate_margin.name))  // thermal effect ice_retreat
-    out.push_back({"min_model_rate_margin", extremes(read_if_present(r, o::model_minimum_rate_margin)).first, "1",
+    out.push_back({"min_model_rate_margin", finite_extremes(read_if_present(r, o::model_minimum_rate_margin)).first, "1",
                    "the smallest min Q/Q_req of the receding ice table (ice_retreat)"});
   return out;
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "core/finite_extremes.hpp"
 #include "lightcurve/schema/lightcurve_artifact.hpp"
 
 namespace tidalfrag::lightcurve {
@@ -38,12 +39,7 @@ std::string lightcurve_summary(const ArtifactReader& r) {
 
 std::vector<Headline> lightcurve_headlines(const ArtifactReader& r) {
   namespace l = lightcurve_artifact;
-  const auto largest = [](const std::vector<double>& v) {
-    double hi = std::nan("");
-    for (double x : v)
-      if (std::isfinite(x) && !(hi >= x)) hi = x;
-    return hi;
-  };
+  const auto largest = [](const std::vector<double>& v) { return finite_extremes(v).second; };
   return {{"bodies", static_cast<double>(read_if_present(r, l::fraction_match).size()), "1", "bodies observed"},
           {"max_fraction_amplitude", largest(read_if_present(r, l::fraction_amplitude)), "1",
            "the best P(amplitude like 'Oumuamua's) over the bodies"},
