@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/choice.hpp"
+#include "core/effect_set.hpp"
 #include "core/units.hpp"
 
 namespace YAML {
@@ -109,6 +110,24 @@ class ConfigNode {
     return choice_from_name<E>(string(key, fallback_name, names));
   }
 
+  // A stage's effects (core/effect_set.hpp): a name or a list of names of ChoiceTable<E>,
+  // each one of `allowed` and given once. The resolved scene records the list as written
+  // (`fallback` in table order when the key is absent); the errors are string_list's,
+  // and "listed twice" for a repeated name.
+  template <class E>
+  EffectSet<E> effect_list(const std::string& key, const EffectSet<E>& fallback,
+                           const EffectSet<E>& allowed = EffectSet<E>::all()) {
+    const std::vector<std::string> names = string_list(key, fallback.names(), allowed.names());
+    EffectSet<E> out;
+    for (const auto& name : names) {
+      if (allowed.empty()) fail(key, "\"" + name + "\" is not known here; no effects are allowed");
+      const E value = choice_from_name<E>(name);
+      if (out.has(value)) fail(key, "\"" + name + "\" is listed twice");
+      out.add(value);
+    }
+    return out;
+  }
+
   // A nested map. An absent key gives an undefined node whose getters all take
   // their fallbacks (so a missing optional section means "all defaults").
   ConfigNode child(const std::string& key);
@@ -163,6 +182,12 @@ class ConfigNode {
 // given while its effect is off ("add it to <effects_key> or remove the section").
 std::optional<ConfigNode> effect_section(ConfigNode& node, const std::string& key, bool effect_on,
                                          const std::string& effects_key);
+// The same for the section named after `effect`, on when `effects` has it.
+template <class E>
+std::optional<ConfigNode> effect_section(ConfigNode& node, E effect, const EffectSet<E>& effects,
+                                         const std::string& effects_key) {
+  return effect_section(node, choice_name(effect), effects.has(effect), effects_key);
+}
 
 // "flyby.material.preset" -> {"flyby", "material", "preset"} (empty parts kept).
 std::vector<std::string> split_key_path(const std::string& dotted_key);

@@ -1,5 +1,6 @@
 tidalfrag_test(NAME test_core
-  SOURCES test_units.cpp test_config.cpp test_kepler.cpp test_tidal.cpp test_rigid_body.cpp test_artifact.cpp
+  SOURCES test_units.cpp test_config.cpp test_effect_set.cpp test_kepler.cpp test_tidal.cpp test_rigid_body.cpp
+          test_artifact.cpp
   LIBS tidalfrag_core
   LABELS unit)
 
