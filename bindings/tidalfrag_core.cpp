@@ -161,7 +161,7 @@ class Flyby {
     options.threads = threads;
     options.start_time = start_;
     std::vector<std::shared_ptr<const dem::ExternalField>> fields;
-    if (cfg_.has_effect("stellar_tide"))
+    if (cfg_.effects.has(dem::DemEffect::stellar_tide))
       fields.push_back(std::make_shared<dem::StellarTide>(cfg_.star.mass, *orbit_, options.threads));
     py::gil_scoped_release release;
     if (cfg_.relax) {

@@ -110,7 +110,7 @@ std::string g_normal_law = "linear";  // --normal-law (timed rows and accuracy; 
 SimulationOptions engine_options(int k, double theta, const std::string& gravity, int threads) {
   SimulationOptions o;
   o.skin_fraction = g_skin_fraction;
-  o.effects = engine_effect_names();
+  o.effects = engine_effects();
   o.gravity = gravity;
   o.opening_angle = theta;
   o.gravity_interval = k;

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::vector<std::string> effects = {"self_gravity", "friction", "rolling", "twisting"};
+  const DemEffects effects = {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting};
   ConfigNode material = ConfigNode::load_string("preset: phi35\nmax_overlap_fraction: 0.05\n", "bench");
   const std::string integration_text = "gravity_solver: tree\nopening_angle: 0.5\ngravity_interval: 50\nskin_fraction: " +
                                        std::to_string(skin) + "\n";

@@ -225,7 +225,7 @@ DensePile dense_pile(std::size_t count, std::uint64_t seed, int threads, const s
     // (about the contact time: it stops the vibrations the unloading leaves), then the relax at the
     // flyby's own (derived) k_N. Friction, rolling and twisting come on in the runs that
     // use the pile (their springs start unstretched, so the pile stays at rest).
-    o.effects = {"self_gravity"};
+    o.effects = {dem::DemEffect::self_gravity};
     o.gravity = "tree";
     o.gravity_interval = 20;
     {

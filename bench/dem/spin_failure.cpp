@@ -149,8 +149,8 @@ int main(int argc, char** argv) {
   m.max_overlap_fraction = opt["--overlap"];
   m.expected_max_speed = opt["--speed"];
   SimulationOptions o;
-  o.effects = {"self_gravity", "friction", "rolling", "twisting"};
-  if (m.cohesion > 0) o.effects.push_back("cohesion");
+  o.effects = {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting};
+  if (m.cohesion > 0) o.effects.add(DemEffect::cohesion);
   o.gravity = static_cast<double>(agg.particles.size()) <= opt["--tree-above"] ? "direct" : "tree";
   o.gravity_interval = static_cast<int>(opt["--gravity-interval"]);
   o.steps_per_contact = opt["--steps-per-contact"];

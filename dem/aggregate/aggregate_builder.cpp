@@ -299,8 +299,7 @@ AggregateResult build_aggregate(const AggregateSpec& spec, MaterialParameters ma
     const double central_pressure = 2.0 * constants::pi / 3.0 * constants::G * rho * rho * R * R;
     return central_pressure * constants::pi * (*rmax) * (*rmax) / (spec.static_overlap_fraction * (*rmin));
   };
-  if (std::find(options.effects.begin(), options.effects.end(), "self_gravity") == options.effects.end())
-    options.effects.push_back("self_gravity");
+  options.effects.add(DemEffect::self_gravity);
   if (options.gravity == "none") options.gravity = "tree";
   if (!(options.time_step > 0.0)) options.steps_per_contact = spec.steps_per_contact;
   // Collapse speeds are far above the final rest state: warn only at 10%.

@@ -31,7 +31,7 @@ const StageDescriptor& aggregate_descriptor() {
     s.artifact = "aggregate";
     s.sections = {"aggregate"};
     s.header_sections = {"seed"};
-    s.effects = engine_effect_names();
+    s.effects = engine_effects().names();
     s.output = {&aggregate_artifact::schema(), &aggregate_summary, &aggregate_headlines};
     s.example_scene = "configs/aggregate_paper.yaml";
     return s;
@@ -70,8 +70,9 @@ class AggregateStage : public Stage {
         a.quantity("static_overlap_fraction", none, 0.002, Range::open(0.0, 0.01));
     spec_.steps_per_contact = a.quantity("steps_per_contact", none, 20.0, Range::at_least(5.0));
     spec_.seed = static_cast<std::uint64_t>(scene.seed);
-    const auto effects = a.string_list("effects", std::vector<std::string>{"self_gravity", "friction", "rolling", "twisting"},
-                                       engine_effect_names());
+    const DemEffects effects = a.effect_list<DemEffect>(
+        "effects", {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting},
+        engine_effects());
     material_ = read_material(a.child("material"));
     options_ = read_integration(a.child("integration"), effects);
     threads_ = scene.threads;

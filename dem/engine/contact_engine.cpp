@@ -214,7 +214,7 @@ bool ContactHistory::held(std::size_t k) const {
   return false;
 }
 
-ContactEngine::ContactEngine(const ResolvedMaterial& material, const std::vector<std::string>& effects,
+ContactEngine::ContactEngine(const ResolvedMaterial& material, const DemEffects& effects,
                              double skin, int threads)
     : skin_(skin), threads_(std::max(1, threads)) {
   bool known = false;
@@ -227,7 +227,7 @@ ContactEngine::ContactEngine(const ResolvedMaterial& material, const std::vector
         law_ = i;
         known = true;
       }
-    } else if (std::find(effects.begin(), effects.end(), Piece::effect) != effects.end()) {
+    } else if (effects.has(Piece::effect)) {
       mask_ |= 1u << (i - Registry::law_count);
     }
   });

@@ -81,7 +81,7 @@ class ContactEngine {
  public:
   // The normal law material.input.normal_law with the optional pieces whose effects are
   // listed (friction, rolling, twisting, cohesion; others are ignored).
-  ContactEngine(const ResolvedMaterial& material, const std::vector<std::string>& effects, double skin,
+  ContactEngine(const ResolvedMaterial& material, const DemEffects& effects, double skin,
                 int threads);
 
   void set_cohesion(double c_p);

@@ -21,10 +21,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-bool contains(const std::vector<std::string>& v, const std::string& s) {
-  return std::find(v.begin(), v.end(), s) != v.end();
-}
-
 GravitySources sources_of(const ParticleArrays& p, const std::vector<std::uint32_t>& ids) {
   GravitySources s;
   s.id = ids.data();
@@ -38,10 +34,6 @@ GravitySources sources_of(const ParticleArrays& p, const std::vector<std::uint32
 }
 
 }  // namespace
-
-std::vector<std::string> engine_effect_names() {
-  return {"self_gravity", "friction", "rolling", "twisting", "cohesion"};
-}
 
 double resolve_time_step(double time_step, double steps_per_contact, const ResolvedMaterial& m) {
   if (time_step > 0.0) {
@@ -62,11 +54,10 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
                        SimulationOptions options)
     : particles_(std::move(particles)), options_(std::move(options)) {
   particles_.validate();
-  for (const auto& e : options_.effects)
-    if (!contains(engine_effect_names(), e))
-      throw std::invalid_argument("Simulation: unknown effect '" + e +
-                                  "'; the DEM engine knows self_gravity, friction, rolling, "
-                                  "twisting, cohesion");
+  for (const DemEffect e : options_.effects)
+    if (!engine_effects().has(e))
+      throw std::invalid_argument("Simulation: unknown effect '" + choice_name(e) +
+                                  "'; the DEM engine knows " + engine_effects().joined(", "));
   if (options_.gravity_interval < 1)
     throw std::invalid_argument("Simulation: gravity_interval must be >= 1");
   if (options_.gravity != "tree" && options_.gravity != "direct" && options_.gravity != "none")
@@ -79,14 +70,14 @@ Simulation::Simulation(ParticleArrays particles, MaterialParameters material,
   dt_ = resolve_time_step(options_.time_step, options_.steps_per_contact, material_);
   time_ = clock_origin_ = options_.start_time;
 
-  if (!has_effect("cohesion") && material_.input.cohesion > 0.0)
+  if (!has_effect(DemEffect::cohesion) && material_.input.cohesion > 0.0)
     log::warn("DEM: material cohesion " + readable_number(material_.input.cohesion) +
               " Pa is ignored because the effect 'cohesion' is not listed");
-  if (!has_effect("friction") && (has_effect("rolling") || has_effect("twisting")))
+  if (!has_effect(DemEffect::friction) && (has_effect(DemEffect::rolling) || has_effect(DemEffect::twisting)))
     log::info("DEM: rolling/twisting without friction; their caps still scale with |F_N|");
   contacts_ = std::make_unique<ContactEngine>(material_, options_.effects,
                                               options_.skin_fraction * material_.smallest_radius, threads_);
-  if (has_effect("self_gravity") && options_.gravity != "none") {
+  if (has_effect(DemEffect::self_gravity) && options_.gravity != "none") {
     GravityOptions g;
     g.opening_angle = options_.opening_angle;
     g.leaf_size = static_cast<std::size_t>(options_.tree_leaf_size);
@@ -136,9 +127,7 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-bool Simulation::has_effect(const std::string& name) const {
-  return contains(options_.effects, name);
-}
+bool Simulation::has_effect(DemEffect effect) const { return options_.effects.has(effect); }
 
 void Simulation::add_external_field(std::shared_ptr<const ExternalField> field) {
   if (!field) throw std::invalid_argument("Simulation::add_external_field: null field");
@@ -150,7 +139,7 @@ void Simulation::set_cohesion(double c_p) {
   if (!(c_p >= 0.0)) throw std::invalid_argument("Simulation::set_cohesion: c_p must be >= 0 Pa");
   material_.input.cohesion = c_p;
   contacts_->set_cohesion(c_p);
-  if (!has_effect("cohesion")) options_.effects.push_back("cohesion");
+  options_.effects.add(DemEffect::cohesion);
   fast_valid_ = false;
 }
 

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/engine/effects.hpp"
 #include "dem/engine/material.hpp"
 #include "dem/engine/particles.hpp"
 
@@ -47,10 +48,6 @@ class ExternalField {
   virtual void set_threads(int /*threads*/) const {}
 };
 
-// Effects the engine knows: "self_gravity", "friction", "rolling", "twisting", "cohesion".
-// The normal spring-dashpot is always on.
-std::vector<std::string> engine_effect_names();
-
 struct SimulationOptions {
   double time_step = 0.0;       // s; 0 = contact_time / steps_per_contact
   double steps_per_contact = 30.0;
@@ -61,8 +58,9 @@ struct SimulationOptions {
   double opening_angle = 0.5;
   int tree_leaf_size = 8;
   bool quadrupole = true;
-  // Only the engine's effects (engine_effect_names()); anything else is an error.
-  std::vector<std::string> effects = {"self_gravity", "friction", "rolling", "twisting"};
+  // Only the engine's effects (engine_effects(), dem/engine/effects.hpp); the normal
+  // spring-dashpot is always on. Any other effect is an error.
+  DemEffects effects = {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting};
   int threads = 0;                 // 0 = OpenMP default
   double start_time = 0.0;         // s, the clock's value at construction
   // Verlet skin as a fraction of the smallest radius; the neighbour list is rebuilt
@@ -186,7 +184,7 @@ class Simulation {
   const std::vector<std::uint32_t>& slot_ids() const { return ids_; }
   const ResolvedMaterial& material() const { return material_; }
   const SimulationOptions& options() const { return options_; }
-  bool has_effect(const std::string& name) const;
+  bool has_effect(DemEffect effect) const;
 
   // Pairs (i < j) whose spheres overlap now, sorted.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> contacts() const;

@@ -9,9 +9,6 @@ namespace tidalfrag::dem {
 
 namespace {
 
-// Effects handled by this stage on top of the engine's.
-const std::vector<std::string> kStageEffects = {"stellar_tide", "sintering", "planet"};
-
 // end_time: a time since periastron, or `converged` with a `convergence:` section.
 void read_end_time(ConfigNode& node, FlybyConfig& c) {
   if (node.has("end_time") && node.string("end_time", std::string()) == "converged") {
@@ -28,20 +25,13 @@ void read_end_time(ConfigNode& node, FlybyConfig& c) {
 
 }  // namespace
 
-std::vector<std::string> flyby_effect_names() {
-  std::vector<std::string> all = engine_effect_names();
-  all.insert(all.end(), kStageEffects.begin(), kStageEffects.end());
-  return all;
-}
-
 FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   FlybyConfig c;
   c.star = scene.star;
   c.orbit = scene.orbit;
-  c.effects = node.string_list("effects",
-                               std::vector<std::string>{"self_gravity", "friction", "rolling",
-                                                        "twisting", "stellar_tide"},
-                               flyby_effect_names());
+  // Every DemEffect: the engine's and the flyby's own stellar_tide, sintering and planet.
+  c.effects = node.effect_list<DemEffect>("effects", {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling,
+                                                      DemEffect::twisting, DemEffect::stellar_tide});
   c.material = read_material(node.child("material"));
   c.integration = read_integration(node.child("integration"), c.effects);
 
@@ -54,14 +44,14 @@ FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene) {
   if (c.start_time && !(*c.start_time < c.end_time))
     node.fail("end_time", "must be later than start_time (" + readable_number(*c.start_time, 3) + " s)");
 
-  c.sintering = c.has_effect("sintering");
-  if (auto section = effect_section(node, "sintering", c.sintering, "flyby.effects")) {
+  c.sintering = c.effects.has(DemEffect::sintering);
+  if (auto section = effect_section(node, DemEffect::sintering, c.effects, "flyby.effects")) {
     ConfigNode& s = *section;
     c.sintering_time = s.quantity("time", dim::time, 3.0 * constants::hour);
     const CohesionPreset preset = s.choice<CohesionPreset>("cohesion_preset", CohesionPreset::C5_2);
     c.sintering_cohesion = s.quantity("cohesion", dim::pressure, cohesion_preset(preset), Range::positive());
   }
-  if (auto section = effect_section(node, "planet", c.has_effect("planet"), "flyby.effects")) {
+  if (auto section = effect_section(node, DemEffect::planet, c.effects, "flyby.effects")) {
     ConfigNode& pl = *section;
     c.planet.mass = pl.quantity("mass", dim::mass, constants::M_jupiter, Range::positive());
     c.planet.semi_major_axis =

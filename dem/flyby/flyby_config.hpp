@@ -22,7 +22,7 @@
 namespace tidalfrag::dem {
 
 struct FlybyConfig {
-  std::vector<std::string> effects;
+  DemEffects effects;                  // the engine's and the flyby's own (dem/engine/effects.hpp)
   MaterialParameters material;
   SimulationOptions integration;
   std::optional<double> start_time;   // s since periastron; default from the tidal onset
@@ -55,15 +55,7 @@ struct FlybyConfig {
   // progress_interval): what the checkpoint key is taken over. Set by the stage's
   // configure(), which sees the scene root.
   std::string run_identity;
-
-  bool has_effect(const std::string& name) const {
-    return std::find(effects.begin(), effects.end(), name) != effects.end();
-  }
 };
-
-// The effects the flyby knows: the engine's (engine_effect_names()) and its own
-// stellar_tide, sintering and planet.
-std::vector<std::string> flyby_effect_names();
 
 // Reads and checks the `flyby` section (ConfigError with the key's line otherwise).
 FlybyConfig read_flyby_config(ConfigNode node, const SceneHeader& scene);

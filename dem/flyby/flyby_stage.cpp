@@ -116,7 +116,7 @@ const StageDescriptor& flyby_descriptor() {
     s.artifact = "dem";
     s.inputs = {"aggregate"};
     s.sections = {"flyby"};
-    s.effects = flyby_effect_names();
+    s.effects = DemEffects::all().names();
     // How often progress is printed and when checkpoints are written: a resume is
     // bit-exact (docs/artifacts.md "Faults"), so neither changes a number in dem.h5.
     s.result_neutral_keys = {"flyby.progress_interval", "flyby.checkpoint"};
@@ -639,7 +639,8 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
   const CheckpointKey run_key = checkpoint_key(cfg, agg, body_mass);
   const fs::path checkpoint = checkpoint_file(context.output_dir);
   std::vector<std::shared_ptr<const ExternalField>> fields;
-  if (cfg.has_effect("stellar_tide")) fields.push_back(std::make_shared<StellarTide>(star_mass, orbit, options.threads));
+  if (cfg.effects.has(DemEffect::stellar_tide))
+    fields.push_back(std::make_shared<StellarTide>(star_mass, orbit, options.threads));
   FlybyStart begun =
       start_or_resume(cfg, agg, options, fields, checkpoint, run_key, context.resume_across_builds, start);
   Simulation& sim = *begun.sim;

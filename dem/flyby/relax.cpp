@@ -50,10 +50,7 @@ double coordination_of(std::size_t contacts, std::size_t n) {
 std::size_t touching_pairs_of(const ParticleArrays& pile, const MaterialParameters& material,
                               SimulationOptions options) {
   options.gravity = "none";
-  std::vector<std::string> kept;
-  for (const auto& e : options.effects)
-    if (e != "self_gravity") kept.push_back(e);
-  options.effects = kept;
+  options.effects.remove(DemEffect::self_gravity);
   return Simulation(pile, material, options).contacts().size();
 }
 

@@ -6,14 +6,6 @@
 #include "dem/engine/gravity/gravity.hpp"
 
 namespace tidalfrag::dem {
-namespace {
-
-bool contains(const std::vector<std::string>& v, const std::string& s) {
-  return std::find(v.begin(), v.end(), s) != v.end();
-}
-
-}  // namespace
-
 MaterialParameters read_material(ConfigNode node) {
   MaterialParameters m;
   apply_friction_preset(m, node.choice<FrictionPreset>("preset", FrictionPreset::phi35));
@@ -44,7 +36,7 @@ MaterialParameters read_material(ConfigNode node) {
   return m;
 }
 
-SimulationOptions read_integration(ConfigNode node, const std::vector<std::string>& effects) {
+SimulationOptions read_integration(ConfigNode node, const DemEffects& effects) {
   SimulationOptions o;
   const Dimension none = dim::dimensionless;
   o.time_step = node.quantity("time_step", dim::time, 0.0, Range::nonnegative());
@@ -60,10 +52,8 @@ SimulationOptions read_integration(ConfigNode node, const std::vector<std::strin
   if (o.overlap_abort <= o.overlap_warning)
     node.fail("overlap_abort", "must exceed overlap_warning (" +
                                    readable_number(o.overlap_warning) + ")");
-  o.effects.clear();
-  for (const auto& e : effects)
-    if (contains(engine_effect_names(), e)) o.effects.push_back(e);
-  o.gravity = contains(o.effects, "self_gravity") ? choice_name(solver) : "none";
+  o.effects = effects & engine_effects();
+  o.gravity = o.effects.has(DemEffect::self_gravity) ? choice_name(solver) : "none";
   return o;
 }
 

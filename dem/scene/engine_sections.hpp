@@ -22,9 +22,9 @@ MaterialParameters read_material(ConfigNode node);
 
 // Reads a scene's integration section: time_step, steps_per_contact, gravity_interval,
 // gravity_solver (tree|direct), opening_angle, tree_leaf_size, quadrupole, skin_fraction,
-// overlap_warning, overlap_abort. `effects` is the stage's already-validated effects
-// list; the engine's effects are taken from it (others, such as stellar_tide or
-// sintering, are left to the caller). gravity = "none" unless self_gravity is among them.
-SimulationOptions read_integration(ConfigNode node, const std::vector<std::string>& effects);
+// overlap_warning, overlap_abort. `effects` are the stage's effects; the engine's are
+// taken from them (others, such as stellar_tide or sintering, are left to the caller).
+// gravity = "none" unless self_gravity is among them.
+SimulationOptions read_integration(ConfigNode node, const DemEffects& effects);
 
 }  // namespace tidalfrag::dem

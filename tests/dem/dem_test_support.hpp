@@ -69,7 +69,7 @@ inline ParticleArrays random_cloud(std::size_t n, double R, double r, double rho
   return p;
 }
 
-inline SimulationOptions contact_only(std::vector<std::string> effects) {
+inline SimulationOptions contact_only(DemEffects effects) {
   SimulationOptions o;
   o.effects = std::move(effects);
   o.gravity = "none";
@@ -80,7 +80,7 @@ inline SimulationOptions contact_only(std::vector<std::string> effects) {
 
 // 200 spheres (r 0.5 .. 0.75 m, 2000 kg/m^3) at rest in a 5 m ball: they collapse,
 // collide and rebound for ~2.6 free-fall times within 1e5 steps.
-inline Simulation collapsing_cloud(std::vector<std::string> effects, double eps, const std::string& gravity,
+inline Simulation collapsing_cloud(DemEffects effects, double eps, const std::string& gravity,
                             double theta, std::size_t n = 200, double speed = 0.0, double spin = 0.0) {
   MaterialParameters m;
   m.eps_N = m.eps_S = eps;

@@ -11,7 +11,7 @@ using namespace tidalfrag::dem::testing;
 
 
 TEST(Conservation, ElasticFrictionlessCloudConservesEnergyDirectSum) {
-  Simulation sim = collapsing_cloud({"self_gravity"}, 1.0, "direct", 0.5);
+  Simulation sim = collapsing_cloud({DemEffect::self_gravity}, 1.0, "direct", 0.5);
   const double drift = energy_drift(sim, 20000);
   std::printf("energy drift (direct, eps=1, 2e4 steps, N=200): %.3e; contacts at end %zu\n", drift,
               sim.quick_diagnostics().contact_count);
@@ -20,8 +20,7 @@ TEST(Conservation, ElasticFrictionlessCloudConservesEnergyDirectSum) {
 }
 
 TEST(Conservation, AllComponentsConserveAngularMomentum) {
-  Simulation sim = collapsing_cloud({"self_gravity", "friction", "rolling", "twisting", "cohesion"}, 0.55,
-                                    "direct", 0.5, 200, 1e-3, 1e-3);
+  Simulation sim = collapsing_cloud(engine_effects(), 0.55, "direct", 0.5, 200, 1e-3, 1e-3);
   sim.set_cohesion(5.0);
   const Diagnostics d0 = sim.diagnostics();
   const double L0 = std::hypot(d0.angular_momentum[0], d0.angular_momentum[1], d0.angular_momentum[2]);
@@ -40,7 +39,7 @@ TEST(Conservation, TreeEnergyDriftFallsWithOpeningAngle) {
   double drift[3];
   const double theta[3] = {1.0, 0.5, 0.25};
   for (int k = 0; k < 3; ++k) {
-    Simulation sim = collapsing_cloud({"self_gravity"}, 1.0, "tree", theta[k]);
+    Simulation sim = collapsing_cloud({DemEffect::self_gravity}, 1.0, "tree", theta[k]);
     drift[k] = energy_drift(sim, 10000);
     std::printf("tree theta %.2f: energy drift over 1e4 steps %.3e\n", theta[k], drift[k]);
   }

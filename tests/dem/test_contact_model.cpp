@@ -31,7 +31,7 @@ struct Bed {
   // A 1 kg, 0.1 m sphere resting on a fixed 100 m sphere (mass 1e20 kg) under a
   // 9.81 m/s^2 pull toward the bed's centre (acting on the small sphere only).
   static constexpr double r = 0.1, R = 100.0, g = 9.81, k = 1e6;
-  static Simulation make(MaterialParameters m, std::vector<std::string> effects, double vx, double wy,
+  static Simulation make(MaterialParameters m, DemEffects effects, double vx, double wy,
                          double wz) {
     ParticleArrays p;
     const double overlap = g * 1.0 / k;
@@ -70,7 +70,7 @@ TEST(ContactModel, HeadOnRestitutionMatchesEpsN09) {
 TEST(ContactModel, SlidingSphereRollsAtFiveSeventhsOfItsSpeed) {
   MaterialParameters m;
   m.mu_S = 0.5;
-  Simulation sim = Bed::make(m, {"friction"}, 1.0, 0.0, 0.0);
+  Simulation sim = Bed::make(m, {DemEffect::friction}, 1.0, 0.0, 0.0);
   sim.advance_to(0.4);  // sliding ends after 2 v0 / (7 mu g) = 0.058 s
   const auto& q = sim.particles();
   EXPECT_NEAR(Bed::speed(sim) / (5.0 / 7.0), 1.0, 0.02);
@@ -81,11 +81,11 @@ TEST(ContactModel, SlidingSphereRollsAtFiveSeventhsOfItsSpeed) {
 TEST(ContactModel, RollingResistanceStopsARollingSphere) {
   MaterialParameters m;
   {
-    Simulation free_roll = Bed::make(m, {"friction"}, 1.0, 1.0 / Bed::r, 0.0);
+    Simulation free_roll = Bed::make(m, {DemEffect::friction}, 1.0, 1.0 / Bed::r, 0.0);
     free_roll.advance_to(1.0);
     EXPECT_GT(Bed::speed(free_roll), 0.99) << "without rolling resistance it keeps rolling";
   }
-  Simulation sim = Bed::make(m, {"friction", "rolling"}, 1.0, 1.0 / Bed::r, 0.0);
+  Simulation sim = Bed::make(m, {DemEffect::friction, DemEffect::rolling}, 1.0, 1.0 / Bed::r, 0.0);
   sim.advance_to(1.0);  // cap mu_R beta R_r m g decelerates at ~3.7 m/s^2
   EXPECT_LT(Bed::speed(sim), 1e-3);
   EXPECT_LT(std::fabs(sim.particles().wy[0]) * Bed::r, 1e-3);
@@ -94,11 +94,11 @@ TEST(ContactModel, RollingResistanceStopsARollingSphere) {
 TEST(ContactModel, TwistingResistanceStopsASpinAboutTheNormal) {
   MaterialParameters m;
   {
-    Simulation free_spin = Bed::make(m, {"friction", "rolling"}, 0.0, 0.0, 10.0);
+    Simulation free_spin = Bed::make(m, {DemEffect::friction, DemEffect::rolling}, 0.0, 0.0, 10.0);
     free_spin.advance_to(1.0);
     EXPECT_GT(free_spin.particles().wz[0], 9.9) << "friction and rolling do not resist twisting";
   }
-  Simulation sim = Bed::make(m, {"friction", "rolling", "twisting"}, 0.0, 0.0, 10.0);
+  Simulation sim = Bed::make(m, {DemEffect::friction, DemEffect::rolling, DemEffect::twisting}, 0.0, 0.0, 10.0);
   sim.advance_to(1.0);  // cap mu_T mu_S beta R_r m g stops it in ~0.13 s
   EXPECT_LT(std::fabs(sim.particles().wz[0]), 1e-2);
 }
@@ -118,7 +118,7 @@ double gap_after_pull(double fraction) {
   const double x0 = f_cohesion / m.k_N;  // equilibrium overlap without pull
   p.add_sphere(-r + 0.5 * x0, 0, 0, r, 1.0);
   p.add_sphere(r - 0.5 * x0, 0, 0, r, 1.0);
-  Simulation sim(p, m, contact_only({"cohesion"}));
+  Simulation sim(p, m, contact_only({DemEffect::cohesion}));
   const double pull = fraction * f_cohesion, ramp = 2.0;
   sim.add_external_field(std::make_shared<LambdaField>(
       [=](double t, const ParticleArrays&, double* ax, double*, double*) {

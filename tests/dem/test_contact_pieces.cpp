@@ -233,7 +233,7 @@ constexpr double kMi = 2.0, kMj = 3.0;  // kg
 // origin and j at (d, 0, 0), with the optional pieces `effects` on (the normal spring
 // always acts; k_N = 2e4 N/m makes its push at x = 1e-3 m about the size of F_C, so the
 // difference of two runs keeps the pull to the last bits).
-std::array<double, 2> engine_acceleration(double d, const std::vector<std::string>& effects) {
+std::array<double, 2> engine_acceleration(double d, const tidalfrag::dem::DemEffects& effects) {
   using namespace tidalfrag::dem;
   ParticleArrays p;
   p.add_sphere(0.0, 0.0, 0.0, kRi, kMi);
@@ -263,7 +263,7 @@ TEST(ContactPieces, CohesionInTheEngineIsTheHandValueWhileTouching) {
   const double expected = hand_cohesion(kRi, kRj);
   for (const double x : {1e-3, 1e-9}) {
     const double d = kRi + kRj - x;
-    const auto with = engine_acceleration(d, {"cohesion"});
+    const auto with = engine_acceleration(d, {tidalfrag::dem::DemEffect::cohesion});
     const auto without = engine_acceleration(d, {});
     EXPECT_LT(without[0], 0.0) << "the normal spring pushes i away from j";
     EXPECT_NEAR((with[0] - without[0]) * kMi, expected, 1e-12 * expected) << "overlap " << x;
@@ -275,7 +275,7 @@ TEST(ContactPieces, CohesionInTheEngineIsTheHandValueWhileTouching) {
 // inside the neighbour skin) the pair is not in contact: no pull, no force at all.
 TEST(ContactPieces, CohesionInTheEngineIsZeroAtAndBeyondContact) {
   for (const double gap : {0.0, 1e-9, 1e-3, 0.04}) {
-    const auto with = engine_acceleration(kRi + kRj + gap, {"cohesion"});
+    const auto with = engine_acceleration(kRi + kRj + gap, {tidalfrag::dem::DemEffect::cohesion});
     EXPECT_EQ(with[0], 0.0) << "gap " << gap;
     EXPECT_EQ(with[1], 0.0) << "gap " << gap;
   }

@@ -169,7 +169,7 @@ TEST(Simulation, CollidingDriftingClustersMatchAThinSkinBitForBit) {
   };
   const auto run = [&](double skin_fraction) {
     SimulationOptions o;
-    o.effects = engine_effect_names();
+    o.effects = engine_effects();
     o.gravity = "tree";
     o.gravity_interval = 5;
     o.threads = 2;
@@ -208,7 +208,7 @@ Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
   m.expected_max_speed = 5e-3;
   m.cohesion = 2.0;
   SimulationOptions o;
-  o.effects = engine_effect_names();
+  o.effects = engine_effects();
   o.gravity = "tree";
   o.gravity_interval = 5;
   o.threads = threads;
@@ -460,7 +460,7 @@ TEST(Simulation, AbortsOnExcessiveOverlapWithIds) {
 TEST(Simulation, RejectsUnknownEffectsAndBadParticles) {
   ParticleArrays p;
   p.add_sphere(0, 0, 0, 0.1, 1.0);
-  EXPECT_THROW(Simulation(p, MaterialParameters{}, contact_only({"stellar_tide"})), std::invalid_argument);
+  EXPECT_THROW(Simulation(p, MaterialParameters{}, contact_only({DemEffect::stellar_tide})), std::invalid_argument);
   p.radius[0] = -1.0;
   EXPECT_THROW(Simulation(p, MaterialParameters{}, contact_only({})), std::invalid_argument);
 }
@@ -476,16 +476,17 @@ TEST(SceneParsing, MaterialPresetsAndIntegration) {
   EXPECT_DOUBLE_EQ(m.eps_N, 0.6);
   EXPECT_DOUBLE_EQ(m.mu_R, 1.05);
   const SimulationOptions o =
-      read_integration(root.child("integration"), {"self_gravity", "friction", "stellar_tide"});
+      read_integration(root.child("integration"),
+                       {DemEffect::self_gravity, DemEffect::friction, DemEffect::stellar_tide});
   EXPECT_EQ(o.gravity_interval, 20);
   EXPECT_EQ(o.gravity, "direct");
   EXPECT_DOUBLE_EQ(o.opening_angle, 0.3);
-  EXPECT_EQ(o.effects, (std::vector<std::string>{"self_gravity", "friction"}));
+  EXPECT_EQ(o.effects.names(), (std::vector<std::string>{"self_gravity", "friction"}));
   EXPECT_NO_THROW(root.check_all_used());
   auto bad = ConfigNode::load_string("material: {preset: phi99}\n");
   EXPECT_THROW(read_material(bad.child("material")), ConfigError);
   auto no_gravity = ConfigNode::load_string("integration: {}\n");
-  EXPECT_EQ(read_integration(no_gravity.child("integration"), {"friction"}).gravity, "none");
+  EXPECT_EQ(read_integration(no_gravity.child("integration"), {DemEffect::friction}).gravity, "none");
 }
 
 TEST(Material, DerivedStiffnessKeepsTheDesignOverlap) {
@@ -563,7 +564,7 @@ TEST(Relax, SqueezedRowRelaxesToRestAtTheNewSpring) {
   MaterialParameters m;
   m.expected_max_speed = 0.1;
   SimulationOptions o;
-  o.effects = {"friction"};
+  o.effects = {DemEffect::friction};
   o.gravity = "none";
   o.threads = 1;
   RelaxReport report;

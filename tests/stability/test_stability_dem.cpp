@@ -253,7 +253,7 @@ TEST(StabilityDem, SuperEarthAt2e7MetresWithoutNaNAndMomentumChangedByTheTideOnl
   StoredAggregate agg = read_aggregate(dir / "aggregate.h5");
   MaterialParameters m;  // phi35, k_N from 1% overlap at the escape speed
   SimulationOptions o;
-  o.effects = {"self_gravity", "friction", "rolling", "twisting"};
+  o.effects = {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting};
   o.gravity = "direct";
   o.gravity_interval = 4;
   o.threads = 1;

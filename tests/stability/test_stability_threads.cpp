@@ -60,7 +60,7 @@ Simulation pile(int threads) {
   m.cohesion = 400.0;            // the paper's C5.2 preset
   m.expected_max_speed = 0.5;    // k_N: 1% overlap at 0.5 m/s (the spin sets speeds, not gravity)
   SimulationOptions o;
-  o.effects = {"self_gravity", "friction", "rolling", "twisting", "cohesion"};
+  o.effects = engine_effects();
   o.gravity = "tree";
   o.threads = threads;
   return Simulation(spinning_pile(pile_count()), m, o);

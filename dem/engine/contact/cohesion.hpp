@@ -9,7 +9,7 @@
 namespace tidalfrag::dem::contact {
 
 struct Cohesion {
-  static constexpr const char* effect = "cohesion";
+  static constexpr DemEffect effect = DemEffect::cohesion;
   static constexpr int history_width = 0;
   static constexpr HistorySpec history{};
   static constexpr int constant_count = 0;

@@ -10,8 +10,11 @@
 //   apply(PairKinematics, constants, history, dt, PairLoad&): its force and torques,
 //   energy(PairGeometry, history) and energy_account: what it stores,
 //   from(ResolvedMaterial): the piece resolved from the material,
-// and, an optional piece, the engine effect that switches it on (effect); a normal law,
-// its scene name and its contact time (dem/engine/contact/pieces.hpp).
+// and, an optional piece, the engine effect that switches it on (effect, a DemEffect of
+// dem/engine/effects.hpp); a normal law, its scene name and its contact time
+// (dem/engine/contact/pieces.hpp).
+#include "dem/engine/effects.hpp"
+
 namespace tidalfrag::dem::contact {
 
 // The pair as the kernel sees it at one step: i is the pair's first sphere, j its second.

@@ -11,7 +11,7 @@
 namespace tidalfrag::dem::contact {
 
 struct RollingSpring {
-  static constexpr const char* effect = "rolling";
+  static constexpr DemEffect effect = DemEffect::rolling;
   static constexpr int history_width = 3;
   static constexpr HistorySpec history{"rolling_angle", "rad", "rolling spring angle (pairs x 3)"};
   static constexpr int constant_count = 1;  // the dashpot coefficient

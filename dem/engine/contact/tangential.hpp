@@ -12,7 +12,7 @@
 namespace tidalfrag::dem::contact {
 
 struct TangentialSpring {
-  static constexpr const char* effect = "friction";
+  static constexpr DemEffect effect = DemEffect::friction;
   static constexpr int history_width = 3;
   static constexpr HistorySpec history{"tangential_spring", "m", "tangential spring displacement (pairs x 3)"};
   static constexpr int constant_count = 1;  // the dashpot coefficient

@@ -12,7 +12,7 @@
 namespace tidalfrag::dem::contact {
 
 struct TwistingSpring {
-  static constexpr const char* effect = "twisting";
+  static constexpr DemEffect effect = DemEffect::twisting;
   static constexpr int history_width = 1;
   static constexpr HistorySpec history{"twisting_angle", "rad", "twisting spring angle"};
   static constexpr int constant_count = 1;  // the dashpot coefficient

@@ -23,7 +23,7 @@ Simulation two_spheres() {
   p.add_sphere(1.99, 0.0, 0.0, 1.0, 4000.0);
   auto node = ConfigNode::load_string("{preset: phi35, expected_max_speed: 0.05}\n", "m.yaml");
   SimulationOptions o;
-  o.effects = {"friction"};
+  o.effects = {DemEffect::friction};
   o.threads = 1;
   return Simulation(std::move(p), read_material(node), o);
 }

@@ -31,7 +31,7 @@ SimulationOptions tiny_options() {
   o.steps_per_contact = 15;
   o.gravity_interval = 2;
   o.gravity = "direct";
-  o.effects = {"self_gravity", "friction", "rolling", "twisting"};
+  o.effects = {DemEffect::self_gravity, DemEffect::friction, DemEffect::rolling, DemEffect::twisting};
   o.threads = 1;
   return o;
 }
