@@ -9,10 +9,6 @@
 
 namespace tidalfrag::thermal {
 
-bool ThermalSettings::has(const std::string& effect) const {
-  return std::find(effects.begin(), effects.end(), effect) != effects.end();
-}
-
 namespace {
 
 void read_material(ConfigNode m, ThermalSettings& s) {
@@ -133,12 +129,12 @@ PassageSettings read_passage(ConfigNode p, const SceneHeader& scene, bool format
 
 ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
   ThermalSettings s;
-  s.effects = t.string_list("effects", std::vector<std::string>{}, known_thermal_effects());
+  s.effects = t.effect_list<ThermalEffect>("effects", {});
   read_material(t.child("material"), s);
 
   HeatColumnOptions& col = s.column;
   col.illumination.factor = t.quantity("illumination", dim::dimensionless, 1.0, Range::closed(0.0, 1.0));
-  if (auto section = effect_section(t, "rotation", s.has("rotation"), "thermal.effects")) {
+  if (auto section = effect_section(t, ThermalEffect::rotation, s.effects, "thermal.effects")) {
     ConfigNode& rot = *section;
     if (rot.choice<RotationMode>("mode", RotationMode::average) == RotationMode::average) {
       col.illumination.factor *= 0.25;  // fast rotator: intercepted pi R^2 over area 4 pi R^2
@@ -147,14 +143,14 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
       col.illumination.spin_phase = rot.quantity("phase", dim::angle, 0.0);
     }
   }
-  if (auto section = effect_section(t, "conductivity_T", s.has("conductivity_T"), "thermal.effects")) {
+  if (auto section = effect_section(t, ThermalEffect::conductivity_T, s.effects, "thermal.effects")) {
     ConfigNode& kT = *section;
     ConductivityLaw law;
     law.chi = kT.quantity("chi", dim::dimensionless, 1.0, Range::nonnegative());
     law.reference_temperature = kT.quantity("reference_temperature", dim::temperature, 100.0, Range::positive());
     col.conductivity_law = law;
   }
-  if (auto section = effect_section(t, "latent_heat", s.has("latent_heat"), "thermal.effects")) {
+  if (auto section = effect_section(t, ThermalEffect::latent_heat, s.effects, "thermal.effects")) {
     ConfigNode& lh = *section;
     SublimationCooling c;
     const Dimension specific_energy{0, 2, -2};
@@ -166,8 +162,8 @@ ThermalSettings read_thermal_settings(ConfigNode t, const SceneHeader& scene) {
     col.latent_heat = c;
   }
 
-  if (auto section = effect_section(t, "ice_retreat", s.has("ice_retreat"), "thermal.effects")) {
-    if (s.has("latent_heat"))
+  if (auto section = effect_section(t, ThermalEffect::ice_retreat, s.effects, "thermal.effects")) {
+    if (s.effects.has(ThermalEffect::latent_heat))
       t.fail("effects", "'latent_heat' (an ice surface that never recedes) and 'ice_retreat' (which "
                         "sublimates the exposed ice itself) count the same loss twice: keep one");
     col.ice_retreat = read_ice_retreat(*section, s.material);

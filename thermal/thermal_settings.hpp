@@ -25,6 +25,23 @@ enum class Exposure { start, periastron, fragment };
 enum class RotationMode { average, spin };
 // output.spacing of the sample times (sample_times).
 enum class TimeSpacing { asinh, linear };
+// The scene's `thermal.effects` (docs/scene_thermal.md).
+enum class ThermalEffect { latent_heat, rotation, conductivity_T, ice_retreat };
+
+}  // namespace tidalfrag::thermal
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::thermal::ThermalEffect> {
+  using E = thermal::ThermalEffect;
+  static constexpr std::pair<E, const char*> entries[] = {{E::latent_heat, "latent_heat"},
+                                                          {E::rotation, "rotation"},
+                                                          {E::conductivity_T, "conductivity_T"},
+                                                          {E::ice_retreat, "ice_retreat"}};
+};
+
+namespace tidalfrag::thermal {
+
+using ThermalEffects = EffectSet<ThermalEffect>;
 
 // The host-star passage (formation) and the Solar System passage share this shape.
 struct PassageSettings {
@@ -48,7 +65,7 @@ struct OutputSettings {
 };
 
 struct ThermalSettings {
-  std::vector<std::string> effects;
+  ThermalEffects effects;
   ThermalMaterial material;
   HeatColumnOptions column;           // illumination, conductivity law, latent heat
   DepthGridSpec grid_spec;
@@ -60,14 +77,7 @@ struct ThermalSettings {
   OutputSettings output;
   std::optional<PassageSettings> formation;
   std::optional<PassageSettings> passage;
-
-  bool has(const std::string& effect) const;
 };
-
-inline const std::vector<std::string>& known_thermal_effects() {
-  static const std::vector<std::string> e{"latent_heat", "rotation", "conductivity_T", "ice_retreat"};
-  return e;
-}
 
 // Reads `section` (the scene's `thermal:` node); throws ConfigError pointing at the key.
 ThermalSettings read_thermal_settings(ConfigNode section, const SceneHeader& scene);

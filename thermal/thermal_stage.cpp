@@ -71,7 +71,7 @@ const StageDescriptor& thermal_descriptor() {
     s.artifact = "thermal";
     s.optional_inputs = {"dem"};
     s.sections = {"thermal"};
-    s.effects = known_thermal_effects();
+    s.effects = ThermalEffects::all().names();
     s.output = {&thermal_artifact::schema(), &thermal_summary, &thermal_headlines};
     s.plot = {"plot_thermal.py"};  // scripts/plot_thermal.py ARTIFACT PLOTS_DIR
     return s;
