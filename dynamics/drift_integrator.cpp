@@ -102,17 +102,17 @@ DriftResult integrate_drift(const DriftProblem& problem, const IntegratorSetting
   for (const auto& p : problem.phases)
     rates.push_back(scale(dissipation_coefficients(problem.body, p, problem.drag_coefficient,
                                                    problem.effects),
-                          heat, problem.effects.galactic_heating));
+                          heat, problem.effects.has(DriftEffect::galactic_heating)));
   const auto mean = averaged_coefficients(problem.body, problem.phases, problem.drag_coefficient,
                                           problem.effects);
-  rates.push_back(scale(mean, heat, problem.effects.galactic_heating));
+  rates.push_back(scale(mean, heat, problem.effects.has(DriftEffect::galactic_heating)));
   auto rates_of = [&](int phase) -> ScaledRates* {
     return phase < 0 ? &rates.back() : &rates.at(static_cast<std::size_t>(phase));
   };
 
   DriftResult result;
   result.reference_terminal_speed = combined_terminal_speed(
-      mean, problem.effects.galactic_heating ? heat.energy_gain_rate() : 0.0);
+      mean, problem.effects.has(DriftEffect::galactic_heating) ? heat.energy_gain_rate() : 0.0);
   const double v_ref = result.reference_terminal_speed;
   const bool band_defined = std::isfinite(v_ref) && v_ref > 0.0;
   auto in_band = [&](double v) { return std::abs(v - v_ref) <= terminal_tolerance * v_ref; };

@@ -28,7 +28,7 @@ const std::vector<std::string>& known_steppers();
 struct DriftProblem {
   DriftBody body;
   StellarHeating heating;
-  DriftEffects effects;
+  DriftEffects effects = DriftEffects::all();
   double drag_coefficient = 1.0;
   std::vector<IsmPhase> phases;
   std::vector<PhaseSegment> history;  // covers [0, age]

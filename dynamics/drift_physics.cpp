@@ -63,8 +63,8 @@ DissipationCoefficients dissipation_coefficients(const DriftBody& body, const Is
                                                  double drag_coefficient,
                                                  const DriftEffects& effects) {
   DissipationCoefficients k;
-  if (effects.gas_drag) k.drag = gas_drag_coefficient(body, phase.number_density, drag_coefficient);
-  if (effects.alfven_wing)
+  if (effects.has(DriftEffect::gas_drag)) k.drag = gas_drag_coefficient(body, phase.number_density, drag_coefficient);
+  if (effects.has(DriftEffect::alfven_wing))
     k.alfven = alfven_wing_coefficient(body, phase.magnetic_field, phase.alfven_speed);
   return k;
 }

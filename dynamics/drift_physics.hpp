@@ -5,7 +5,25 @@
 #include <string>
 #include <vector>
 
+#include "core/effect_set.hpp"
+
 namespace tidalfrag::dynamics {
+
+// The mechanisms that act: the scene's `drift.effects` (docs/scene_dynamics.md).
+enum class DriftEffect { galactic_heating, gas_drag, alfven_wing };
+
+}  // namespace tidalfrag::dynamics
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::dynamics::DriftEffect> {
+  using E = dynamics::DriftEffect;
+  static constexpr std::pair<E, const char*> entries[] = {
+      {E::galactic_heating, "galactic_heating"}, {E::gas_drag, "gas_drag"}, {E::alfven_wing, "alfven_wing"}};
+};
+
+namespace tidalfrag::dynamics {
+
+using DriftEffects = EffectSet<DriftEffect>;
 
 // A prolate body with semi-axes a >= c (the paper's a and c; M = pi rho a c^2).
 struct DriftBody {
@@ -37,13 +55,6 @@ struct StellarHeating {
   // e_gain = (1/2) d v_d^2/dtau = v_d0^2 / (2 tau_d0), J/kg/s.
   double energy_gain_rate() const;
   double dispersion_at(double age) const;
-};
-
-// Which mechanisms act (the scene's drift effects).
-struct DriftEffects {
-  bool galactic_heating = true;
-  bool gas_drag = true;
-  bool alfven_wing = true;
 };
 
 // Coefficients of the rate laws, fixed for one body in one phase:

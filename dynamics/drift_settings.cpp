@@ -11,11 +11,6 @@ namespace tidalfrag::dynamics {
 
 namespace c = tidalfrag::constants;
 
-const std::vector<std::string>& drift_effect_names() {
-  static const std::vector<std::string> names{"galactic_heating", "gas_drag", "alfven_wing"};
-  return names;
-}
-
 std::vector<IsmPhase> default_ism_phases() {
   // Methods "Motion relative to the LSR": warm gas ~1e6 m^-3, cold neutral <~1e8,
   // molecular clouds 1e10..1e12 filling < 1 %; B ~ 1 nT, a few nT in clouds.
@@ -27,11 +22,7 @@ std::vector<IsmPhase> default_ism_phases() {
 
 DriftSettings read_drift_settings(ConfigNode d) {
   DriftSettings s;
-  const auto effects = d.string_list("effects", drift_effect_names(), drift_effect_names());
-  auto has = [&](const char* e) { return std::find(effects.begin(), effects.end(), e) != effects.end(); };
-  s.effects.galactic_heating = has("galactic_heating");
-  s.effects.gas_drag = has("gas_drag");
-  s.effects.alfven_wing = has("alfven_wing");
+  s.effects = d.effect_list<DriftEffect>("effects", DriftEffects::all());
 
   s.age = d.quantity("age", dim::time, std::nullopt, Range::positive());
   s.initial_speed = d.quantity("initial_speed", dim::velocity, 0.0, Range::nonnegative());

@@ -37,7 +37,7 @@ struct PopulationSettings {
 };
 
 struct DriftSettings {
-  DriftEffects effects;
+  DriftEffects effects = DriftEffects::all();
   StellarHeating heating;
   double drag_coefficient = 1.0;
   double age = 0.0;
@@ -63,8 +63,6 @@ struct DriftSettings {
   PopulationSettings population;
 };
 
-// Known drift effects, for `effects:`.
-const std::vector<std::string>& drift_effect_names();
 // The paper's three ISM phases (warm, cold neutral, molecular cloud).
 std::vector<IsmPhase> default_ism_phases();
 

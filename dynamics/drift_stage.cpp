@@ -30,7 +30,7 @@ const StageDescriptor& drift_descriptor() {
     s.artifact = "drift";
     s.optional_inputs = {"dem"};
     s.sections = {"drift"};
-    s.effects = drift_effect_names();
+    s.effects = DriftEffects::all().names();
     s.output = {&drift_artifact::schema(), &drift_summary, &drift_headlines};
     s.plot = {"plot_dynamics.py"};  // scripts/plot_dynamics.py ARTIFACT PLOTS_DIR
     return s;
@@ -100,7 +100,7 @@ struct DriftRun {
 // the integration: the terminal speeds in the residence-averaged medium and per phase, and
 // the Alfven-wing spin-down time per phase and residence-weighted (rates add).
 void closed_forms(const DriftSettings& s, const DriftBody& body, DriftBodyRow& row) {
-  const DriftEffects all{true, true, true};
+  const DriftEffects all = DriftEffects::all();
   const auto mean = averaged_coefficients(body, s.phases, s.drag_coefficient, all);
   const double g = s.heating.energy_gain_rate();
   row.terminal_speed_gas_drag = combined_terminal_speed({mean.drag, 0.0}, g);
@@ -164,12 +164,7 @@ DriftRun drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>& bo
 
 // The root attributes: effects, the ISM history kind, where the bodies came from, the stepper.
 void write_run_attributes(ArtifactWriter& out, const DriftSettings& s, const DriftRun& run) {
-  std::string effects;
-  for (const auto& [on, n] : {std::pair{s.effects.galactic_heating, "galactic_heating"},
-                              std::pair{s.effects.gas_drag, "gas_drag"},
-                              std::pair{s.effects.alfven_wing, "alfven_wing"}})
-    if (on) effects += (effects.empty() ? "" : ",") + std::string(n);
-  out.set_attribute("/", "effects", effects);
+  out.set_attribute("/", "effects", s.effects.joined());
   out.set_attribute("/", "ism_history", choice_name(s.history));
   out.set_attribute("/", "body_source", choice_name(s.body_source));
   out.set_attribute("/", "stepper", s.integrator.stepper);

@@ -27,8 +27,8 @@ DriftProblem single_phase(DriftBody body, IsmPhase phase, DriftEffects effects, 
 }
 
 const DriftBody kOumuamua{100.0, 10.0, 1000.0};
-const DriftEffects kDragOnly{true, true, false};
-const DriftEffects kAlfvenOnly{true, false, true};
+const DriftEffects kDragOnly{DriftEffect::galactic_heating, DriftEffect::gas_drag};
+const DriftEffects kAlfvenOnly{DriftEffect::galactic_heating, DriftEffect::alfven_wing};
 
 }  // namespace
 
@@ -77,7 +77,7 @@ TEST(DriftIntegrator, AlfvenApproachAndTimeToTerminalMatchAnalyticSolution) {
 TEST(DriftIntegrator, HeatingAloneFollowsStellarDispersion) {
   const IsmPhase p{"none", 0.0, 0.0, 1e3, 1.0};
   const double age = 5 * c::Gyr;
-  const auto r = integrate_drift(single_phase(kOumuamua, p, {true, false, false}, age),
+  const auto r = integrate_drift(single_phase(kOumuamua, p, DriftEffects{DriftEffect::galactic_heating}, age),
                                  IntegratorSettings{}, uniform_times(age, 11));
   for (std::size_t i = 0; i < r.time.size(); ++i)
     EXPECT_NEAR(r.speed[i], 1e4 * std::sqrt(r.time[i] / c::Gyr), 1e-6 * 1e4);
@@ -92,20 +92,21 @@ TEST(DriftIntegrator, LossesWithoutHeatingDecayToZeroSafely) {
   // v falls to ~20 m/s (y ~ 4e-6), so the absolute tolerance on y must sit well below.
   IntegratorSettings fine;
   fine.absolute_tolerance = 1e-16;
-  const auto drag = integrate_drift(single_phase(kOumuamua, cloud, {false, true, false}, age, v0),
+  const auto drag = integrate_drift(single_phase(kOumuamua, cloud, DriftEffects{DriftEffect::gas_drag}, age, v0),
                                     fine, uniform_times(age, 21));
   const double kd = gas_drag_coefficient(kOumuamua, 1e12, 1.0);
   for (std::size_t i = 0; i < drag.time.size(); ++i) {
     EXPECT_GE(drag.speed[i], 0.0);
     EXPECT_NEAR(drag.speed[i] / (v0 / (1 + kd * v0 * drag.time[i])), 1.0, 1e-6);
   }
-  const auto alf = integrate_drift(single_phase(kOumuamua, cloud, {false, false, true}, age, v0),
+  const auto alf = integrate_drift(single_phase(kOumuamua, cloud, DriftEffects{DriftEffect::alfven_wing}, age, v0),
                                    IntegratorSettings{}, uniform_times(age, 21));
   const double ka = alfven_wing_coefficient(kOumuamua, 1e-8, 1e3);
   for (std::size_t i = 0; i < alf.time.size(); ++i)
     EXPECT_NEAR(alf.speed[i], v0 * std::exp(-ka * alf.time[i]), 1e-6 * v0);
   // At rest with nothing acting: stays exactly at rest.
-  const auto rest = integrate_drift(single_phase(kOumuamua, cloud, {false, true, true}, age, 0.0),
+  const DriftEffects dissipation{DriftEffect::gas_drag, DriftEffect::alfven_wing};
+  const auto rest = integrate_drift(single_phase(kOumuamua, cloud, dissipation, age, 0.0),
                                     IntegratorSettings{}, {age});
   EXPECT_EQ(rest.final_speed, 0.0);
 }
@@ -114,7 +115,7 @@ TEST(DriftIntegrator, StiffAndExtremeInputsWithEveryStepper) {
   // n = 1e12, B = 10 nT, 10 Gyr, starting at 1,000 km/s: converges to the combined
   // closed form with every stepper (the initial decay is ~1e5 times faster than the span).
   const IsmPhase cloud{"dense_cloud", 1e12, 1e-8, 1e3, 1.0};
-  const auto problem = single_phase(kOumuamua, cloud, {true, true, true}, 10 * c::Gyr, 1e6);
+  const auto problem = single_phase(kOumuamua, cloud, DriftEffects::all(), 10 * c::Gyr, 1e6);
   const double g = problem.heating.energy_gain_rate();
   const double v_closed = combined_terminal_speed(
       {gas_drag_coefficient(kOumuamua, 1e12, 1.0), alfven_wing_coefficient(kOumuamua, 1e-8, 1e3)}, g);
@@ -140,7 +141,7 @@ TEST(DriftIntegrator, KilometreBodiesKeepStellarLikeSpeeds) {
   p.history = {{0.0, p.age, -1}};
   const auto big = integrate_drift(p, IntegratorSettings{}, {p.age});
   EXPECT_NEAR(big.final_speed / p.heating.dispersion_at(p.age), 1.0, 0.02);
-  auto small = single_phase(kOumuamua, {"cloud", 1e12, 3e-9, 1e3, 1.0}, {true, true, true}, p.age);
+  auto small = single_phase(kOumuamua, {"cloud", 1e12, 3e-9, 1e3, 1.0}, DriftEffects::all(), p.age);
   EXPECT_LT(integrate_drift(small, IntegratorSettings{}, {p.age}).final_speed,
             0.2 * p.heating.dispersion_at(p.age));
 }
