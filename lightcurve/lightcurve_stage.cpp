@@ -18,9 +18,22 @@
 #include "lightcurve/schema/lightcurve_artifact.hpp"
 
 namespace tidalfrag::lightcurve {
+// The scene's `lightcurve.effects` (docs/scene_lightcurve.md).
+enum class LightcurveEffect { tumbling, moving_geometry };
+}  // namespace tidalfrag::lightcurve
+
+template <>
+struct tidalfrag::ChoiceTable<tidalfrag::lightcurve::LightcurveEffect> {
+  using E = lightcurve::LightcurveEffect;
+  static constexpr std::pair<E, const char*> entries[] = {{E::tumbling, "tumbling"},
+                                                          {E::moving_geometry, "moving_geometry"}};
+};
+
+namespace tidalfrag::lightcurve {
 
 namespace {
 
+using LightcurveEffects = EffectSet<LightcurveEffect>;
 namespace c = tidalfrag::constants;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -36,7 +49,7 @@ struct FragmentChoice {
 };
 
 struct LightcurveSettings {
-  std::vector<std::string> effects;
+  LightcurveEffects effects;
   GeometryKind geometry_kind = GeometryKind::oumuamua_2017;
   HeliocentricOrbit orbit;
   double start_jd = 0.0, duration = 0.0, phase_angle = 0.0;
@@ -57,9 +70,8 @@ double read_date(ConfigNode& node, const std::string& key, const std::string& fa
 
 LightcurveSettings read_settings(ConfigNode l) {
   LightcurveSettings s;
-  s.effects = l.string_list("effects", lightcurve_effect_names(), lightcurve_effect_names());
-  auto has = [&](const char* e) { return std::find(s.effects.begin(), s.effects.end(), e) != s.effects.end(); };
-  s.comparison.tumbling = has("tumbling");
+  s.effects = l.effect_list<LightcurveEffect>("effects", LightcurveEffects::all());
+  s.comparison.tumbling = s.effects.has(LightcurveEffect::tumbling);
 
   ConfigNode g = l.child("geometry");
   s.geometry_kind = g.choice<GeometryKind>("kind", GeometryKind::oumuamua_2017);
@@ -198,7 +210,7 @@ const StageDescriptor& lightcurve_descriptor() {
     s.optional_inputs = {"dem"};
     s.sections = {"lightcurve"};
     s.header_sections = {"seed"};
-    s.effects = lightcurve_effect_names();
+    s.effects = LightcurveEffects::all().names();
     s.output = {&lightcurve_artifact::schema(), &lightcurve_summary, &lightcurve_headlines};
     s.plot = {"plot_lightcurve.py"};  // scripts/plot_lightcurve.py ARTIFACT PLOTS_DIR
     return s;
@@ -282,9 +294,7 @@ const std::vector<Column<BodyLightcurve>>& body_columns() {
 // The root attributes and scalars: effects, geometry, scattering law and the comparison's band.
 void write_comparison_settings(ArtifactWriter& out, const LightcurveSettings& s) {
   namespace l = lightcurve_artifact;
-  std::string effects;
-  for (const auto& e : s.effects) effects += (effects.empty() ? "" : ",") + e;
-  out.set_attribute("/", "effects", effects);
+  out.set_attribute("/", "effects", s.effects.joined());  // in table order
   out.set_attribute("/", "geometry_kind", choice_name(s.geometry_kind));
   out.set_attribute("/", "scattering_law", choice_name(s.comparison.scattering.law));
   write_scalar(out, l::lambert_weight, s.comparison.scattering.lambert_weight);
@@ -311,7 +321,7 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
   LightcurveSettings s = settings_;
   s.comparison.threads = std::max(1, context.threads);
   GslErrorsAsStatus gsl_guard;  // the elliptic functions return NaN on error instead of aborting
-  const bool moving = std::find(s.effects.begin(), s.effects.end(), "moving_geometry") != s.effects.end();
+  const bool moving = s.effects.has(LightcurveEffect::moving_geometry);
 
   std::vector<BodyModel> bodies;
   if (s.fragments.enabled) {
@@ -343,11 +353,6 @@ void LightcurveStage::run(const StageContext& context, ArtifactWriter& out) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& lightcurve_effect_names() {
-  static const std::vector<std::string> names = {"tumbling", "moving_geometry"};
-  return names;
-}
 
 std::unique_ptr<Stage> make_lightcurve_stage() { return std::make_unique<LightcurveStage>(); }
 

@@ -9,7 +9,6 @@
 
 namespace tidalfrag::lightcurve {
 std::unique_ptr<tidalfrag::Stage> make_lightcurve_stage();
-const std::vector<std::string>& lightcurve_effect_names();
 }  // namespace tidalfrag::lightcurve
 
 namespace tidalfrag {
