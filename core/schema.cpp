@@ -68,6 +68,39 @@ void check_before_write(const DatasetSpec& d, const std::vector<double>& values)
 
 namespace {
 
+void check_attribute_spec(const AttributeSpec& a, bool numeric) {
+  if (numeric == (a.units[0] == '\0'))
+    throw std::logic_error(std::string("attribute spec '") + a.name + "': " +
+                           (numeric ? "a number needs a unit (\"1\" for pure numbers)" : "a string has no unit"));
+}
+
+}  // namespace
+
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, double value, const std::string& object) {
+  check_attribute_spec(a, true);
+  if (!holds(a.rule, value))
+    throw ArtifactWriteError("refusing to write attribute '" + std::string(a.name) + "': it is " + show(value) +
+                             "; allowed: " + describe(a.rule) +
+                             " (a stage computed a value its artifact's contract forbids; nothing is committed)");
+  out.set_attribute(object, a.name, value, a.units);
+}
+
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, std::int64_t value, const std::string& object) {
+  check_attribute_spec(a, true);
+  if (!holds(a.rule, static_cast<double>(value)))
+    throw ArtifactWriteError("refusing to write attribute '" + std::string(a.name) + "': it is " +
+                             std::to_string(value) + "; allowed: " + describe(a.rule) +
+                             " (a stage computed a value its artifact's contract forbids; nothing is committed)");
+  out.set_attribute(object, a.name, value, a.units);
+}
+
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, const std::string& value, const std::string& object) {
+  check_attribute_spec(a, false);
+  out.set_attribute(object, a.name, value);
+}
+
+namespace {
+
 // The datasets with a value rule of one group ("particles/", "fragments/") hold one value (or
 // row) per item: each has rank 1 or 2 (never a scalar) and all share their row count.
 // A crafted file with a short or empty column would otherwise be indexed past its end

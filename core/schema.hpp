@@ -36,9 +36,13 @@ struct DatasetSpec {
   ValueRule rule = ValueRule::any;
 };
 
+// One attribute (a root one unless written on a group), named once with its unit
+// ("" for a string attribute) and description; numbers are held to `rule` on write and,
+// when listed in ArtifactSchema::checked_attributes, on read.
 struct AttributeSpec {
-  const char* name;  // a root attribute
+  const char* name;
   const char* units;
+  const char* description;
   ValueRule rule = ValueRule::any;
 };
 
@@ -92,6 +96,15 @@ inline void write(ArtifactWriter& out, const DatasetSpec& d, const Matrix& value
 inline void write(ArtifactWriter& out, const DatasetSpec& d, const std::vector<std::string>& values) {
   write_at(out, d.name, d, values);
 }
+// Writes an attribute through its spec on `object` (the root by default): a number with
+// its unit, held to the spec's rule (ArtifactWriteError otherwise); a string when the
+// spec has no unit. A number through a unitless spec, or a string through one with a
+// unit, is a programming error (std::logic_error).
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, double value, const std::string& object = "/");
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, std::int64_t value, const std::string& object = "/");
+void write_attribute(ArtifactWriter& out, const AttributeSpec& a, const std::string& value,
+                     const std::string& object = "/");
+
 // A one-element dataset read back with ArtifactReader::read_scalar.
 inline void write_scalar(ArtifactWriter& out, const DatasetSpec& d, double value) {
   write_scalar_at(out, d.name, d, value);

@@ -27,24 +27,29 @@ namespace {
 // `tidalfrag fragments` table): "run: ended at t = +5.0 h (converged: the fragment
 // table unchanged since +0.83 h); 1640000 steps of 0.0178 s in 1h45m over 2 segments".
 std::string run_line(const ArtifactReader& r) {
-  if (!r.has_attribute("/", "stop_reason") || !r.has_attribute("/", "end_time")) return "";
+  if (!r.has_attribute("/", dem_artifact::attr::stop_reason.name) ||
+      !r.has_attribute("/", dem_artifact::attr::end_time.name))
+    return "";
   const auto hours = [](double s) { return printf_number(s / constants::hour, "%+.3g") + " h"; };
-  const std::string reason = r.attribute("/", "stop_reason");
-  std::string line = "run: ended at t = " + hours(r.attribute_double("/", "end_time")) + " (" + reason;
-  if (reason == "converged" && r.has_attribute("/", "convergence_last_change"))
-    line += ": the fragment table unchanged since " + hours(r.attribute_double("/", "convergence_last_change"));
+  const std::string reason = r.attribute("/", dem_artifact::attr::stop_reason.name);
+  std::string line =
+      "run: ended at t = " + hours(r.attribute_double("/", dem_artifact::attr::end_time.name)) + " (" + reason;
+  if (reason == "converged" && r.has_attribute("/", dem_artifact::attr::convergence_last_change.name))
+    line += ": the fragment table unchanged since " +
+            hours(r.attribute_double("/", dem_artifact::attr::convergence_last_change.name));
   else if (reason == "cap")
     line += ": the convergence cap, the table still changing";
   line += ")";
-  if (r.has_attribute("/", "steps") && r.has_attribute("/", "time_step"))
-    line += "; " + printf_number(r.attribute_double("/", "steps"), "%.0f") + " steps of " +
-            printf_number(r.attribute_double("/", "time_step"), "%.3g") + " s";
-  if (r.has_attribute("/", "wall_time")) {
-    line += " in " + format_duration(r.attribute_double("/", "wall_time"));
-    if (r.has_attribute("/", "segments")) {
-      const double segments = r.attribute_double("/", "segments");
+  if (r.has_attribute("/", dem_artifact::attr::steps.name) && r.has_attribute("/", dem_artifact::attr::time_step.name))
+    line += "; " + printf_number(r.attribute_double("/", dem_artifact::attr::steps.name), "%.0f") + " steps of " +
+            printf_number(r.attribute_double("/", dem_artifact::attr::time_step.name), "%.3g") + " s";
+  if (r.has_attribute("/", dem_artifact::attr::wall_time.name)) {
+    line += " in " + format_duration(r.attribute_double("/", dem_artifact::attr::wall_time.name));
+    if (r.has_attribute("/", dem_artifact::attr::segments.name)) {
+      const double segments = r.attribute_double("/", dem_artifact::attr::segments.name);
       if (segments > 1.0) line += " over " + printf_number(segments, "%.0f") + " segments";
-    } else if (r.has_attribute("/", "resumed") && r.attribute_double("/", "resumed") > 0.5) {
+    } else if (r.has_attribute("/", dem_artifact::attr::resumed.name) &&
+               r.attribute_double("/", dem_artifact::attr::resumed.name) > 0.5) {
       line += " (its last segment: this file predates the whole run's wall time)";
     }
   }
@@ -101,8 +106,11 @@ std::vector<Headline> aggregate_headlines(const ArtifactReader& r) {
                                                             : std::vector<std::size_t>{};
   out.push_back({"particles", shape.size() == 1 ? static_cast<double>(shape[0]) : std::nan(""), "1",
                  "spheres in the pile"});
-  out.push_back({"settled", r.has_attribute("/", "settled") ? r.attribute_double("/", "settled") : std::nan(""), "1",
-                 "1 if the pile came to rest within the time limit"});
+  out.push_back({"settled",
+                 r.has_attribute("/", aggregate_artifact::attr::settled.name)
+                     ? r.attribute_double("/", aggregate_artifact::attr::settled.name)
+                     : std::nan(""),
+                 "1", "1 if the pile came to rest within the time limit"});
   return out;
 }
 
@@ -139,8 +147,9 @@ std::vector<Headline> dem_headlines(const ArtifactReader& r) {
       {"min_c_over_a", ca_min, "1", "the smallest c/a of the fragments of at least 1e6 kg"},
       {"max_energy_change_fraction", fe_max, "1", "the largest f_E = (E' - E_0)/|E_0| of the fragments"},
   };
-  if (r.has_attribute("/", "end_time"))
-    out.push_back({"end_time", r.attribute_double("/", "end_time"), "s", "when the flyby ended, since periastron"});
+  if (r.has_attribute("/", dem_artifact::attr::end_time.name))
+    out.push_back({"end_time", r.attribute_double("/", dem_artifact::attr::end_time.name), "s",
+                   "when the flyby ended, since periastron"});
   return out;
 }
 
@@ -167,13 +176,14 @@ std::string fragment_table_text(const ArtifactReader& reader) {
 }
 
 std::string fragments_summary(const ArtifactReader& r) {
-  return "fragments of " + r.attribute("/", "source") + " at t = " +
-         printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g") + " h since periastron\n" + dem_summary(r);
+  return "fragments of " + r.attribute("/", dem_artifact::attr::source.name) + " at t = " +
+         printf_number(r.attribute_double("/", dem_artifact::attr::state_time.name) / constants::hour, "%.4g") +
+         " h since periastron\n" + dem_summary(r);
 }
 
 // A flyby snapshot: the time and the touching groups.
 std::string snapshot_summary(const ArtifactReader& r) {
-  if (!r.has(d::snapshot_group.name) || !r.has_attribute("/", "time")) return "";
+  if (!r.has(d::snapshot_group.name) || !r.has_attribute("/", dem_artifact::attr::state_time.name)) return "";
   const auto group = r.read_ints(d::snapshot_group.name);
   const auto mass = read_if_present(r, d::particle_mass);
   std::vector<double> group_mass;
@@ -194,9 +204,10 @@ std::string snapshot_summary(const ArtifactReader& r) {
     if (group_count[g] >= 2) ++multi;
   }
   std::ostringstream out;
-  out << "snapshot at t = " << printf_number(r.attribute_double("/", "time") / constants::hour, "%.4g")
-      << " h since periastron: " << group.size() << " spheres in " << group_mass.size() << " touching groups ("
-      << multi << " of >= 2 spheres)";
+  out << "snapshot at t = "
+      << printf_number(r.attribute_double("/", dem_artifact::attr::state_time.name) / constants::hour, "%.4g")
+      << " h since periastron: " << group.size() << " spheres in " << group_mass.size() << " touching groups (" << multi
+      << " of >= 2 spheres)";
   if (!group_mass.empty() && total > 0)
     out << "; largest group " << group_count[largest] << " spheres, "
         << printf_number(100 * group_mass[largest] / total, "%.1f") << "% of the mass";

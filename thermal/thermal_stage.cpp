@@ -54,8 +54,8 @@ std::vector<char> parent_surface(const ArtifactReader& dem, const dem_artifact::
   std::vector<char> parent(t.rows(), 0);
   if (!t.parent_surface.empty()) {
     for (std::size_t i = 0; i < t.rows(); ++i) parent[i] = t.parent_surface[i] != 0;
-  } else if (dem.has_attribute("/", "start_time")) {
-    const double flyby_start = dem.attribute_double("/", "start_time");
+  } else if (dem.has_attribute("/", dem_artifact::attr::start_time.name)) {
+    const double flyby_start = dem.attribute_double("/", dem_artifact::attr::start_time.name);
     for (std::size_t i = 0; i < t.rows(); ++i) parent[i] = t.exposure_time[i] <= flyby_start;
   }
   return parent;

@@ -67,9 +67,11 @@ StoredAggregate read_aggregate(const fs::path& path) {
   double extent = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     extent = std::max(extent, std::hypot(p.x[i], p.y[i], p.z[i]) + p.radius[i]);
-  a.body_radius = r.has_attribute("/", "body_radius") ? r.attribute_double("/", "body_radius") : extent;
-  a.bulk_density = r.has_attribute("/", "bulk_density")
-                       ? r.attribute_double("/", "bulk_density")
+  a.body_radius = r.has_attribute("/", aggregate_artifact::attr::body_radius.name)
+                      ? r.attribute_double("/", aggregate_artifact::attr::body_radius.name)
+                      : extent;
+  a.bulk_density = r.has_attribute("/", aggregate_artifact::attr::bulk_density.name)
+                       ? r.attribute_double("/", aggregate_artifact::attr::bulk_density.name)
                        : p.total_mass() / (4.0 / 3.0 * constants::pi * std::pow(a.body_radius, 3));
   // Label and bytes: the flyby's checkpoint key must change when the file's content does.
   a.hash = (r.has_attribute("/", "artifact_hash") ? r.artifact_hash() : std::string()) + "@" + r.content_id();

@@ -126,16 +126,16 @@ class AggregateStage : public Stage {
     write(out, g::velocity, columns(p.vx, p.vy, p.vz));
     write(out, g::spin, columns(p.wx, p.wy, p.wz));
     write(out, spec_.size_law == SizeLaw::cumulative ? g::radius_cumulative : g::radius_differential, p.radius);
-    out.set_attribute("/", "size_index", spec_.size_index, "1");
-    out.set_attribute("/", "size_distribution", choice_name(spec_.size_law));
+    write_attribute(out, g::attr::size_index, spec_.size_index);
+    write_attribute(out, g::attr::size_distribution, choice_name(spec_.size_law));
     write(out, g::mass, p.mass);
-    out.set_attribute("/", "bulk_density", r.bulk_density, "kg/m^3");
-    out.set_attribute("/", "body_radius", r.body_radius, "m");
-    out.set_attribute("/", "particle_density", r.particle_density, "kg/m^3");
-    out.set_attribute("/", "max_overlap_fraction", r.max_overlap_fraction, "1");
-    out.set_attribute("/", "settle_time", r.settle_time, "s");
-    out.set_attribute("/", "settle_steps", static_cast<std::int64_t>(r.steps), "1");
-    out.set_attribute("/", "settled", static_cast<std::int64_t>(r.settled ? 1 : 0), "1");
+    write_attribute(out, g::attr::bulk_density, r.bulk_density);
+    write_attribute(out, g::attr::body_radius, r.body_radius);
+    write_attribute(out, g::attr::particle_density, r.particle_density);
+    write_attribute(out, g::attr::max_overlap_fraction, r.max_overlap_fraction);
+    write_attribute(out, g::attr::settle_time, r.settle_time);
+    write_attribute(out, g::attr::settle_steps, static_cast<std::int64_t>(r.steps));
+    write_attribute(out, g::attr::settled, static_cast<std::int64_t>(r.settled ? 1 : 0));
     log::info("aggregate: N " + std::to_string(p.size()) + ", R " + readable_number(r.body_radius) + " m, bulk " +
               readable_number(r.bulk_density) + " kg/m^3, max overlap " +
               readable_number(100 * r.max_overlap_fraction) + "%");

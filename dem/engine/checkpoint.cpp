@@ -104,19 +104,19 @@ void Simulation::write_checkpoint(const std::filesystem::path& path,
   for (int a = 0; a < 6; ++a) to_caller_order(*slotted[a], ids_, f[a]);
   write(w, d::fast_acceleration, columns(f[0], f[1], f[2]));
   write(w, d::angular_acceleration, columns(f[3], f[4], f[5]));
-  w.set_attribute("/", "time", time_, "s");
-  w.set_attribute("/", "steps", static_cast<std::int64_t>(steps_), "1");
+  write_attribute(w, d::attr::state_time, time_);
+  write_attribute(w, d::attr::steps, static_cast<std::int64_t>(steps_));
   // The clock's origin: time = clock_origin + (steps - step_origin) dt, the same
   // expression before and after a resume.
-  w.set_attribute("/", "clock_origin", clock_origin_, "s");
-  w.set_attribute("/", "step_origin", static_cast<std::int64_t>(step_origin_), "1");
-  w.set_attribute("/", "time_step", dt_, "s");
-  w.set_attribute("/", "k_N", material_.k_N, "N/m");
-  w.set_attribute("/", "k_S", material_.k_S, "N/m");
+  write_attribute(w, d::attr::clock_origin, clock_origin_);
+  write_attribute(w, d::attr::step_origin, static_cast<std::int64_t>(step_origin_));
+  write_attribute(w, d::attr::time_step, dt_);
+  write_attribute(w, d::attr::k_N, material_.k_N);
+  write_attribute(w, d::attr::k_S, material_.k_S);
   // The Hertz law's modulus, when that law runs (a linear-law file keeps its old layout).
-  if (material_.effective_modulus > 0.0) w.set_attribute("/", "effective_modulus", material_.effective_modulus, "Pa");
-  w.set_attribute("/", "cohesion", material_.input.cohesion, "Pa");
-  w.set_attribute("/", "fast_forces_valid", static_cast<std::int64_t>(fast_valid_ ? 1 : 0), "1");
+  if (material_.effective_modulus > 0.0) write_attribute(w, d::attr::effective_modulus, material_.effective_modulus);
+  write_attribute(w, d::attr::cohesion, material_.input.cohesion);
+  write_attribute(w, d::attr::fast_forces_valid, static_cast<std::int64_t>(fast_valid_ ? 1 : 0));
   if (also) also(w);
   w.commit();
 }
@@ -139,19 +139,22 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   p.mass = r.read_doubles(d::particle_mass.name);
   p.inertia = r.read_doubles(d::particle_inertia.name);
   // The stored stiffness and step win over re-derivation, so the restart is exact.
-  material.k_N = r.attribute_double("/", "k_N");
-  material.k_S = r.attribute_double("/", "k_S");
-  if (r.has_attribute("/", "effective_modulus")) material.effective_modulus = r.attribute_double("/", "effective_modulus");
-  options.time_step = r.attribute_double("/", "time_step");
-  const double time = r.attribute_double("/", "time");
-  const auto steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
+  material.k_N = r.attribute_double("/", d::attr::k_N.name);
+  material.k_S = r.attribute_double("/", d::attr::k_S.name);
+  if (r.has_attribute("/", d::attr::effective_modulus.name))
+    material.effective_modulus = r.attribute_double("/", d::attr::effective_modulus.name);
+  options.time_step = r.attribute_double("/", d::attr::time_step.name);
+  const double time = r.attribute_double("/", d::attr::state_time.name);
+  const auto steps = static_cast<std::uint64_t>(r.attribute_double("/", d::attr::steps.name));
   // Older checkpoints have no clock origin: the clock then restarts at the stored time.
-  const bool has_origin = r.has_attribute("/", "clock_origin") && r.has_attribute("/", "step_origin");
-  options.start_time = has_origin ? r.attribute_double("/", "clock_origin") : time;
-  const double cohesion = r.attribute_double("/", "cohesion");
+  const bool has_origin =
+      r.has_attribute("/", d::attr::clock_origin.name) && r.has_attribute("/", d::attr::step_origin.name);
+  options.start_time = has_origin ? r.attribute_double("/", d::attr::clock_origin.name) : time;
+  const double cohesion = r.attribute_double("/", d::attr::cohesion.name);
   Simulation sim(std::move(p), material, options);
   sim.steps_ = steps;
-  sim.step_origin_ = has_origin ? static_cast<std::uint64_t>(r.attribute_double("/", "step_origin")) : steps;
+  sim.step_origin_ =
+      has_origin ? static_cast<std::uint64_t>(r.attribute_double("/", d::attr::step_origin.name)) : steps;
   sim.time_ = time;
   for (auto& f : fields) sim.add_external_field(std::move(f));
   if (cohesion > 0.0 && cohesion != sim.material_.input.cohesion) sim.set_cohesion(cohesion);
@@ -162,7 +165,7 @@ Simulation Simulation::read_checkpoint(const std::filesystem::path& path, Materi
   read_history(r, h);
   sim.restore_contact_state({std::vector<std::uint32_t>(first.begin(), first.end()),
                              std::vector<std::uint32_t>(second.begin(), second.end()), std::move(h)});
-  if (r.attribute_double("/", "fast_forces_valid") != 0.0) {
+  if (r.attribute_double("/", d::attr::fast_forces_valid.name) != 0.0) {
     std::vector<double> f[6];
     split(r.read_matrix(d::fast_acceleration.name), f[0], f[1], f[2], d::fast_acceleration.name);
     split(r.read_matrix(d::angular_acceleration.name), f[3], f[4], f[5], d::angular_acceleration.name);

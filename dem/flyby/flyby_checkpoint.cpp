@@ -13,6 +13,7 @@
 namespace tidalfrag::dem {
 
 namespace fs = std::filesystem;
+namespace run_attr = dem_artifact::attr;
 
 namespace {
 // The group of the checkpoint file that holds the stage's record.
@@ -29,8 +30,9 @@ std::string aside_stem(const std::string& run, const std::string& build) {
 std::pair<std::string, std::string> stored_keys(const fs::path& file) {
   try {
     ArtifactReader r(file);
-    if (r.has(kRunGroup) && r.has_attribute(kRunGroup, "scene_key") && r.has_attribute(kRunGroup, "build"))
-      return {r.attribute(kRunGroup, "scene_key"), r.attribute(kRunGroup, "build")};
+    if (r.has(kRunGroup) && r.has_attribute(kRunGroup, run_attr::scene_key.name) &&
+        r.has_attribute(kRunGroup, run_attr::build.name))
+      return {r.attribute(kRunGroup, run_attr::scene_key.name), r.attribute(kRunGroup, run_attr::build.name)};
   } catch (const std::exception&) {
   }
   return {};
@@ -117,13 +119,13 @@ void write_checkpoint(const Simulation& sim, const RunRecord& rec, const Checkpo
   const fs::path dir = file.parent_path();
   create_directories_no_symlinks(dir.parent_path(), dir.filename());  // never into a linked folder
   sim.write_checkpoint(file, [&](ArtifactWriter& w) {
-    w.set_attribute(kRunGroup, "scene_key", key.run);
-    w.set_attribute(kRunGroup, "build", key.build);
+    write_attribute(w, run_attr::scene_key, key.run, kRunGroup);
+    write_attribute(w, run_attr::build, key.build, kRunGroup);
     write(w, dem_artifact::checkpoint_builds, builds_with(rec, key.build));
-    w.set_attribute(kRunGroup, "next_exposure", rec.next_exposure, "s");
-    w.set_attribute(kRunGroup, "next_diagnostic", rec.next_diagnostic, "s");
-    w.set_attribute(kRunGroup, "wall_time", rec.earlier_wall_time + segment_wall_time, "s");
-    w.set_attribute(kRunGroup, "segments", rec.earlier_segments + 1, "1");
+    write_attribute(w, run_attr::next_exposure, rec.next_exposure, kRunGroup);
+    write_attribute(w, run_attr::next_diagnostic, rec.next_diagnostic, kRunGroup);
+    write_attribute(w, run_attr::checkpoint_wall_time, rec.earlier_wall_time + segment_wall_time, kRunGroup);
+    write_attribute(w, run_attr::checkpoint_segments, rec.earlier_segments + 1, kRunGroup);
     write(w, dem_artifact::checkpoint_exposure, rec.exposure);
     write_series(w, in_run("series"), rec.series);
     write_start_record(w, rec, kRunGroup);
@@ -137,17 +139,17 @@ std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const Chec
   try {
     const ArtifactSchema& schema = dem_artifact::checkpoint_schema();
     ArtifactReader r(file, schema.name, schema.version);
-    if (!r.has(kRunGroup) || !r.has_attribute(kRunGroup, "scene_key")) {
+    if (!r.has(kRunGroup) || !r.has_attribute(kRunGroup, run_attr::scene_key.name)) {
       log::warn("flyby: ignoring checkpoint " + file.string() + ": it was written by an older tidalfrag");
       return std::nullopt;
     }
-    const std::string run = r.attribute(kRunGroup, "scene_key");
+    const std::string run = r.attribute(kRunGroup, run_attr::scene_key.name);
     if (run != key.run && (key.legacy_run.empty() || run != key.legacy_run)) {
       log::warn("flyby: ignoring checkpoint " + file.string() +
                 ": it was written for a different flyby section, star, orbit or aggregate");
       return std::nullopt;
     }
-    const std::string writer = r.attribute(kRunGroup, "build");
+    const std::string writer = r.attribute(kRunGroup, run_attr::build.name);
     if (writer != key.build) {
       if (!across_builds) {
         log::warn("flyby: ignoring checkpoint " + file.string() + ": it was written by build " + writer +
@@ -160,12 +162,14 @@ std::optional<RunRecord> read_checkpoint_record(const fs::path& file, const Chec
     }
     RunRecord rec;
     rec.builds = r.read_strings(dem_artifact::checkpoint_builds.name);
-    *steps = static_cast<std::uint64_t>(r.attribute_double("/", "steps"));
-    rec.next_exposure = r.attribute_double(kRunGroup, "next_exposure");
-    rec.next_diagnostic = r.attribute_double(kRunGroup, "next_diagnostic");
-    if (r.has_attribute(kRunGroup, "wall_time")) rec.earlier_wall_time = r.attribute_double(kRunGroup, "wall_time");
-    if (r.has_attribute(kRunGroup, "segments"))
-      rec.earlier_segments = static_cast<std::int64_t>(r.attribute_double(kRunGroup, "segments"));
+    *steps = static_cast<std::uint64_t>(r.attribute_double("/", run_attr::steps.name));
+    rec.next_exposure = r.attribute_double(kRunGroup, run_attr::next_exposure.name);
+    rec.next_diagnostic = r.attribute_double(kRunGroup, run_attr::next_diagnostic.name);
+    if (r.has_attribute(kRunGroup, run_attr::checkpoint_wall_time.name))
+      rec.earlier_wall_time = r.attribute_double(kRunGroup, run_attr::checkpoint_wall_time.name);
+    if (r.has_attribute(kRunGroup, run_attr::checkpoint_segments.name))
+      rec.earlier_segments =
+          static_cast<std::int64_t>(r.attribute_double(kRunGroup, run_attr::checkpoint_segments.name));
     rec.exposure = r.read_doubles(dem_artifact::checkpoint_exposure.name);
     rec.series = read_series(r, in_run("series"));
     read_start_record(r, rec, kRunGroup);

@@ -11,65 +11,45 @@ namespace tidalfrag::dem {
 
 const std::vector<DiagnosticSeries>& diagnostic_series() {
   using S = DiagnosticSample;
+  namespace d = dem_artifact;
   static const std::vector<DiagnosticSeries> table = {
-      {"time", "s", "time since periastron", [](const S& s) { return s.engine.time; }},
-      {"distance", "m", "star to centre-of-mass distance on the Kepler orbit",
-       [](const S& s) { return s.distance; }},
-      {"kinetic_energy", "J", "translational kinetic energy in the orbiting frame",
-       [](const S& s) { return s.engine.kinetic_energy; }},
-      {"rotational_energy", "J", "kinetic energy of the spheres' spins",
-       [](const S& s) { return s.engine.rotational_energy; }},
-      {"gravitational_energy", "J", "mutual gravitational energy of the spheres",
-       [](const S& s) { return s.engine.gravitational_energy; }},
-      {"spring_energy", "J", "energy stored in the normal, tangential, rolling and twisting springs",
-       [](const S& s) { return s.engine.spring_energy; }},
-      {"cohesion_energy", "J", "cohesive bond energy, -c_p (2 beta R_r)^2 x per contact",
-       [](const S& s) { return s.engine.cohesion_energy; }},
-      {"external_energy", "J", "potential energy in the tidal (and planet) field",
-       [](const S& s) { return s.engine.external_energy; }},
-      {"total_energy", "J", "sum of the six energies above",
-       [](const S& s) { return s.engine.total_energy(); }},
-      {"momentum_x", "kg m/s", "total linear momentum, x", [](const S& s) { return s.engine.linear_momentum[0]; }},
-      {"momentum_y", "kg m/s", "total linear momentum, y", [](const S& s) { return s.engine.linear_momentum[1]; }},
-      {"momentum_z", "kg m/s", "total linear momentum, z", [](const S& s) { return s.engine.linear_momentum[2]; }},
-      {"angular_momentum_x", "kg m^2/s", "orbital plus spin angular momentum about the origin, x",
-       [](const S& s) { return s.engine.angular_momentum[0]; }},
-      {"angular_momentum_y", "kg m^2/s", "orbital plus spin angular momentum about the origin, y",
-       [](const S& s) { return s.engine.angular_momentum[1]; }},
-      {"angular_momentum_z", "kg m^2/s", "orbital plus spin angular momentum about the origin, z",
-       [](const S& s) { return s.engine.angular_momentum[2]; }},
-      {"max_overlap_fraction", "1", "largest overlap over the smaller radius of its pair",
-       [](const S& s) { return s.engine.max_overlap_fraction; }},
-      {"contact_count", "1", "sphere pairs in contact",
-       [](const S& s) { return static_cast<double>(s.engine.contact_count); }},
-      {"touching_groups", "1", "groups of touching spheres (friends-of-friends at the link fraction)",
-       [](const S& s) { return s.touching_groups; }},
+      {d::diagnostics_time, [](const S& s) { return s.engine.time; }},
+      {d::diagnostics_distance, [](const S& s) { return s.distance; }},
+      {d::diagnostics_kinetic_energy, [](const S& s) { return s.engine.kinetic_energy; }},
+      {d::diagnostics_rotational_energy, [](const S& s) { return s.engine.rotational_energy; }},
+      {d::diagnostics_gravitational_energy, [](const S& s) { return s.engine.gravitational_energy; }},
+      {d::diagnostics_spring_energy, [](const S& s) { return s.engine.spring_energy; }},
+      {d::diagnostics_cohesion_energy, [](const S& s) { return s.engine.cohesion_energy; }},
+      {d::diagnostics_external_energy, [](const S& s) { return s.engine.external_energy; }},
+      {d::diagnostics_total_energy, [](const S& s) { return s.engine.total_energy(); }},
+      {d::diagnostics_momentum_x, [](const S& s) { return s.engine.linear_momentum[0]; }},
+      {d::diagnostics_momentum_y, [](const S& s) { return s.engine.linear_momentum[1]; }},
+      {d::diagnostics_momentum_z, [](const S& s) { return s.engine.linear_momentum[2]; }},
+      {d::diagnostics_angular_momentum_x, [](const S& s) { return s.engine.angular_momentum[0]; }},
+      {d::diagnostics_angular_momentum_y, [](const S& s) { return s.engine.angular_momentum[1]; }},
+      {d::diagnostics_angular_momentum_z, [](const S& s) { return s.engine.angular_momentum[2]; }},
+      {d::diagnostics_max_overlap_fraction, [](const S& s) { return s.engine.max_overlap_fraction; }},
+      {d::diagnostics_contact_count, [](const S& s) { return static_cast<double>(s.engine.contact_count); }},
+      {d::diagnostics_touching_groups, [](const S& s) { return s.touching_groups; }},
   };
   return table;
 }
 
 const std::vector<StartQuantity>& start_quantities() {
   using R = StartReport;
+  namespace a = dem_artifact::attr;
   static const std::vector<StartQuantity> table = {
-      {"start_coordination", "1", "2 contacts / N at the start of the flyby", [](const R& r) { return r.coordination; }},
-      {"start_previous_coordination", "1", "the same one relax window earlier",
-       [](const R& r) { return r.previous_coordination; }},
-      {"start_stored_coordination", "1", "2 contacts / N of the pile as the aggregate stored it",
-       [](const R& r) { return r.stored_coordination; }},
-      {"start_max_overlap", "1", "largest overlap over the smaller radius at the start",
-       [](const R& r) { return r.max_overlap; }},
-      {"start_mean_overlap", "1", "mean overlap over the smaller radius at the start",
-       [](const R& r) { return r.mean_overlap; }},
-      {"start_kinetic_to_potential", "1", "(K + K_rot)/|U| at the end of the relax, before velocities are zeroed",
-       [](const R& r) { return r.kinetic_to_potential; }},
-      {"start_contact_histories", "1", "contacts carrying a non-zero tangential spring into the flyby",
-       [](const R& r) { return static_cast<double>(r.histories); }},
-      {"relax_duration", "s", "time the pile was relaxed at the flyby's contact stiffness",
-       [](const R& r) { return r.duration; }},
-      {"relax_contact_times", "1", "relax duration over the contact time", [](const R& r) { return r.contact_times; }},
-      {"relax_steps", "1", "steps of the relax", [](const R& r) { return static_cast<double>(r.steps); }},
-      {"relax_radius_change", "1", "relative change of the second-moment radius during the relax",
-       [](const R& r) { return r.radius_change; }},
+      {a::start_coordination, [](const R& r) { return r.coordination; }},
+      {a::start_previous_coordination, [](const R& r) { return r.previous_coordination; }},
+      {a::start_stored_coordination, [](const R& r) { return r.stored_coordination; }},
+      {a::start_max_overlap, [](const R& r) { return r.max_overlap; }},
+      {a::start_mean_overlap, [](const R& r) { return r.mean_overlap; }},
+      {a::start_kinetic_to_potential, [](const R& r) { return r.kinetic_to_potential; }},
+      {a::start_contact_histories, [](const R& r) { return static_cast<double>(r.histories); }},
+      {a::relax_duration, [](const R& r) { return r.duration; }},
+      {a::relax_contact_times, [](const R& r) { return r.contact_times; }},
+      {a::relax_steps, [](const R& r) { return static_cast<double>(r.steps); }},
+      {a::relax_radius_change, [](const R& r) { return r.radius_change; }},
   };
   return table;
 }
@@ -114,7 +94,8 @@ std::map<std::string, double> read_start_values(const ArtifactReader& r, const s
 
 void write_start_record(ArtifactWriter& w, const RunRecord& rec, const std::string& object) {
   write_start_values(w, rec.start, object);
-  if (!rec.relax_stop_reason.empty()) w.set_attribute(object, "relax_stop_reason", rec.relax_stop_reason);
+  if (!rec.relax_stop_reason.empty())
+    write_attribute(w, dem_artifact::attr::relax_stop_reason, rec.relax_stop_reason, object);
 }
 
 void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std::string& group) {
@@ -125,7 +106,8 @@ void write_convergence_state(ArtifactWriter& w, const RunRecord& rec, const std:
 
 void read_start_record(const ArtifactReader& r, RunRecord& rec, const std::string& object) {
   rec.start = read_start_values(r, object);
-  if (r.has_attribute(object, "relax_stop_reason")) rec.relax_stop_reason = r.attribute(object, "relax_stop_reason");
+  const char* stop = dem_artifact::attr::relax_stop_reason.name;
+  if (r.has_attribute(object, stop)) rec.relax_stop_reason = r.attribute(object, stop);
 }
 
 void record_diagnostics(Simulation& sim, const KeplerOrbit& orbit, double link_fraction,

@@ -22,9 +22,13 @@ struct DiagnosticSample {
   double touching_groups;  // friends-of-friends groups at the fragment rule's link fraction
 };
 
-// One recorded quantity: a column of dem.h5 `diagnostics/` or a root attribute.
+// One recorded quantity: a column of dem.h5 `diagnostics/` or a root attribute, named
+// by its spec in dem/schema/dem_artifact.hpp and paired here with where its value comes from.
 template <class Source>
 struct RecordedQuantity {
+  template <class Spec>
+  RecordedQuantity(const Spec& spec, double (*get)(const Source&))
+      : name(spec.name), unit(spec.units), description(spec.description), value(get) {}
   const char* name;
   const char* unit;
   const char* description;

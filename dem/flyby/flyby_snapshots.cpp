@@ -24,7 +24,7 @@ void write_snapshot(const fs::path& path, const ParticleArrays& p,
   ArtifactWriter w(path, prov);
   write_particles(w, p);
   write(w, dem_artifact::snapshot_group, labels);
-  w.set_attribute("/", "time", t, "s");
+  write_attribute(w, dem_artifact::attr::state_time, t);
   w.commit();
 }
 
@@ -62,7 +62,7 @@ void write_xdmf(const fs::path& path, const std::vector<SnapshotSeries::Entry>& 
 double snapshot_time(const fs::path& path, double nominal) {
   try {
     ArtifactReader r(path, dem_artifact::snapshot_schema().name, dem_artifact::snapshot_schema().version);
-    return r.attribute_double("/", "time");
+    return r.attribute_double("/", dem_artifact::attr::state_time.name);
   } catch (const std::exception&) {
     return nominal;
   }

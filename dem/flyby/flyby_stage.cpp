@@ -44,6 +44,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+namespace attr = dem_artifact::attr;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -337,11 +338,11 @@ OrbitalFrame orbital_frame_at(const KeplerOrbit& orbit, const PlanetPotential& p
 // The root attributes dem.h5 and a `tidalfrag fragments` file share: the star, the
 // orbit and the fragment rule the table was found under.
 void write_orbit_and_rule_attributes(ArtifactWriter& out, const FlybyConfig& cfg) {
-  out.set_attribute("/", "star_mass", cfg.star.mass, "kg");
-  out.set_attribute("/", "periastron_distance", cfg.orbit.periastron_distance, "m");
-  out.set_attribute("/", "eccentricity", cfg.orbit.eccentricity, "1");
-  out.set_attribute("/", "link_fraction", cfg.fragments.link_fraction, "1");
-  out.set_attribute("/", kFragmentMinSpheresAttribute, cfg.fragment_min_spheres, "1");
+  write_attribute(out, attr::star_mass, cfg.star.mass);
+  write_attribute(out, attr::periastron_distance, cfg.orbit.periastron_distance);
+  write_attribute(out, attr::eccentricity, cfg.orbit.eccentricity);
+  write_attribute(out, attr::link_fraction, cfg.fragments.link_fraction);
+  write_attribute(out, attr::fragment_min_spheres, cfg.fragment_min_spheres);
 }
 
 // How the run went, for dem.h5's root attributes.
@@ -369,41 +370,41 @@ void write_dem_artifact(ArtifactWriter& out, const FlybyConfig& cfg, const Simul
   write(out, dem_artifact::parent_surface, parent_surface_flags(cat.fragments, o.start));
   write_series(out, "diagnostics", rec.series);
   write_orbit_and_rule_attributes(out, cfg);
-  out.set_attribute("/", "end_time", o.end, "s");
-  out.set_attribute("/", "stop_reason", o.stop_reason);
+  write_attribute(out, attr::end_time, o.end);
+  write_attribute(out, attr::stop_reason, o.stop_reason);
   if (o.convergence) {
-    out.set_attribute("/", "convergence_last_change", o.convergence->last_change(), "s");
-    out.set_attribute("/", "convergence_window", cfg.convergence.window, "s");
-    out.set_attribute("/", "convergence_max_time", cfg.convergence.max_time, "s");
-    out.set_attribute("/", "convergence_checks", static_cast<std::int64_t>(o.convergence->checks()), "1");
-    out.set_attribute("/", "convergence_minimum_mass", cfg.convergence.minimum_mass, "kg");
-    out.set_attribute("/", "convergence_mass_tolerance", cfg.convergence.mass_tolerance, "1");
-    out.set_attribute("/", "convergence_count_tolerance", cfg.convergence.count_tolerance, "1");
+    write_attribute(out, attr::convergence_last_change, o.convergence->last_change());
+    write_attribute(out, attr::convergence_window, cfg.convergence.window);
+    write_attribute(out, attr::convergence_max_time, cfg.convergence.max_time);
+    write_attribute(out, attr::convergence_checks, static_cast<std::int64_t>(o.convergence->checks()));
+    write_attribute(out, attr::convergence_minimum_mass, cfg.convergence.minimum_mass);
+    write_attribute(out, attr::convergence_mass_tolerance, cfg.convergence.mass_tolerance);
+    write_attribute(out, attr::convergence_count_tolerance, cfg.convergence.count_tolerance);
   }
-  out.set_attribute("/", "start_time", o.start, "s");
-  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
-  out.set_attribute("/", "reference_gravitational_parameter", frame.gravitational_parameter, "m^3/s^2");
-  out.set_attribute("/", "body_mass", body_mass, "kg");
-  out.set_attribute("/", "body_radius", agg.body_radius, "m");
-  out.set_attribute("/", "bulk_density", agg.bulk_density, "kg/m^3");
-  out.set_attribute("/", "time_step", sim.time_step(), "s");
-  out.set_attribute("/", "steps", static_cast<std::int64_t>(sim.step_count()), "1");
-  out.set_attribute("/", "k_N", sim.material().k_N, "N/m");
-  out.set_attribute("/", "impact_speed", sim.material().impact_speed, "m/s");
+  write_attribute(out, attr::start_time, o.start);
+  write_attribute(out, attr::reference_energy, frame.reference_energy);
+  write_attribute(out, attr::reference_gravitational_parameter, frame.gravitational_parameter);
+  write_attribute(out, attr::body_mass, body_mass);
+  write_attribute(out, attr::body_radius, agg.body_radius);
+  write_attribute(out, attr::bulk_density, agg.bulk_density);
+  write_attribute(out, attr::time_step, sim.time_step());
+  write_attribute(out, attr::steps, static_cast<std::int64_t>(sim.step_count()));
+  write_attribute(out, attr::k_N, sim.material().k_N);
+  write_attribute(out, attr::impact_speed, sim.material().impact_speed);
   write_start_record(out, rec);
   if (cfg.initial_spin)
     write(out, dem_artifact::initial_spin, std::vector<double>(cfg.initial_spin->begin(), cfg.initial_spin->end()));
-  out.set_attribute("/", "sintering_time", cfg.sintering ? cfg.sintering_time : kNaN, "s");
-  out.set_attribute("/", "sintering_cohesion", cfg.sintering ? cfg.sintering_cohesion : 0.0, "Pa");
-  out.set_attribute("/", "resumed", static_cast<std::int64_t>(o.resumed ? 1 : 0), "1");
-  out.set_attribute("/", "wall_time", o.wall_time, "s");
-  out.set_attribute("/", "segment_wall_time", o.segment_wall_time, "s");
-  out.set_attribute("/", "segments", o.segments, "1");
+  write_attribute(out, attr::sintering_time, cfg.sintering ? cfg.sintering_time : kNaN);
+  write_attribute(out, attr::sintering_cohesion, cfg.sintering ? cfg.sintering_cohesion : 0.0);
+  write_attribute(out, attr::resumed, static_cast<std::int64_t>(o.resumed ? 1 : 0));
+  write_attribute(out, attr::wall_time, o.wall_time);
+  write_attribute(out, attr::segment_wall_time, o.segment_wall_time);
+  write_attribute(out, attr::segments, o.segments);
   // How the last segment ran, not what it computed (every count gives the same bits).
   std::string counts;
   for (const int t : o.thread_counts) counts += (counts.empty() ? "" : ",") + std::to_string(t);
-  out.set_attribute("/", "thread_counts", counts);
-  out.set_attribute("/", "thread_changes", static_cast<std::int64_t>(o.thread_counts.size()) - 1, "1");
+  write_attribute(out, attr::thread_counts, counts);
+  write_attribute(out, attr::thread_changes, static_cast<std::int64_t>(o.thread_counts.size()) - 1);
   write(out, dem_artifact::builds, o.builds);
 }
 
@@ -685,8 +686,8 @@ void FlybyStage::run(const StageContext& context, ArtifactWriter& out) {
 // The time a particle state was taken: `time` of a snapshot or checkpoint, `end_time`
 // of dem.h5.
 double state_time(const ArtifactReader& r) {
-  if (r.has_attribute("/", "time")) return r.attribute_double("/", "time");
-  if (r.has_attribute("/", "end_time")) return r.attribute_double("/", "end_time");
+  if (r.has_attribute("/", attr::state_time.name)) return r.attribute_double("/", attr::state_time.name);
+  if (r.has_attribute("/", attr::end_time.name)) return r.attribute_double("/", attr::end_time.name);
   throw ArtifactError(r.path().string() + ": neither a 'time' nor an 'end_time' attribute (not a flyby state)");
 }
 
@@ -716,12 +717,12 @@ std::size_t write_fragments_of_state(const FlybyConfig& cfg, const fs::path& sta
   write_particles(out, p);
   write(out, dem_artifact::particle_fragment, cat.particle_fragment);
   write_fragment_table(out, cat.fragments);
-  out.set_attribute("/", "source", state.string());
-  out.set_attribute("/", "source_schema", schema);
-  out.set_attribute("/", "time", t, "s");
+  write_attribute(out, attr::source, state.string());
+  write_attribute(out, attr::source_schema, schema);
+  write_attribute(out, attr::state_time, t);
   write_orbit_and_rule_attributes(out, cfg);
-  out.set_attribute("/", "body_mass", body_mass, "kg");
-  out.set_attribute("/", "reference_energy", frame.reference_energy, "J/kg");
+  write_attribute(out, attr::body_mass, body_mass);
+  write_attribute(out, attr::reference_energy, frame.reference_energy);
   out.commit();
   return cat.fragments.size();
 }

@@ -126,6 +126,311 @@ inline const DatasetSpec checkpoint_exposure{"run/exposure", "s",
 inline const DatasetSpec convergence_state{"convergence_state", "1",
                                            "ConvergenceTracker state (resumes end_time: converged)"};
 
+// ---- dem.h5 diagnostics/ (and the checkpoint's run/series/): one column per sample ----
+// Names inside the group (dem/flyby/flyby_record.cpp pairs each with its value).
+inline const DatasetSpec diagnostics_time{"time", "s", "time since periastron"};
+inline const DatasetSpec diagnostics_distance{"distance", "m", "star to centre-of-mass distance on the Kepler orbit"};
+inline const DatasetSpec diagnostics_kinetic_energy{"kinetic_energy", "J",
+                                                    "translational kinetic energy in the orbiting frame"};
+inline const DatasetSpec diagnostics_rotational_energy{"rotational_energy", "J",
+                                                       "kinetic energy of the spheres' spins"};
+inline const DatasetSpec diagnostics_gravitational_energy{"gravitational_energy", "J",
+                                                          "mutual gravitational energy of the spheres"};
+inline const DatasetSpec diagnostics_spring_energy{
+    "spring_energy", "J", "energy stored in the normal, tangential, rolling and twisting springs"};
+inline const DatasetSpec diagnostics_cohesion_energy{"cohesion_energy", "J",
+                                                     "cohesive bond energy, -c_p (2 beta R_r)^2 x per contact"};
+inline const DatasetSpec diagnostics_external_energy{"external_energy", "J",
+                                                     "potential energy in the tidal (and planet) field"};
+inline const DatasetSpec diagnostics_total_energy{"total_energy", "J", "sum of the six energies above"};
+inline const DatasetSpec diagnostics_momentum_x{"momentum_x", "kg m/s", "total linear momentum, x"};
+inline const DatasetSpec diagnostics_momentum_y{"momentum_y", "kg m/s", "total linear momentum, y"};
+inline const DatasetSpec diagnostics_momentum_z{"momentum_z", "kg m/s", "total linear momentum, z"};
+inline const DatasetSpec diagnostics_angular_momentum_x{"angular_momentum_x", "kg m^2/s",
+                                                        "orbital plus spin angular momentum about the origin, x"};
+inline const DatasetSpec diagnostics_angular_momentum_y{"angular_momentum_y", "kg m^2/s",
+                                                        "orbital plus spin angular momentum about the origin, y"};
+inline const DatasetSpec diagnostics_angular_momentum_z{"angular_momentum_z", "kg m^2/s",
+                                                        "orbital plus spin angular momentum about the origin, z"};
+inline const DatasetSpec diagnostics_max_overlap_fraction{"max_overlap_fraction", "1",
+                                                          "largest overlap over the smaller radius of its pair"};
+inline const DatasetSpec diagnostics_contact_count{"contact_count", "1", "sphere pairs in contact"};
+inline const DatasetSpec diagnostics_touching_groups{
+    "touching_groups", "1", "groups of touching spheres (friends-of-friends at the link fraction)"};
+// The group in dem.h5.
+inline constexpr const char* kDiagnosticsGroup = "diagnostics";
+
+// ---- Root attributes -------------------------------------------------------------------
+namespace attr {
+// The star, the orbit and the fragment rule: dem.h5 and `tidalfrag fragments` files.
+inline const AttributeSpec star_mass{"star_mass", "kg", "mass of the star"};
+inline const AttributeSpec periastron_distance{"periastron_distance", "m",
+                                               "periastron of the parent's reference orbit"};
+inline const AttributeSpec eccentricity{"eccentricity", "1", "eccentricity of the parent's reference orbit"};
+inline const AttributeSpec link_fraction{"link_fraction", "1",
+                                         "friends-of-friends gap over the smaller radius that links two spheres"};
+inline const AttributeSpec fragment_min_spheres{
+    kFragmentMinSpheresAttribute, "1",
+    "rows with fewer spheres are groups, not fragments, for every reader (core/fragment_rule.hpp); "
+    "absent in older files, read as 2"};
+// Why and when the run stopped (dem.h5).
+inline const AttributeSpec start_time{"start_time", "s", "time since periastron the flyby started at"};
+inline const AttributeSpec end_time{"end_time", "s", "time since periastron the flyby ended at"};
+inline const AttributeSpec stop_reason{
+    "stop_reason", "",
+    "end_time: the fixed end; converged: the fragment table was unchanged over the window (end_time: converged); "
+    "cap: convergence.max_time reached first"};
+inline const AttributeSpec convergence_last_change{
+    "convergence_last_change", "s", "end_time: converged only: time since periastron of the table's last change"};
+inline const AttributeSpec convergence_window{"convergence_window", "s",
+                                              "end_time: converged only: how long the table had to stay unchanged"};
+inline const AttributeSpec convergence_max_time{"convergence_max_time", "s",
+                                                "end_time: converged only: the latest end (the cap)"};
+inline const AttributeSpec convergence_checks{"convergence_checks", "1",
+                                              "end_time: converged only: comparisons of the table made"};
+inline const AttributeSpec convergence_minimum_mass{
+    "convergence_minimum_mass", "kg", "end_time: converged only: the smallest fragment mass the comparison counts"};
+inline const AttributeSpec convergence_mass_tolerance{
+    "convergence_mass_tolerance", "1", "end_time: converged only: relative change of the largest mass allowed"};
+inline const AttributeSpec convergence_count_tolerance{
+    "convergence_count_tolerance", "1", "end_time: converged only: change of the fragment count allowed"};
+// The body and the frame f_E is measured in (dem.h5; body_mass and reference_energy also
+// in `tidalfrag fragments` files).
+inline const AttributeSpec reference_energy{"reference_energy", "J/kg",
+                                            "the parent's heliocentric orbital energy E_0 that f_E is measured from"};
+inline const AttributeSpec reference_gravitational_parameter{"reference_gravitational_parameter", "m^3/s^2",
+                                                             "G M_star of the reference orbit"};
+inline const AttributeSpec body_mass{"body_mass", "kg", "mass of the parent body"};
+inline const AttributeSpec body_radius{"body_radius", "m", "radius of the parent body (the aggregate's)"};
+inline const AttributeSpec bulk_density{"bulk_density", "kg/m^3", "bulk density of the parent body (the aggregate's)"};
+// The contact law and the step the flyby ran with.
+inline const AttributeSpec time_step{"time_step", "s", "the integration step"};
+inline const AttributeSpec steps{"steps", "1", "steps taken"};
+inline const AttributeSpec k_N{"k_N", "N/m", "normal stiffness of the contact law"};
+inline const AttributeSpec impact_speed{
+    "impact_speed", "m/s",
+    "the speed k_N was derived for (expected_max_speed, else the escape speed); 0 when k_N is given"};
+// The settled start (flyby relax, docs/scene_flyby.md): dem.h5 and the checkpoint's run/.
+inline const AttributeSpec start_coordination{"start_coordination", "1", "2 contacts / N at the start of the flyby"};
+inline const AttributeSpec start_previous_coordination{"start_previous_coordination", "1",
+                                                       "the same one relax window earlier"};
+inline const AttributeSpec start_stored_coordination{"start_stored_coordination", "1",
+                                                     "2 contacts / N of the pile as the aggregate stored it"};
+inline const AttributeSpec start_max_overlap{"start_max_overlap", "1",
+                                             "largest overlap over the smaller radius at the start"};
+inline const AttributeSpec start_mean_overlap{"start_mean_overlap", "1",
+                                              "mean overlap over the smaller radius at the start"};
+inline const AttributeSpec start_kinetic_to_potential{
+    "start_kinetic_to_potential", "1", "(K + K_rot)/|U| at the end of the relax, before velocities are zeroed"};
+inline const AttributeSpec start_contact_histories{"start_contact_histories", "1",
+                                                   "contacts carrying a non-zero tangential spring into the flyby"};
+inline const AttributeSpec relax_duration{"relax_duration", "s",
+                                          "time the pile was relaxed at the flyby's contact stiffness"};
+inline const AttributeSpec relax_contact_times{"relax_contact_times", "1", "relax duration over the contact time"};
+inline const AttributeSpec relax_steps{"relax_steps", "1", "steps of the relax"};
+inline const AttributeSpec relax_radius_change{"relax_radius_change", "1",
+                                               "relative change of the second-moment radius during the relax"};
+inline const AttributeSpec relax_stop_reason{
+    "relax_stop_reason", "",
+    "levelled: coordination and (K + K_rot)/|U| levelled off; cap: the relax time limit came first"};
+// Sintering (flyby.effects: sintering).
+inline const AttributeSpec sintering_time{"sintering_time", "s", "time since periastron of sintering; NaN without"};
+inline const AttributeSpec sintering_cohesion{"sintering_cohesion", "Pa", "cohesion after sintering; 0 without"};
+// How the run went, not what it computed (no cache key holds these).
+inline const AttributeSpec resumed{"resumed", "1", "1: the run continued from a checkpoint"};
+inline const AttributeSpec wall_time{
+    "wall_time", "s", "the whole run: every segment before a resume, up to its checkpoint, plus the last one"};
+inline const AttributeSpec segment_wall_time{"segment_wall_time", "s", "the last segment alone"};
+inline const AttributeSpec segments{"segments", "1", "1 plus the number of resumes"};
+inline const AttributeSpec thread_counts{
+    "thread_counts", "",
+    "the thread counts the last segment ran on, in order (e.g. 2,1,2: the flyby follows the machine's load); "
+    "every count gives the same bits"};
+inline const AttributeSpec thread_changes{"thread_changes", "1", "changes among thread_counts"};
+// Files holding one flyby state: snapshots and `tidalfrag fragments` tables.
+inline const AttributeSpec state_time{"time", "s", "time since periastron of the state the file holds"};
+inline const AttributeSpec source{"source", "", "the state file the table was found in"};
+inline const AttributeSpec source_schema{"source_schema", "", "that file's schema"};
+// The checkpoint's engine state (dem/engine/checkpoint.cpp), besides state_time, steps,
+// time_step and k_N above.
+inline const AttributeSpec clock_origin{
+    "clock_origin", "s", "time = clock_origin + (steps - step_origin) time_step, before and after a resume"};
+inline const AttributeSpec step_origin{"step_origin", "1", "the step count at clock_origin"};
+inline const AttributeSpec k_S{"k_S", "N/m", "tangential stiffness of the contact law"};
+inline const AttributeSpec effective_modulus{"effective_modulus", "Pa",
+                                             "E* of the Hertz normal law; only when that law runs"};
+inline const AttributeSpec cohesion{"cohesion", "Pa", "cohesion of the contact law"};
+inline const AttributeSpec fast_forces_valid{"fast_forces_valid", "1",
+                                             "1: forces/ hold the last step's forces, so the next step reuses them"};
+// The checkpoint's run/ group (dem/flyby/flyby_checkpoint.cpp), besides the settled start.
+inline const AttributeSpec scene_key{"scene_key", "",
+                                     "hash of the resolved flyby section, orbit, star and aggregate: a checkpoint "
+                                     "with another is never resumed"};
+inline const AttributeSpec build{"build", "", "the version+commit that wrote the checkpoint"};
+inline const AttributeSpec next_exposure{"next_exposure", "s", "time since periastron of the next exposure sample"};
+inline const AttributeSpec next_diagnostic{"next_diagnostic", "s",
+                                           "time since periastron of the next diagnostics sample"};
+inline const AttributeSpec checkpoint_wall_time{"wall_time", "s", "wall time of the segments so far"};
+inline const AttributeSpec checkpoint_segments{"segments", "1", "segments so far, this one included"};
+}  // namespace attr
+
+// ---- Every dataset and root attribute, in write order (docs/artifacts.md) ----------------
+// The fragment table as `tidalfrag fragments` writes it; dem.h5 adds parent_surface.
+inline const std::vector<DatasetSpec>& fragment_table_datasets() {
+  static const std::vector<DatasetSpec> list = {mass,
+                                                count,
+                                                a,
+                                                b,
+                                                c,
+                                                b_over_a,
+                                                c_over_a,
+                                                bulk_density,
+                                                spin,
+                                                effective_spin_period,
+                                                dynamic_inertia,
+                                                rotation_index,
+                                                orbital_energy,
+                                                energy_change_fraction,
+                                                escaping,
+                                                v_infinity,
+                                                periastron_distance,
+                                                eccentricity,
+                                                exposure_time,
+                                                centre_of_mass,
+                                                velocity,
+                                                principal_moments,
+                                                principal_axes,
+                                                angular_momentum};
+  return list;
+}
+// A flyby state's particles (dem.h5, snapshots, `tidalfrag fragments` files).
+inline const std::vector<DatasetSpec>& state_datasets() {
+  static const std::vector<DatasetSpec> list = {state_position, state_velocity, state_spin, particle_radius,
+                                                particle_mass};
+  return list;
+}
+inline const std::vector<DatasetSpec>& datasets() {
+  static const std::vector<DatasetSpec> list = [] {
+    std::vector<DatasetSpec> l = state_datasets();
+    l.push_back(particle_fragment);
+    l.push_back(particle_exposure_time);
+    l.insert(l.end(), fragment_table_datasets().begin(), fragment_table_datasets().end());
+    l.push_back(parent_surface);
+    l.push_back(initial_spin);
+    l.push_back(builds);
+    return l;
+  }();
+  return list;
+}
+// The series under diagnostics/, in the order dem.h5 lists them.
+inline const std::vector<DatasetSpec>& diagnostics_datasets() {
+  static const std::vector<DatasetSpec> list = {diagnostics_time,
+                                                diagnostics_distance,
+                                                diagnostics_kinetic_energy,
+                                                diagnostics_rotational_energy,
+                                                diagnostics_gravitational_energy,
+                                                diagnostics_spring_energy,
+                                                diagnostics_cohesion_energy,
+                                                diagnostics_external_energy,
+                                                diagnostics_total_energy,
+                                                diagnostics_momentum_x,
+                                                diagnostics_momentum_y,
+                                                diagnostics_momentum_z,
+                                                diagnostics_angular_momentum_x,
+                                                diagnostics_angular_momentum_y,
+                                                diagnostics_angular_momentum_z,
+                                                diagnostics_max_overlap_fraction,
+                                                diagnostics_contact_count,
+                                                diagnostics_touching_groups};
+  return list;
+}
+// The settled start's attributes, in write order (dem.h5 and the checkpoint's run/).
+inline const std::vector<AttributeSpec>& start_attributes() {
+  static const std::vector<AttributeSpec> list = {attr::start_coordination,        attr::start_previous_coordination,
+                                                  attr::start_stored_coordination, attr::start_max_overlap,
+                                                  attr::start_mean_overlap,        attr::start_kinetic_to_potential,
+                                                  attr::start_contact_histories,   attr::relax_duration,
+                                                  attr::relax_contact_times,       attr::relax_steps,
+                                                  attr::relax_radius_change};
+  return list;
+}
+inline const std::vector<AttributeSpec>& orbit_and_rule_attributes() {
+  static const std::vector<AttributeSpec> list = {attr::star_mass, attr::periastron_distance, attr::eccentricity,
+                                                  attr::link_fraction, attr::fragment_min_spheres};
+  return list;
+}
+inline const std::vector<AttributeSpec>& attributes() {
+  static const std::vector<AttributeSpec> list = [] {
+    std::vector<AttributeSpec> l = orbit_and_rule_attributes();
+    for (const AttributeSpec& spec :
+         {attr::end_time, attr::stop_reason, attr::convergence_last_change, attr::convergence_window,
+          attr::convergence_max_time, attr::convergence_checks, attr::convergence_minimum_mass,
+          attr::convergence_mass_tolerance, attr::convergence_count_tolerance, attr::start_time, attr::reference_energy,
+          attr::reference_gravitational_parameter, attr::body_mass, attr::body_radius, attr::bulk_density,
+          attr::time_step, attr::steps, attr::k_N, attr::impact_speed})
+      l.push_back(spec);
+    l.insert(l.end(), start_attributes().begin(), start_attributes().end());
+    for (const AttributeSpec& spec :
+         {attr::relax_stop_reason, attr::sintering_time, attr::sintering_cohesion, attr::resumed, attr::wall_time,
+          attr::segment_wall_time, attr::segments, attr::thread_counts, attr::thread_changes})
+      l.push_back(spec);
+    return l;
+  }();
+  return list;
+}
+// A snapshot: the state, its touching groups, and its time.
+inline const std::vector<DatasetSpec>& snapshot_datasets() {
+  static const std::vector<DatasetSpec> list = [] {
+    std::vector<DatasetSpec> l = state_datasets();
+    l.push_back(snapshot_group);
+    return l;
+  }();
+  return list;
+}
+inline const std::vector<AttributeSpec>& snapshot_attributes() {
+  static const std::vector<AttributeSpec> list = {attr::state_time};
+  return list;
+}
+// A `tidalfrag fragments` file.
+inline const std::vector<DatasetSpec>& fragments_file_datasets() {
+  static const std::vector<DatasetSpec> list = [] {
+    std::vector<DatasetSpec> l = state_datasets();
+    l.push_back(particle_fragment);
+    l.insert(l.end(), fragment_table_datasets().begin(), fragment_table_datasets().end());
+    return l;
+  }();
+  return list;
+}
+inline const std::vector<AttributeSpec>& fragments_file_attributes() {
+  static const std::vector<AttributeSpec> list = [] {
+    std::vector<AttributeSpec> l = {attr::source, attr::source_schema, attr::state_time};
+    l.insert(l.end(), orbit_and_rule_attributes().begin(), orbit_and_rule_attributes().end());
+    l.push_back(attr::body_mass);
+    l.push_back(attr::reference_energy);
+    return l;
+  }();
+  return list;
+}
+
+// The checkpoint's root attributes and its run/ group's, in write order.
+inline const std::vector<AttributeSpec>& checkpoint_attributes() {
+  static const std::vector<AttributeSpec> list = {
+      attr::state_time, attr::steps, attr::clock_origin,      attr::step_origin, attr::time_step,
+      attr::k_N,        attr::k_S,   attr::effective_modulus, attr::cohesion,    attr::fast_forces_valid};
+  return list;
+}
+inline const std::vector<AttributeSpec>& checkpoint_run_attributes() {
+  static const std::vector<AttributeSpec> list = [] {
+    std::vector<AttributeSpec> l = {
+        attr::scene_key,          attr::build, attr::next_exposure, attr::next_diagnostic, attr::checkpoint_wall_time,
+        attr::checkpoint_segments};
+    l.insert(l.end(), start_attributes().begin(), start_attributes().end());
+    l.push_back(attr::relax_stop_reason);
+    return l;
+  }();
+  return list;
+}
+
 // ---- Schemas -------------------------------------------------------------------------
 // dem.h5: what the next stages read.
 inline const ArtifactSchema& schema() {

@@ -63,8 +63,11 @@ fs::path scratch(const std::string& name) {
 TEST(ArtifactSchema, AFileIsCheckedAgainstItsContract) {
   const DatasetSpec radius{"particles/radius", "m", "test radii", ValueRule::positive};
   const DatasetSpec speed{"particles/speed", "m/s", "test speeds", ValueRule::nonnegative};
-  const ArtifactSchema schema{
-      "tidalfrag.test", 1, {radius, speed}, {radius, speed}, {{"body_radius", "m", ValueRule::positive}}};
+  const ArtifactSchema schema{"tidalfrag.test",
+                              1,
+                              {radius, speed},
+                              {radius, speed},
+                              {{"body_radius", "m", "test radius", ValueRule::positive}}};
   const fs::path good = scratch("good.h5"), bad = scratch("bad.h5"), partial = scratch("partial.h5");
   auto make = [](const fs::path& path, auto fill) {
     Provenance p;
