@@ -24,7 +24,15 @@ done
 /usr/bin/python3 - "$out" "$src/docs/artifacts.md" $artifacts <<'PY'
 import json, re, sys, h5py
 out, doc_path, artifacts = sys.argv[1], sys.argv[2], sys.argv[3:]
-documented = set(re.findall(r"`([A-Za-z0-9_/|]+)`", open(doc_path).read()))
+doc = open(doc_path).read()
+documented = set(re.findall(r"`([A-Za-z0-9_/|]+)`", doc))
+# The root attributes every artifact carries (core/artifact.hpp), described in prose.
+provenance = {"software_name", "software_version", "git_commit", "created", "schema_name", "schema_version",
+              "resolved_scene", "config_hash", "input_hashes", "artifact_hash", "stage_config", "warnings"}
+def doc_tables(kind):
+    """(label, [first-column names]) of every '<!-- KIND of LABEL -->' table."""
+    for m in re.finditer(r"<!-- %s of (.*?) -->\n(.*?)<!-- end of %s of \1 -->" % (kind, kind), doc, re.S):
+        yield m.group(1), re.findall(r"^\| `([^`]+)` \|", m.group(2), re.M)
 problems = []
 for name in artifacts:
     with h5py.File(f"{out}/{name}.h5", "r") as f:
@@ -43,6 +51,26 @@ for name in artifacts:
         for attr in f.attrs:  # every root attribute is in docs/artifacts.md
             if not attr.endswith("_units") and attr not in documented:
                 problems.append(f"{name}.h5: root attribute {attr} is not in docs/artifacts.md")
+        # Where the reference holds a file's tables (held to its schema header by
+        # ArtifactReference.*), every dataset and root attribute written is a row of them,
+        # so a write the header does not list fails here. A group's table is labelled
+        # "<schema> <group>/"; a repeated group's datasets (thermal.h5's runs) are listed
+        # by their name inside it.
+        schema = f.attrs["schema_name"]
+        for kind in ("datasets", "attributes"):
+            listed = {(label[len(schema) + 1:] if label != schema else "") + row
+                      for label, rows in doc_tables(kind) if label == schema or label.startswith(schema + " ")
+                      for row in rows}
+            if not listed:
+                continue
+            if kind == "datasets":
+                written = []
+                f.visititems(lambda key, obj: written.append(key) if isinstance(obj, h5py.Dataset) else None)
+            else:
+                written = [a for a in f.attrs if not a.endswith("_units") and a not in provenance]
+            for w in written:
+                if w not in listed and re.sub(r"^(?:[^/]+/)*run_\d+/", "", w) not in listed:
+                    problems.append(f"{name}.h5: {kind[:-1]} {w} is not a row of its table in docs/artifacts.md")
 assert not problems, "\n".join(problems)
 summary = json.load(open(f"{out}/summary.json"))
 k_N = summary["artifacts"]["dem"]["attributes"]["k_N"]
