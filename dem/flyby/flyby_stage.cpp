@@ -716,7 +716,7 @@ std::size_t write_fragments_of_state(const FlybyConfig& cfg, const fs::path& sta
   ArtifactWriter out(out_path, prov);
   write_particles(out, p);
   write(out, dem_artifact::particle_fragment, cat.particle_fragment);
-  write_fragment_table(out, cat.fragments);
+  write_fragment_table(out, cat.fragments, ExposureColumn::left_out);
   write_attribute(out, attr::source, state.string());
   write_attribute(out, attr::source_schema, schema);
   write_attribute(out, attr::state_time, t);

@@ -284,7 +284,7 @@ std::vector<char> surface_particles(const ParticleArrays& p, const std::vector<s
   return surface;
 }
 
-void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& fragments) {
+void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& fragments, ExposureColumn exposure) {
   const std::size_t n = fragments.size();
   auto column = [&](auto get) {
     std::vector<double> v(n);
@@ -327,7 +327,7 @@ void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& frag
   write(out, d::v_infinity, column([](F f) { return f.v_infinity; }));
   write(out, d::periastron_distance, column([](F f) { return f.periastron_distance; }));
   write(out, d::eccentricity, column([](F f) { return f.eccentricity; }));
-  write(out, d::exposure_time, column([](F f) { return f.exposure_time; }));
+  if (exposure == ExposureColumn::written) write(out, d::exposure_time, column([](F f) { return f.exposure_time; }));
   write(out, d::centre_of_mass, vectors([](F f) { return f.body.centre_of_mass; }));
   write(out, d::velocity, vectors([](F f) { return f.body.velocity; }));
   write(out, d::principal_moments, vectors([](F f) { return f.body.principal_moments; }));

@@ -85,7 +85,12 @@ std::vector<Fragment> analyse_fragments(const ParticleArrays& p,
 std::vector<char> surface_particles(const ParticleArrays& p, const std::vector<std::int64_t>& labels,
                                     std::size_t n_groups);
 
-// Writes `fragments/...` as documented in docs/artifacts.md (dem.h5).
-void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& fragments);
+// Whether the table carries `fragments/exposure_time`: dem.h5's does; a table found in a
+// single state (`tidalfrag fragments`) has no exposure history to take it from.
+enum class ExposureColumn { written, left_out };
+
+// Writes `fragments/...` as documented in docs/artifacts.md (dem.h5, `tidalfrag fragments`).
+void write_fragment_table(ArtifactWriter& out, const std::vector<Fragment>& fragments,
+                          ExposureColumn exposure = ExposureColumn::written);
 
 }  // namespace tidalfrag::dem

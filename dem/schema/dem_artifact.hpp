@@ -275,7 +275,8 @@ inline const AttributeSpec checkpoint_segments{"segments", "1", "segments so far
 }  // namespace attr
 
 // ---- Every dataset and root attribute, in write order (docs/artifacts.md) ----------------
-// The fragment table as `tidalfrag fragments` writes it; dem.h5 adds parent_surface.
+// The fragment table as dem.h5 holds it, but for parent_surface (written after it);
+// `tidalfrag fragments` leaves out exposure_time.
 inline const std::vector<DatasetSpec>& fragment_table_datasets() {
   static const std::vector<DatasetSpec> list = {mass,
                                                 count,
@@ -396,7 +397,8 @@ inline const std::vector<DatasetSpec>& fragments_file_datasets() {
   static const std::vector<DatasetSpec> list = [] {
     std::vector<DatasetSpec> l = state_datasets();
     l.push_back(particle_fragment);
-    l.insert(l.end(), fragment_table_datasets().begin(), fragment_table_datasets().end());
+    for (const DatasetSpec& d : fragment_table_datasets())
+      if (std::string(d.name) != exposure_time.name) l.push_back(d);  // a state has no exposure history
     return l;
   }();
   return list;

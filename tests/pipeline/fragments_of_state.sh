@@ -44,6 +44,8 @@ for column in ("mass", "count", "c_over_a", "b_over_a", "escaping", "energy_chan
     a, b = dem[f"fragments/{column}"][:], final[f"fragments/{column}"][:]
     assert a.shape == b.shape and np.array_equal(a, b), (column, a[:5], b[:5])
 assert np.array_equal(dem["particles/fragment"][:], final["particles/fragment"][:])
+# A single state holds no exposure history: no exposure column of zeros beside dem.h5's.
+assert "fragments/exposure_time" in dem and "fragments/exposure_time" not in final, list(final["fragments"])
 assert final.attrs["time"] == dem.attrs["end_time"], (final.attrs["time"], dem.attrs["end_time"])
 assert abs(at0.attrs["time"]) < 60.0, at0.attrs["time"]  # the step that reached t = 0
 assert at0.attrs["time_units"] == "s"
