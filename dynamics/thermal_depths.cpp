@@ -56,8 +56,8 @@ ThermalDepths read_thermal_depths(const std::filesystem::path& thermal, const st
       const auto col = species_column(in, g, species);
       d.formation_dry_depth.push_back(in.read_doubles(t::in_run(g, t::deepest_front_depth)).at(col));
       d.formation_fragment.push_back(
-          in.has_attribute(g, t::kFragmentIndexAttribute)
-              ? static_cast<long long>(std::llround(in.attribute_double(g, t::kFragmentIndexAttribute)))
+          in.has_attribute(g, t::attr::fragment_index.name)
+              ? static_cast<long long>(std::llround(in.attribute_double(g, t::attr::fragment_index.name)))
               : -1);
     }
   }
@@ -73,8 +73,8 @@ ThermalDepths read_thermal_depths(const std::filesystem::path& thermal, const st
       if (span.size() == 2) d.observation_span = std::make_pair(span[0], span[1]);
     }
   }
-  if (in.has_attribute("/", t::kMeanIlluminationAttribute))
-    d.mean_illumination = in.attribute_double("/", t::kMeanIlluminationAttribute);
+  if (in.has_attribute("/", t::attr::mean_illumination.name))
+    d.mean_illumination = in.attribute_double("/", t::attr::mean_illumination.name);
   return d;
 }
 

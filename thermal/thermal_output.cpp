@@ -66,10 +66,10 @@ void write_solver_statistics(ArtifactWriter& out, const RunDescription& d, const
 void write_run(ArtifactWriter& out, const RunDescription& d, const RunResult& r) {
   const auto in_run = [&](const DatasetSpec& spec) { return t::in_run(d.group, spec); };
   write_at(out, in_run(t::time), t::time, r.time);
-  out.set_attribute(d.group, t::kFragmentIndexAttribute, static_cast<std::int64_t>(d.fragment_index), "1");
-  out.set_attribute(d.group, "start_time", d.start_time, "s");
-  out.set_attribute(d.group, "end_time", d.end_time, "s");
-  out.set_attribute(d.group, "initial_temperature", d.initial_temperature, "K");
+  write_attribute(out, t::attr::fragment_index, static_cast<std::int64_t>(d.fragment_index), d.group);
+  write_attribute(out, t::attr::run_start_time, d.start_time, d.group);
+  write_attribute(out, t::attr::run_end_time, d.end_time, d.group);
+  write_attribute(out, t::attr::initial_temperature, d.initial_temperature, d.group);
   static const std::vector<Column<Species>> species_columns = {
       {t::species_names, &Species::name},
       {t::species_temperature, &Species::temperature},
@@ -114,10 +114,10 @@ std::string summarize_thermal_artifact(const ArtifactReader& in) {
       const auto names = in.read_strings(g + "species_names");
       const auto deepest = in.read_doubles(g + "deepest_front_depth");
       std::snprintf(buf, sizeof buf, "%s/%s: fragment %g, t = %.6g .. %.6g d, T0 = %g K\n",
-                    top.c_str(), run.c_str(), in.attribute_double(top + "/" + run, "fragment_index"),
-                    in.attribute_double(top + "/" + run, "start_time") / constants::day,
-                    in.attribute_double(top + "/" + run, "end_time") / constants::day,
-                    in.attribute_double(top + "/" + run, "initial_temperature"));
+                    top.c_str(), run.c_str(), in.attribute_double(top + "/" + run, t::attr::fragment_index.name),
+                    in.attribute_double(top + "/" + run, t::attr::run_start_time.name) / constants::day,
+                    in.attribute_double(top + "/" + run, t::attr::run_end_time.name) / constants::day,
+                    in.attribute_double(top + "/" + run, t::attr::initial_temperature.name));
       s << buf;
       std::snprintf(buf, sizeof buf, "  peak surface %.1f K at %.4g d\n",
                     in.read_scalar(g + "peak_surface_temperature"),

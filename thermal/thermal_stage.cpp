@@ -142,17 +142,18 @@ class ThermalStage final : public Stage {
                 readable_number(results[j].peak_surface_temperature) + " K, " +
                 std::to_string(results[j].statistics.steps) + " steps");
     }
-    out.set_attribute("/", "albedo", s.material.albedo, "1");
-    out.set_attribute("/", "emissivity", s.material.emissivity, "1");
-    out.set_attribute("/", "conductivity", s.material.conductivity, "W/(m K)");
-    out.set_attribute("/", "density", s.material.density, "kg/m^3");
-    out.set_attribute("/", "heat_capacity", s.material.heat_capacity, "J/(kg K)");
-    out.set_attribute("/", "illumination", s.column.illumination.factor, "1");
+    namespace ta = thermal_artifact::attr;
+    write_attribute(out, ta::albedo, s.material.albedo);
+    write_attribute(out, ta::emissivity, s.material.emissivity);
+    write_attribute(out, ta::conductivity, s.material.conductivity);
+    write_attribute(out, ta::density, s.material.density);
+    write_attribute(out, ta::heat_capacity, s.material.heat_capacity);
+    write_attribute(out, ta::illumination, s.column.illumination.factor);
     // Time-mean mu of the column: mu0, or mu0/pi for the spinning equatorial element
     // (mean of max(0, cos)); the outgassing check matches its inventory area to it.
     const Illumination& il = s.column.illumination;
-    out.set_attribute("/", thermal_artifact::kMeanIlluminationAttribute, il.spinning() ? il.factor / constants::pi : il.factor, "1");
-    out.set_attribute("/", "column_depth", s.grid.depth(), "m");
+    write_attribute(out, ta::mean_illumination, il.spinning() ? il.factor / constants::pi : il.factor);
+    write_attribute(out, ta::column_depth, s.grid.depth());
   }
 
  private:

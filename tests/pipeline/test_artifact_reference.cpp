@@ -100,6 +100,9 @@ TEST(ArtifactReference, FlybyStateFileTablesMatchTheSchema) {
 
 TEST(ArtifactReference, ThermalTableMatchesTheSchema) {
   expect_documented(thermal_artifact::schema().name, thermal_artifact::datasets());
+  expect_attributes_documented(thermal_artifact::schema().name, thermal_artifact::attributes());
+  expect_attributes_documented(std::string(thermal_artifact::schema().name) + " run groups",
+                               thermal_artifact::run_attributes());
 }
 
 TEST(ArtifactReference, DriftTableMatchesTheSchema) {
@@ -124,7 +127,8 @@ TEST(ArtifactReference, EveryDatasetIsListedOnce) {
       for (std::size_t j = i + 1; j < list->size(); ++j) EXPECT_STRNE((*list)[i].name, (*list)[j].name);
   for (const auto* list : {&aggregate_artifact::attributes(), &dem_artifact::attributes(),
                            &dem_artifact::snapshot_attributes(), &dem_artifact::fragments_file_attributes(),
-                           &dem_artifact::checkpoint_attributes(), &dem_artifact::checkpoint_run_attributes()})
+                           &dem_artifact::checkpoint_attributes(), &dem_artifact::checkpoint_run_attributes(),
+                           &thermal_artifact::attributes(), &thermal_artifact::run_attributes()})
     for (std::size_t i = 0; i < list->size(); ++i)
       for (std::size_t j = i + 1; j < list->size(); ++j)
         EXPECT_STRNE((*list)[i].name, (*list)[j].name);

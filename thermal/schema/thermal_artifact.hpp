@@ -72,10 +72,37 @@ inline const DatasetSpec ice_remaining{"ice/remaining", "kg/m^2",
                                        "ice left per unit area, below the table down to the column bottom: n_time x n_ice"};
 inline const DatasetSpec ice_density{"ice/ice_density", "kg/m^3", "ice mass per bulk volume below the table (f rho)"};
 inline const DatasetSpec ice_initial_table_depth{"ice/initial_table_depth", "m", "depth of each ice table at the run's start"};
-// Attribute of a run's group: the dem.h5 fragment row it heats (-1: the scene's body).
-inline constexpr const char* kFragmentIndexAttribute = "fragment_index";
-// Root attribute: the mean illumination factor of the runs' surface.
-inline constexpr const char* kMeanIlluminationAttribute = "mean_illumination";
+namespace attr {
+// The root: the column's material and illumination, shared by every run.
+inline const AttributeSpec albedo{"albedo", "1", "Bond albedo A"};
+inline const AttributeSpec emissivity{"emissivity", "1", "thermal emissivity epsilon"};
+inline const AttributeSpec conductivity{"conductivity", "W/(m K)", "thermal conductivity k0 (with conductivity_T, k(T) = k0 (1 + chi (T/T_ref)^3))"};
+inline const AttributeSpec density{"density", "kg/m^3", "bulk density rho"};
+inline const AttributeSpec heat_capacity{"heat_capacity", "J/(kg K)", "specific heat capacity c"};
+inline const AttributeSpec illumination{"illumination", "1",
+                                        "mu0, the illumination factor (already includes the 1/4 of rotation.mode: average)"};
+inline const AttributeSpec mean_illumination{
+    "mean_illumination", "1",
+    "time-mean mu of the surface: mu0, or mu0/pi for the spinning equatorial element of rotation.mode: spin"};
+inline const AttributeSpec column_depth{"column_depth", "m", "depth of the column's bottom"};
+// A run's group (formation/run_NNN, passage/run_NNN).
+inline const AttributeSpec fragment_index{"fragment_index", "1", "the dem.h5 fragment row the run heats; -1: the scene's body"};
+inline const AttributeSpec run_start_time{"start_time", "s", "time since periastron (perihelion for a passage run) the run starts at"};
+inline const AttributeSpec run_end_time{"end_time", "s", "time since periastron (perihelion for a passage run) the run ends at"};
+inline const AttributeSpec initial_temperature{"initial_temperature", "K", "temperature of the column at the run's start"};
+}  // namespace attr
+
+inline const std::vector<AttributeSpec>& attributes() {
+  static const std::vector<AttributeSpec> list = {attr::albedo,        attr::emissivity,   attr::conductivity,
+                                                  attr::density,       attr::heat_capacity, attr::illumination,
+                                                  attr::mean_illumination, attr::column_depth};
+  return list;
+}
+inline const std::vector<AttributeSpec>& run_attributes() {
+  static const std::vector<AttributeSpec> list = {attr::fragment_index, attr::run_start_time, attr::run_end_time,
+                                                  attr::initial_temperature};
+  return list;
+}
 
 // The path of a run's dataset: "formation/run_000/deepest_front_depth".
 inline std::string in_run(const std::string& run_group, const DatasetSpec& d) { return run_group + "/" + d.name; }
