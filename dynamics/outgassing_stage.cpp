@@ -311,16 +311,16 @@ BodyVerdict check_body(const FragmentRow& body, double dry_depth, OutgassingInpu
 void write_check_settings(ArtifactWriter& out, const OutgassingSettings& s, const OutgassingInputs& base,
                           const DepthSources& sources, bool model_decides) {
   namespace o = outgassing_artifact;
-  out.set_attribute("/", "species", s.species);
-  out.set_attribute("/", "body_source", choice_name(s.body_source));
-  out.set_attribute("/", "dry_depth_source", sources.dry);
-  out.set_attribute("/", "reached_depth_source", sources.reached);
-  out.set_attribute("/", "rate_area", choice_name(base.rate_area));
-  out.set_attribute("/", "inventory_area", choice_name(base.inventory_area));
-  out.set_attribute("/", "inventory_layer", choice_name(base.inventory_layer));
-  out.set_attribute("/", "span_start_depth_source", sources.span_start);
-  out.set_attribute("/", "mean_illumination_source", sources.illumination);
-  out.set_attribute("/", "verdict_source", std::string(model_decides ? "ice_retreat" : "isotherm"));
+  write_attribute(out, o::attr::species, s.species);
+  write_attribute(out, o::attr::body_source, choice_name(s.body_source));
+  write_attribute(out, o::attr::dry_depth_source, sources.dry);
+  write_attribute(out, o::attr::reached_depth_source, sources.reached);
+  write_attribute(out, o::attr::rate_area, choice_name(base.rate_area));
+  write_attribute(out, o::attr::inventory_area, choice_name(base.inventory_area));
+  write_attribute(out, o::attr::inventory_layer, choice_name(base.inventory_layer));
+  write_attribute(out, o::attr::span_start_depth_source, sources.span_start);
+  write_attribute(out, o::attr::mean_illumination_source, sources.illumination);
+  write_attribute(out, o::attr::verdict_source, std::string(model_decides ? "ice_retreat" : "isotherm"));
   write_scalar(out, o::span_start_depth, base.span_start_depth);
   write_scalar(out, o::mean_illumination, base.mean_illumination);
   write_scalar(out, o::ice_mass_fraction, base.ice_mass_fraction);

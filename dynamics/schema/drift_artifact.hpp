@@ -198,6 +198,40 @@ inline const DatasetSpec model_ice_left{"bodies/model_ice_left", "kg",
 inline const DatasetSpec model_sufficient{"bodies/model_sufficient", "1",
                                           "1: the model's Q >= Q_req over the whole span and enough ice is left"};
 
+namespace attr {
+// The root: the choices the check ran with and where each input came from.
+inline const AttributeSpec species{"species", "", "the ice species checked (H2O)"};
+inline const AttributeSpec body_source{"body_source", "", "scene: the scene's body; dem: the selected dem fragments"};
+inline const AttributeSpec dry_depth_source{"dry_depth_source", "",
+                                            "scene or thermal: where dry_depth (left dry at formation) came from"};
+inline const AttributeSpec reached_depth_source{"reached_depth_source", "",
+                                                "scene or thermal: where reached_depth came from"};
+inline const AttributeSpec rate_area{"rate_area", "",
+                                     "the area Q_max is taken over (outgassing.thrust.area): projected, "
+                                     "orientation_averaged or surface"};
+inline const AttributeSpec inventory_area{"inventory_area", "",
+                                          "the area the ice layer is counted over: matched, projected, "
+                                          "orientation_averaged or surface"};
+inline const AttributeSpec inventory_layer{"inventory_layer", "",
+                                           "since_formation: the ice between dry_depth and reached_depth; in_span: "
+                                           "only that below span_start_depth (a lower bound)"};
+inline const AttributeSpec span_start_depth_source{"span_start_depth_source", "",
+                                                   "scene, thermal or none: where span_start_depth came from"};
+inline const AttributeSpec mean_illumination_source{"mean_illumination_source", "",
+                                                    "scene, thermal or default: where mean_illumination came from"};
+inline const AttributeSpec verdict_source{"verdict_source", "",
+                                          "ice_retreat: the thermal model's receding ice decided; isotherm: the "
+                                          "front-depth inventory decided"};
+}  // namespace attr
+
+inline const std::vector<AttributeSpec>& attributes() {
+  static const std::vector<AttributeSpec> list = {
+      attr::species,         attr::body_source,     attr::dry_depth_source,        attr::reached_depth_source,
+      attr::rate_area,       attr::inventory_area,  attr::inventory_layer,         attr::span_start_depth_source,
+      attr::mean_illumination_source, attr::verdict_source};
+  return list;
+}
+
 inline const std::vector<DatasetSpec>& datasets() {
   static const std::vector<DatasetSpec> all = [] {
     std::vector<DatasetSpec> list = {span_start_depth, mean_illumination, ice_mass_fraction, reached_depth,

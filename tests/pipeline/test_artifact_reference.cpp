@@ -111,6 +111,7 @@ TEST(ArtifactReference, DriftTableMatchesTheSchema) {
 
 TEST(ArtifactReference, OutgassingTableMatchesTheSchema) {
   expect_documented(outgassing_artifact::schema().name, outgassing_artifact::datasets());
+  expect_attributes_documented(outgassing_artifact::schema().name, outgassing_artifact::attributes());
 }
 
 TEST(ArtifactReference, LightcurveTableMatchesTheSchema) {
@@ -128,7 +129,8 @@ TEST(ArtifactReference, EveryDatasetIsListedOnce) {
   for (const auto* list : {&aggregate_artifact::attributes(), &dem_artifact::attributes(),
                            &dem_artifact::snapshot_attributes(), &dem_artifact::fragments_file_attributes(),
                            &dem_artifact::checkpoint_attributes(), &dem_artifact::checkpoint_run_attributes(),
-                           &thermal_artifact::attributes(), &thermal_artifact::run_attributes()})
+                           &thermal_artifact::attributes(), &thermal_artifact::run_attributes(),
+                           &outgassing_artifact::attributes()})
     for (std::size_t i = 0; i < list->size(); ++i)
       for (std::size_t j = i + 1; j < list->size(); ++j)
         EXPECT_STRNE((*list)[i].name, (*list)[j].name);
