@@ -169,11 +169,12 @@ void write_run_attributes(ArtifactWriter& out, const DriftSettings& s, const Dri
                               std::pair{s.effects.gas_drag, "gas_drag"},
                               std::pair{s.effects.alfven_wing, "alfven_wing"}})
     if (on) effects += (effects.empty() ? "" : ",") + std::string(n);
-  out.set_attribute("/", "effects", effects);
-  out.set_attribute("/", "ism_history", choice_name(s.history));
-  out.set_attribute("/", "body_source", choice_name(s.body_source));
-  out.set_attribute("/", "stepper", s.integrator.stepper);
-  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(run.total_steps), "1");
+  namespace d = drift_artifact::attr;
+  write_attribute(out, d::effects, effects);
+  write_attribute(out, d::ism_history, choice_name(s.history));
+  write_attribute(out, d::body_source, choice_name(s.body_source));
+  write_attribute(out, d::stepper, s.integrator.stepper);
+  write_attribute(out, d::integrator_steps, static_cast<std::int64_t>(run.total_steps));
 }
 
 // The settings the run used: scalars, ISM phases, the first body's history.

@@ -284,9 +284,9 @@ void write_comparison_settings(ArtifactWriter& out, const LightcurveSettings& s)
   namespace l = lightcurve_artifact;
   std::string effects;
   for (const auto& e : s.effects) effects += (effects.empty() ? "" : ",") + e;
-  out.set_attribute("/", "effects", effects);
-  out.set_attribute("/", "geometry_kind", choice_name(s.geometry_kind));
-  out.set_attribute("/", "scattering_law", choice_name(s.comparison.scattering.law));
+  write_attribute(out, l::attr::effects, effects);
+  write_attribute(out, l::attr::geometry_kind, choice_name(s.geometry_kind));
+  write_attribute(out, l::attr::scattering_law, choice_name(s.comparison.scattering.law));
   write_scalar(out, l::lambert_weight, s.comparison.scattering.lambert_weight);
   write_scalar(out, l::amplitude_threshold, s.comparison.amplitude_threshold);
   write_scalar(out, l::period_min, s.comparison.period_min);

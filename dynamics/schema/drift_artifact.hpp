@@ -98,6 +98,21 @@ inline const DatasetSpec population_stellar_dispersion_at_age{"population/stella
 inline const DatasetSpec population_reference_speed{"population/reference_speed", "m/s",
                                                     "'Oumuamua's speed relative to the LSR"};
 
+namespace attr {
+inline const AttributeSpec effects{"effects", "", "the active effects, comma-separated (drift.effects)"};
+inline const AttributeSpec ism_history{"ism_history", "",
+                                       "drift.ism.history: averaged (the residence-weighted mean medium), cyclic or random phases"};
+inline const AttributeSpec body_source{"body_source", "", "scene: the scene's body; dem: the selected dem fragments"};
+inline const AttributeSpec stepper{"stepper", "", "the GSL odeiv2 stepper (drift.integrator.stepper)"};
+inline const AttributeSpec integrator_steps{"integrator_steps", "1", "steps the integrator took over every body"};
+}  // namespace attr
+
+inline const std::vector<AttributeSpec>& attributes() {
+  static const std::vector<AttributeSpec> list = {attr::effects, attr::ism_history, attr::body_source, attr::stepper,
+                                                  attr::integrator_steps};
+  return list;
+}
+
 inline const std::vector<DatasetSpec>& datasets() {
   static const std::vector<DatasetSpec> all = [] {
     std::vector<DatasetSpec> list = {age, stellar_dispersion_speed, heating_time, stellar_dispersion_at_age,

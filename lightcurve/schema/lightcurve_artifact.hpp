@@ -52,6 +52,19 @@ inline const DatasetSpec curve_example{"curves/example", "mag", "reduced magnitu
 inline const DatasetSpec curve_deepest{"curves/deepest", "mag",
                                        "reduced magnitude of the draw of largest amplitude, n_bodies x n_time"};
 
+namespace attr {
+inline const AttributeSpec effects{"effects", "", "the active effects, comma-separated (lightcurve.effects)"};
+inline const AttributeSpec geometry_kind{"geometry_kind", "",
+                                         "oumuamua_2017: the 2017 orbit geometry; fixed: Sun along +x, the observer at geometry.phase_angle"};
+inline const AttributeSpec scattering_law{"scattering_law", "",
+                                          "mixed: Lommel-Seeliger and Lambert by lambert_weight; geometric: S = mu (lit, seen projected area)"};
+}  // namespace attr
+
+inline const std::vector<AttributeSpec>& attributes() {
+  static const std::vector<AttributeSpec> list = {attr::effects, attr::geometry_kind, attr::scattering_law};
+  return list;
+}
+
 inline const std::vector<DatasetSpec>& datasets() {
   static const std::vector<DatasetSpec> all = {
       lambert_weight, amplitude_threshold, period_min, period_max, geometry_time, geometry_julian_date,

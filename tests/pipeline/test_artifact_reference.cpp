@@ -107,6 +107,7 @@ TEST(ArtifactReference, ThermalTableMatchesTheSchema) {
 
 TEST(ArtifactReference, DriftTableMatchesTheSchema) {
   expect_documented(drift_artifact::schema().name, drift_artifact::datasets());
+  expect_attributes_documented(drift_artifact::schema().name, drift_artifact::attributes());
 }
 
 TEST(ArtifactReference, OutgassingTableMatchesTheSchema) {
@@ -116,6 +117,7 @@ TEST(ArtifactReference, OutgassingTableMatchesTheSchema) {
 
 TEST(ArtifactReference, LightcurveTableMatchesTheSchema) {
   expect_documented(lightcurve_artifact::schema().name, lightcurve_artifact::datasets());
+  expect_attributes_documented(lightcurve_artifact::schema().name, lightcurve_artifact::attributes());
 }
 
 // Every dataset a schema header lists is named once: a copied line would show twice.
@@ -130,7 +132,8 @@ TEST(ArtifactReference, EveryDatasetIsListedOnce) {
                            &dem_artifact::snapshot_attributes(), &dem_artifact::fragments_file_attributes(),
                            &dem_artifact::checkpoint_attributes(), &dem_artifact::checkpoint_run_attributes(),
                            &thermal_artifact::attributes(), &thermal_artifact::run_attributes(),
-                           &outgassing_artifact::attributes()})
+                           &outgassing_artifact::attributes(), &drift_artifact::attributes(),
+                           &lightcurve_artifact::attributes()})
     for (std::size_t i = 0; i < list->size(); ++i)
       for (std::size_t j = i + 1; j < list->size(); ++j)
         EXPECT_STRNE((*list)[i].name, (*list)[j].name);
