@@ -164,11 +164,12 @@ DriftRun drift_bodies(const DriftSettings& s, const std::vector<FragmentRow>& bo
 
 // The root attributes: effects, the ISM history kind, where the bodies came from, the stepper.
 void write_run_attributes(ArtifactWriter& out, const DriftSettings& s, const DriftRun& run) {
-  out.set_attribute("/", "effects", s.effects.joined());
-  out.set_attribute("/", "ism_history", choice_name(s.history));
-  out.set_attribute("/", "body_source", choice_name(s.body_source));
-  out.set_attribute("/", "stepper", s.integrator.stepper);
-  out.set_attribute("/", "integrator_steps", static_cast<std::int64_t>(run.total_steps), "1");
+  namespace d = drift_artifact::attr;
+  write_attribute(out, d::effects, s.effects.joined());
+  write_attribute(out, d::ism_history, choice_name(s.history));
+  write_attribute(out, d::body_source, choice_name(s.body_source));
+  write_attribute(out, d::stepper, s.integrator.stepper);
+  write_attribute(out, d::integrator_steps, static_cast<std::int64_t>(run.total_steps));
 }
 
 // The settings the run used: scalars, ISM phases, the first body's history.

@@ -294,9 +294,9 @@ const std::vector<Column<BodyLightcurve>>& body_columns() {
 // The root attributes and scalars: effects, geometry, scattering law and the comparison's band.
 void write_comparison_settings(ArtifactWriter& out, const LightcurveSettings& s) {
   namespace l = lightcurve_artifact;
-  out.set_attribute("/", "effects", s.effects.joined());  // in table order
-  out.set_attribute("/", "geometry_kind", choice_name(s.geometry_kind));
-  out.set_attribute("/", "scattering_law", choice_name(s.comparison.scattering.law));
+  write_attribute(out, l::attr::effects, s.effects.joined());  // in table order
+  write_attribute(out, l::attr::geometry_kind, choice_name(s.geometry_kind));
+  write_attribute(out, l::attr::scattering_law, choice_name(s.comparison.scattering.law));
   write_scalar(out, l::lambert_weight, s.comparison.scattering.lambert_weight);
   write_scalar(out, l::amplitude_threshold, s.comparison.amplitude_threshold);
   write_scalar(out, l::period_min, s.comparison.period_min);
