@@ -64,3 +64,9 @@ if(TARGET tidalfrag)
   endif()
   set_tests_properties(python.tutorial PROPERTIES LABELS physics TIMEOUT 300 ENVIRONMENT "${_tutorial_env}")
 endif()
+
+# scripts/fig2a_piles_table.py redraws docs/figures/fig2a_n2000_piles.png from the
+# committed table (no binary, no sweep needed).
+add_test(NAME python.fig2a_piles_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fig2a_piles_table.py)
+set_tests_properties(python.fig2a_piles_table PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
