@@ -74,23 +74,24 @@ void check_attribute_spec(const AttributeSpec& a, bool numeric) {
                            (numeric ? "a number needs a unit (\"1\" for pure numbers)" : "a string has no unit"));
 }
 
+// A number through its spec: the spec fits a number, and the value its rule.
+void check_attribute_value(const AttributeSpec& a, double value, const std::string& shown) {
+  check_attribute_spec(a, true);
+  if (!holds(a.rule, value))
+    throw ArtifactWriteError("refusing to write attribute '" + std::string(a.name) + "': it is " + shown +
+                             "; allowed: " + describe(a.rule) +
+                             " (a stage computed a value its artifact's contract forbids; nothing is committed)");
+}
+
 }  // namespace
 
 void write_attribute(ArtifactWriter& out, const AttributeSpec& a, double value, const std::string& object) {
-  check_attribute_spec(a, true);
-  if (!holds(a.rule, value))
-    throw ArtifactWriteError("refusing to write attribute '" + std::string(a.name) + "': it is " + show(value) +
-                             "; allowed: " + describe(a.rule) +
-                             " (a stage computed a value its artifact's contract forbids; nothing is committed)");
+  check_attribute_value(a, value, show(value));
   out.set_attribute(object, a.name, value, a.units);
 }
 
 void write_attribute(ArtifactWriter& out, const AttributeSpec& a, std::int64_t value, const std::string& object) {
-  check_attribute_spec(a, true);
-  if (!holds(a.rule, static_cast<double>(value)))
-    throw ArtifactWriteError("refusing to write attribute '" + std::string(a.name) + "': it is " +
-                             std::to_string(value) + "; allowed: " + describe(a.rule) +
-                             " (a stage computed a value its artifact's contract forbids; nothing is committed)");
+  check_attribute_value(a, static_cast<double>(value), std::to_string(value));
   out.set_attribute(object, a.name, value, a.units);
 }
 

@@ -116,4 +116,40 @@ TEST(ArtifactSchema, AFileIsCheckedAgainstItsContract) {
   EXPECT_EQ(first_missing_dataset(p, schema), "particles/speed");
 }
 
+// An attribute written through its spec carries the spec's name and unit; a number that
+// breaks the spec's rule is refused before anything is written, and a spec used for the
+// other kind of value (a number through a unitless one, a string through one with a unit)
+// is a programming error.
+TEST(ArtifactSchema, AnAttributeIsWrittenThroughItsSpec) {
+  const AttributeSpec radius{"body_radius", "m", "test radius", ValueRule::positive};
+  const AttributeSpec steps{"steps", "1", "test count", ValueRule::nonnegative};
+  const AttributeSpec reason{"stop_reason", "", "test text"};
+  const fs::path path = scratch("attributes.h5");
+  {
+    Provenance p;
+    p.schema_name = "tidalfrag.test";
+    ArtifactWriter w(path, p);
+    write_attribute(w, radius, 100.0);
+    write_attribute(w, steps, std::int64_t{12});
+    write_attribute(w, reason, std::string("converged"));
+    try {
+      write_attribute(w, radius, std::nan(""));
+      FAIL() << "a NaN radius was written";
+    } catch (const ArtifactWriteError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("body_radius"), std::string::npos) << what;
+      EXPECT_NE(what.find("1e-100 <= v <= 1e100"), std::string::npos) << what;
+    }
+    EXPECT_THROW(write_attribute(w, steps, std::int64_t{-1}), ArtifactWriteError);
+    EXPECT_THROW(write_attribute(w, reason, 1.0), std::logic_error);
+    EXPECT_THROW(write_attribute(w, radius, std::string("100 m")), std::logic_error);
+    w.commit();
+  }
+  ArtifactReader r(path);
+  EXPECT_EQ(r.attribute_double("/", "body_radius"), 100.0);
+  EXPECT_EQ(r.attribute("/", "body_radius_units"), "m");
+  EXPECT_EQ(r.attribute_double("/", "steps"), 12.0);
+  EXPECT_EQ(r.attribute("/", "stop_reason"), "converged");
+}
+
 }  // namespace
