@@ -1,7 +1,6 @@
 // Engine mechanics: neighbour search, thread determinism, checkpoints, scene parsing,
 // error reporting.
 #include <gtest/gtest.h>
-
 #include <omp.h>
 
 #include <cmath>
@@ -11,13 +10,14 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 
 #include "core/config.hpp"
 #include "core/constants.hpp"
 #include "dem/engine/contact_engine.hpp"
 #include "dem/engine/neighbour_list.hpp"
-#include "dem/flyby/relax.hpp"
 #include "dem/engine/spatial_order.hpp"
+#include "dem/flyby/relax.hpp"
 #include "dem/scene/engine_sections.hpp"
 #include "dem_test_support.hpp"
 
@@ -203,17 +203,30 @@ TEST(Simulation, CollidingDriftingClustersMatchAThinSkinBitForBit) {
 }
 
 namespace {
-Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
+MaterialParameters busy_cloud_material() {
   MaterialParameters m;
   m.expected_max_speed = 5e-3;
   m.cohesion = 2.0;
+  return m;
+}
+
+SimulationOptions busy_cloud_options(int threads, double skin_fraction = 0.5) {
   SimulationOptions o;
   o.effects = engine_effects();
   o.gravity = "tree";
   o.gravity_interval = 5;
   o.threads = threads;
   o.skin_fraction = skin_fraction;
-  return Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+  return o;
+}
+
+// A cohesive 300-sphere cloud, slow enough that its contacts persist.
+Simulation busy_cloud(const SimulationOptions& o) {
+  return Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), busy_cloud_material(), o);
+}
+
+Simulation busy_cloud(int threads, double skin_fraction = 0.5) {
+  return busy_cloud(busy_cloud_options(threads, skin_fraction));
 }
 
 // A weak pull towards the origin with a potential energy: the energy diagnostic sums
@@ -258,6 +271,23 @@ void expect_same_diagnostics(Simulation& a, Simulation& b) {
     EXPECT_TRUE(same(v.first, v.second)) << name << ": " << std::hexfloat << v.first << " against " << v.second;
   EXPECT_EQ(x.contact_count, y.contact_count);
   EXPECT_NE(x.spring_energy, 0.0);
+}
+
+// Every bit of two runs' states: positions, velocities, spins, the contact list and
+// each contact's history.
+void expect_same_state(const Simulation& a, const Simulation& b, const std::string& label) {
+  const auto &p = a.particles(), &q = b.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.x[i], q.x[i]) << label << " " << i;
+    ASSERT_EQ(p.vy[i], q.vy[i]) << label << " " << i;
+    ASSERT_EQ(p.wz[i], q.wz[i]) << label << " " << i;
+  }
+  EXPECT_EQ(a.contacts(), b.contacts()) << label;
+  const ContactState ca = a.contact_state(), cb = b.contact_state();
+  EXPECT_EQ(ca.first, cb.first) << label;
+  EXPECT_EQ(ca.second, cb.second) << label;
+  EXPECT_EQ(ca.history.sx, cb.history.sx) << label;
+  EXPECT_EQ(ca.history.twist, cb.history.twist) << label;
 }
 }  // namespace
 
@@ -308,14 +338,9 @@ TEST(Simulation, ChangingTheThreadCountMidRunChangesNoBit) {
   // are built and checked on every count), against a plain 2-thread run: every bit
   // must agree, with the tree and with the direct sum.
   for (const char* solver : {"tree", "direct"}) {
-    Simulation a = busy_cloud(2, 0.005);
-    SimulationOptions o = a.options();
+    SimulationOptions o = busy_cloud_options(2, 0.005);
     o.gravity = solver;
-    MaterialParameters m;
-    m.expected_max_speed = 5e-3;
-    m.cohesion = 2.0;
-    a = Simulation(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
-    Simulation b(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+    Simulation a = busy_cloud(o), b = busy_cloud(o);
     const std::map<int, int> switches = {{301, 1}, {702, 2}, {903, 1}, {1104, 3}, {1257, 2}};
     std::set<int> seen;
     for (int s = 0; s < 1500; ++s) {
@@ -329,17 +354,7 @@ TEST(Simulation, ChangingTheThreadCountMidRunChangesNoBit) {
     EXPECT_EQ(a.threads(), 2) << solver;
     EXPECT_GT(a.quick_diagnostics().neighbour_rebuilds, 20u) << solver;
     EXPECT_GT(a.quick_diagnostics().contact_count, 10u) << solver;
-    const auto &p = a.particles(), &q = b.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      ASSERT_EQ(p.x[i], q.x[i]) << solver << " " << i;
-      ASSERT_EQ(p.vy[i], q.vy[i]) << solver << " " << i;
-      ASSERT_EQ(p.wz[i], q.wz[i]) << solver << " " << i;
-    }
-    EXPECT_EQ(a.contacts(), b.contacts()) << solver;
-    const ContactState ca = a.contact_state(), cb = b.contact_state();
-    EXPECT_EQ(ca.first, cb.first) << solver;
-    EXPECT_EQ(ca.history.sx, cb.history.sx) << solver;
-    EXPECT_EQ(ca.history.twist, cb.history.twist) << solver;
+    expect_same_state(a, b, solver);
     EXPECT_EQ(a.diagnostics().total_energy(), b.diagnostics().total_energy()) << solver;
   }
   Simulation c = busy_cloud(1);
@@ -351,11 +366,7 @@ TEST(Simulation, CheckpointRestartIsExact) {
   for (int s = 0; s < 500; ++s) a.step();
   const auto path = std::filesystem::temp_directory_path() / "tidalfrag_dem_checkpoint_test.h5";
   a.write_checkpoint(path);
-  MaterialParameters m;
-  m.expected_max_speed = 5e-3;
-  m.cohesion = 2.0;
-  SimulationOptions o = a.options();
-  Simulation b = Simulation::read_checkpoint(path, m, o);
+  Simulation b = Simulation::read_checkpoint(path, busy_cloud_material(), a.options());
   std::filesystem::remove(path);
   EXPECT_EQ(b.step_count(), a.step_count());
   EXPECT_EQ(b.time(), a.time());
@@ -391,13 +402,10 @@ TEST(Simulation, ContactHistorySurvivesNeighbourRebuilds) {
 TEST(Simulation, SpaceFillingCurveOrderChangesNoBit) {
   // The same cloud with the slots sorted along a Morton curve at every rebuild (a thin
   // skin rebuilds often) and with the caller's order kept: every bit must agree.
-  Simulation a = busy_cloud(2, 0.005);
-  SimulationOptions o = a.options();
+  SimulationOptions o = busy_cloud_options(2, 0.005);
+  Simulation a = busy_cloud(o);
   o.spatial_order = false;
-  MaterialParameters m;
-  m.expected_max_speed = 5e-3;
-  m.cohesion = 2.0;
-  Simulation b(random_cloud(300, 5.0, 0.5, 2000.0, 11, 1e-3, 1e-3), m, o);
+  Simulation b = busy_cloud(o);
   const auto field = std::make_shared<HarmonicField>();
   a.add_external_field(field);
   b.add_external_field(field);
@@ -412,18 +420,7 @@ TEST(Simulation, SpaceFillingCurveOrderChangesNoBit) {
   for (std::size_t k = 0; k < b.slot_ids().size(); ++k) ASSERT_EQ(b.slot_ids()[k], k);
   EXPECT_GT(a.quick_diagnostics().neighbour_rebuilds, 20u);
   EXPECT_GT(a.quick_diagnostics().contact_count, 10u);
-  const auto &p = a.particles(), &q = b.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    ASSERT_EQ(p.x[i], q.x[i]) << i;
-    ASSERT_EQ(p.vy[i], q.vy[i]) << i;
-    ASSERT_EQ(p.wz[i], q.wz[i]) << i;
-  }
-  EXPECT_EQ(a.contacts(), b.contacts());
-  const ContactState ca = a.contact_state(), cb = b.contact_state();
-  EXPECT_EQ(ca.first, cb.first);
-  EXPECT_EQ(ca.second, cb.second);
-  EXPECT_EQ(ca.history.sx, cb.history.sx);
-  EXPECT_EQ(ca.history.twist, cb.history.twist);
+  expect_same_state(a, b, "spatial order");
 }
 
 TEST(Simulation, EditParticlesWorksInTheCallersOrder) {
