@@ -20,6 +20,13 @@ escapes; the paper's estimate is (1 + 2f) R_p / d_p with f ~ 1. Both are printed
 
 A committed fragment table (docs/data/*_fragments.csv) gives the same fragment
 columns; it has no particles' radius (so no paper estimate), steps or wall time.
+
+--shapes adds a second table, the Fig. 2 shape statistics of docs/flyby_results.md: over
+the paper's fragments (fragments of >= --minimum-mass kg, default 1e6) their number, c/a
+quartiles and minimum, how many have c/a < 0.3 and < 0.2; over fragments of >=
+--min-count spheres the share that tumbles (|lambda| < 0.9) and the median spin period;
+the fragments of >= 100 spheres, their share of the mass and median c/a; the five
+largest fragments' mass fractions.
 """
 import argparse
 import math
@@ -78,6 +85,13 @@ def critical_one_minus_e0(a, fr, rows=None):
     return 2.0 * a["periastron_distance"] * np.max(delta_e) / (G * a["star_mass"])
 
 
+def row_name(path):
+    """A table's label (docs/data/LABEL_fragments.csv) or the run's directory."""
+    if path.endswith("_fragments.csv"):
+        return os.path.basename(path)[:-len("_fragments.csv")]
+    return os.path.basename(os.path.dirname(os.path.abspath(path)))
+
+
 def row(path, min_count):
     path, a, fr, n = load_table(path) if path.endswith(".csv") else load(path)
     mass, count = fr["mass"], fr["count"]
@@ -96,8 +110,7 @@ def row(path, min_count):
     nan = float("nan")
     paper = 3.0 * a.get("body_radius", nan) / dp
     return {
-        "run": (os.path.basename(path)[:-len("_fragments.csv")] if path.endswith("_fragments.csv")
-            else os.path.basename(os.path.dirname(os.path.abspath(path)))),
+        "run": row_name(path),
         "N": n,
         "steps": int(a["steps"]) if "steps" in a else -1,
         "dt_s": a.get("time_step", nan),
@@ -120,33 +133,77 @@ def row(path, min_count):
     }
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("runs", nargs="+")
-    ap.add_argument("--min-count", type=int, default=5, help="particles a fragment needs for shape statistics")
-    ap.add_argument("--csv", help="also write the table as CSV")
-    args = ap.parse_args()
-    rows = []
-    for r in args.runs:
-        try:
-            rows.append(row(r, args.min_count))
-        except (OSError, KeyError) as e:
-            print("flyby_study: %s: %s" % (r, e), file=sys.stderr)
-    if not rows:
-        return 2
+def shape_row(path, min_count, minimum_mass):
+    """The Fig. 2 shape statistics of one run (--shapes)."""
+    path, a, fr, _ = load_table(path) if path.endswith(".csv") else load(path)
+    multi = fragment_rows(a, fr)
+    count, mass, ca = fr["count"], fr["mass"], fr["c_over_a"]
+    total = a["body_mass"]
+    paper = multi & (mass >= minimum_mass)
+    shaped = multi & (count >= min_count)
+    hundred = multi & (count >= 100)
+    nan = float("nan")
+    q25, q50, q75 = np.percentile(ca[paper], [25, 50, 75]) if np.any(paper) else (nan, nan, nan)
+    largest = np.sort(mass[multi])[::-1][:5] / total
+    return {
+        "run": row_name(path),
+        "paper_fragments": int(np.sum(paper)),
+        "ca_q25": float(q25), "ca_median": float(q50), "ca_q75": float(q75),
+        "ca_min": float(np.min(ca[paper])) if np.any(paper) else nan,
+        "n_ca_lt_0.3": int(np.sum(ca[paper] < 0.3)),
+        "n_ca_lt_0.2": int(np.sum(ca[paper] < 0.2)),
+        "tumbling": float(np.mean(np.abs(fr["rotation_index"][shaped]) < 0.9)) if np.any(shaped) else nan,
+        "P_median_h": float(np.median(fr["effective_spin_period"][shaped]) / 3600.0) if np.any(shaped) else nan,
+        "n_100": int(np.sum(hundred)),
+        "mass_100": float(np.sum(mass[hundred]) / total),
+        "median_ca_100": float(np.median(ca[hundred])) if np.any(hundred) else nan,
+        "largest_5": "/".join("%.3f" % x for x in largest),
+    }
+
+
+def print_table(rows, fmt, csv_path=None):
     keys = list(rows[0].keys())
-    fmt = {"dt_s": "%.2e", "wall_s": "%.0f", "largest": "%.3f", "median_ca": "%.2f", "min_ca": "%.2f",
-           "esc_mass": "%.3f", "largest_esc": "%.3f", "max_fE": "%.2f", "max_fE_singles": "%.2f", "1-e0": "%.1e", "crit_1-e0": "%.2e", "paper_crit": "%.2e"}
     cells = [[(fmt.get(k, "%s") % r[k]) for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     print("  ".join(k.rjust(w) for k, w in zip(keys, widths)))
     for c in cells:
         print("  ".join(v.rjust(w) for v, w in zip(c, widths)))
-    if args.csv:
-        with tidalfrag.replaced(args.csv) as out:  # never through a planted link
+    if csv_path:
+        with tidalfrag.replaced(csv_path) as out:  # never through a planted link
             out.write(",".join(keys) + "\n")
             for c in cells:
                 out.write(",".join(c) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--min-count", type=int, default=5, help="particles a fragment needs for shape statistics")
+    ap.add_argument("--csv", help="also write the table as CSV")
+    ap.add_argument("--shapes", action="store_true", help="also print the Fig. 2 shape statistics")
+    ap.add_argument("--shapes-csv", help="also write the shape table as CSV (implies --shapes)")
+    ap.add_argument("--minimum-mass", type=float, default=1e6,
+                    help="kg a fragment needs to count among the paper's fragments (--shapes; default 1e6)")
+    args = ap.parse_args()
+    rows, shapes = [], []
+    for r in args.runs:
+        try:
+            rows.append(row(r, args.min_count))
+            if args.shapes or args.shapes_csv:
+                shapes.append(shape_row(r, args.min_count, args.minimum_mass))
+        except (OSError, KeyError) as e:
+            print("flyby_study: %s: %s" % (r, e), file=sys.stderr)
+    if not rows:
+        return 2
+    fmt = {"dt_s": "%.2e", "wall_s": "%.0f", "largest": "%.3f", "median_ca": "%.2f", "min_ca": "%.2f",
+           "esc_mass": "%.3f", "largest_esc": "%.3f", "max_fE": "%.2f", "max_fE_singles": "%.2f", "1-e0": "%.1e", "crit_1-e0": "%.2e", "paper_crit": "%.2e"}
+    print_table(rows, fmt, args.csv)
+    if shapes:
+        print()
+        shape_fmt = {k: "%.3f" for k in ("ca_q25", "ca_median", "ca_q75", "ca_min", "tumbling", "mass_100",
+                                          "median_ca_100")}
+        shape_fmt["P_median_h"] = "%.1f"
+        print_table(shapes, shape_fmt, args.shapes_csv)
     return 0
 
 

@@ -70,3 +70,9 @@ endif()
 add_test(NAME python.fig2a_piles_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_fig2a_piles_table.py)
 set_tests_properties(python.fig2a_piles_table PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
+
+# scripts/flyby_study.py --shapes (the Fig. 2 shape statistics of docs/flyby_results.md)
+# on a hand-built table.
+add_test(NAME python.flyby_study_shapes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_flyby_study_shapes.py)
+set_tests_properties(python.flyby_study_shapes PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT "TIDALFRAG_SOURCE=${PROJECT_SOURCE_DIR}")
