@@ -92,8 +92,18 @@ def row_name(path):
     return os.path.basename(os.path.dirname(os.path.abspath(path)))
 
 
+def load_any(path):
+    """A dem.h5 (or its run directory) or a committed .csv table: (path, attrs, fragments, N)."""
+    return load_table(path) if path.endswith(".csv") else load(path)
+
+
 def row(path, min_count):
-    path, a, fr, n = load_table(path) if path.endswith(".csv") else load(path)
+    return row_of(load_any(path), min_count)
+
+
+def row_of(loaded, min_count):
+    """The main table's row of one loaded run (load_any)."""
+    path, a, fr, n = loaded
     mass, count = fr["mass"], fr["count"]
     total = a["body_mass"]
     multi = fragment_rows(a, fr)
@@ -133,9 +143,9 @@ def row(path, min_count):
     }
 
 
-def shape_row(path, min_count, minimum_mass):
-    """The Fig. 2 shape statistics of one run (--shapes)."""
-    path, a, fr, _ = load_table(path) if path.endswith(".csv") else load(path)
+def shape_row(loaded, min_count, minimum_mass):
+    """The Fig. 2 shape statistics of one loaded run (load_any; --shapes)."""
+    path, a, fr, _ = loaded
     multi = fragment_rows(a, fr)
     count, mass, ca = fr["count"], fr["mass"], fr["c_over_a"]
     total = a["body_mass"]
@@ -188,9 +198,10 @@ def main():
     rows, shapes = [], []
     for r in args.runs:
         try:
-            rows.append(row(r, args.min_count))
+            loaded = load_any(r)
+            rows.append(row_of(loaded, args.min_count))
             if args.shapes or args.shapes_csv:
-                shapes.append(shape_row(r, args.min_count, args.minimum_mass))
+                shapes.append(shape_row(loaded, args.min_count, args.minimum_mass))
         except (OSError, KeyError) as e:
             print("flyby_study: %s: %s" % (r, e), file=sys.stderr)
     if not rows:
