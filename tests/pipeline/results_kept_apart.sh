@@ -9,19 +9,7 @@ set -euo pipefail
 tf=$(realpath "$1")
 source "$(dirname "$0")/shell_test_lib.sh" apart
 
-scene() {  # scene FILE NAME: a 60-sphere aggregate, a second or so
-  cat > "$1" <<YAML
-name: $2
-stages: [aggregate]
-output_dir: $dir/out
-seed: 5
-threads: 1
-star: {mass: 0.5 M_sun, radius: 0.5 R_sun}
-orbit: {periastron_distance: 3.5e8 m, eccentricity: 0.999999}
-aggregate: {count: 60, time_limit: 10}
-YAML
-}
-scene "$dir/a.yaml" scene_a
+tiny_pile_scene "$dir/a.yaml" scene_a "$dir/out"
 run() { "$tf" run "$dir/a.yaml" --no-report "$@" 2>&1; }
 
 out=$(run)
@@ -53,7 +41,7 @@ grep -q "aggregate: ran in .* -> $folder/aggregate.h5" <<< "$(run --set aggregat
   fail "--only with the same overrides did not rerun in the settings folder"
 
 # Another scene file with the same output_dir: refused, naming the first; --force takes over.
-scene "$dir/b.yaml" scene_b
+tiny_pile_scene "$dir/b.yaml" scene_b "$dir/out"
 set +e
 out=$("$tf" run "$dir/b.yaml" --no-report 2>&1); rc=$?
 set -e

@@ -11,16 +11,7 @@ source "$(dirname "$0")/shell_test_lib.sh" sweeptable
 
 # The aggregate does not depend on the orbit (its cache key ignores star and orbit):
 # both points need the same 60-sphere pile.
-cat > "$dir/base.yaml" <<YAML
-name: pile
-stages: [aggregate]
-output_dir: $dir/unused
-seed: 5
-threads: 1
-star: {mass: 0.5 M_sun, radius: 0.5 R_sun}
-orbit: {periastron_distance: 3.5e8 m, eccentricity: 0.999999}
-aggregate: {count: 60, time_limit: 10}
-YAML
+tiny_pile_scene "$dir/base.yaml" pile "$dir/unused"
 cat > "$dir/sweep.yaml" <<YAML
 base: base.yaml
 output_dir: $dir/out

@@ -6,19 +6,8 @@
 set -euo pipefail
 tf=$1
 source "$(dirname "$0")/shell_test_lib.sh" threads
-scene() {  # scene THREADS
-  cat > "$dir/s$1.yaml" <<YAML
-name: threads_$1
-stages: [aggregate]
-output_dir: $dir/out$1
-threads: $1
-star: {mass: 0.5 M_sun, radius: 0.5 R_sun}
-orbit: {periastron_distance: 3.5e8 m}
-aggregate: {count: 60, time_limit: 10}
-YAML
-}
-scene 0
-scene 1
+tiny_pile_scene "$dir/s0.yaml" threads_0 "$dir/out0" 0
+tiny_pile_scene "$dir/s1.yaml" threads_1 "$dir/out1" 1
 out=$(OMP_NUM_THREADS=3 "$tf" run "$dir/s0.yaml" --no-report 2>&1)
 grep -q "stage aggregate: running on 3 thread(s)" <<< "$out" || fail "threads: 0 with OMP_NUM_THREADS=3: $out"
 out=$(OMP_NUM_THREADS=3 "$tf" run "$dir/s1.yaml" --no-report 2>&1)
