@@ -1,9 +1,13 @@
 #pragma once
 // Small scenes shared by the DEM engine tests.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <memory>
-#include <algorithm>
 #include <random>
 
 #include "dem/engine/simulation.hpp"
@@ -102,6 +106,18 @@ inline double energy_drift(Simulation& sim, std::uint64_t steps) {
     if (sim.step_count() % 5000 == 0) worst = std::max(worst, std::fabs(sim.diagnostics().total_energy() - e0));
   }
   return worst / std::fabs(e0);
+}
+
+// The integrator's energy check: the elastic, frictionless N = 200 cloud collapsing under
+// direct-sum self-gravity (softening 1) keeps its total energy to 1e-4 of |E0| over
+// `steps` steps while the neighbour list is rebuilt (docs/model.md sections 3-7).
+inline void expect_elastic_cloud_conserves_energy(std::uint64_t steps) {
+  Simulation sim = collapsing_cloud({DemEffect::self_gravity}, 1.0, "direct", 0.5);
+  const double drift = energy_drift(sim, steps);
+  std::printf("energy drift (direct, eps=1, %llu steps, N=200): %.3e; contacts at end %zu\n",
+              static_cast<unsigned long long>(steps), drift, sim.quick_diagnostics().contact_count);
+  EXPECT_GT(sim.quick_diagnostics().neighbour_rebuilds, 1u);
+  EXPECT_LT(drift, 1e-4);
 }
 
 

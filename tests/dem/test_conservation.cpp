@@ -11,12 +11,7 @@ using namespace tidalfrag::dem::testing;
 
 
 TEST(Conservation, ElasticFrictionlessCloudConservesEnergyDirectSum) {
-  Simulation sim = collapsing_cloud({DemEffect::self_gravity}, 1.0, "direct", 0.5);
-  const double drift = energy_drift(sim, 20000);
-  std::printf("energy drift (direct, eps=1, 2e4 steps, N=200): %.3e; contacts at end %zu\n", drift,
-              sim.quick_diagnostics().contact_count);
-  EXPECT_GT(sim.quick_diagnostics().neighbour_rebuilds, 1u);
-  EXPECT_LT(drift, 1e-4);
+  expect_elastic_cloud_conserves_energy(20000);
 }
 
 TEST(Conservation, AllComponentsConserveAngularMomentum) {
