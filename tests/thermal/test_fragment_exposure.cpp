@@ -76,21 +76,7 @@ thermal:
     end_time: 110000 d
     initial_temperature: 20 K
 )" + extra, tag + ".yaml");
-  auto header = read_scene_header(root, {"thermal"});
-  auto stage = make_thermal_stage();
-  stage->configure(root, header);
-  root.check_all_used();
-  Provenance p;
-  p.schema_name = stage->schema_name();
-  const fs::path out = dem.parent_path() / "thermal.h5";
-  ArtifactWriter w(out, p);
-  StageContext ctx;
-  ctx.scene = &header;
-  ctx.inputs["dem"] = dem;
-  ctx.threads = 2;
-  stage->run(ctx, w);
-  w.commit();
-  return out;
+  return run_thermal_on_dem(root, dem, dem.parent_path());
 }
 
 double h2o(const ArtifactReader& r, const std::string& run) {

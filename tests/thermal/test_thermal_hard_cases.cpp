@@ -187,22 +187,7 @@ thermal:
     source: fragments
     fragments: {escaping_only: true, minimum_mass: 1e6 kg, max_count: 8}
 )", "fragments.yaml");
-  auto header = read_scene_header(root, {"thermal"});
-  auto stage = make_thermal_stage();
-  stage->configure(root, header);
-  root.check_all_used();
-  Provenance p;
-  p.schema_name = stage->schema_name();
-  const fs::path out = dir / "thermal.h5";
-  {
-    ArtifactWriter w(out, p);
-    StageContext ctx;
-    ctx.scene = &header;
-    ctx.inputs["dem"] = dem;
-    ctx.threads = 2;
-    stage->run(ctx, w);
-    w.commit();
-  }
+  const fs::path out = test_support::run_thermal_on_dem(root, dem, dir);
   ArtifactReader r(out, "tidalfrag.thermal");
   const auto runs = r.list("formation");
   ASSERT_EQ(runs.size(), 2u);  // fragments 0 and 2 escape and exceed 1e6 kg (row 4 is one sphere)
